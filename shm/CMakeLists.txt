@@ -1,0 +1,7 @@
+slat_library(shm
+  SOURCES
+    src/schema.cpp
+    src/naming.cpp
+    src/entry.cpp
+    src/board.cpp
+  DEPS slat::core Boost::headers nlohmann_json::nlohmann_json Threads::Threads rt)

@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include <cstddef>
+
+#include "slat/shm/schema.hpp"
+#include "test_types.hpp"
+
+using slat::test::Sample;
+
+TEST(Schema, DescribesEveryFieldWithItsOffsetAndType) {
+  const auto info = slat::shm::describe<Sample>();
+  EXPECT_EQ(info.name, "Sample");
+  EXPECT_EQ(info.version, 2u);
+  EXPECT_EQ(info.size, sizeof(Sample));
+  ASSERT_EQ(info.fields.size(), 7u);
+  EXPECT_EQ(info.fields[0].name, "stamp");
+  EXPECT_EQ(info.fields[0].type, "i64");
+  EXPECT_EQ(info.fields[0].offset, offsetof(Sample, stamp));
+  EXPECT_EQ(info.fields[2].type, "f64");
+  EXPECT_EQ(info.fields[2].count, 3u);
+  EXPECT_EQ(info.fields[2].offset, offsetof(Sample, xyz));
+  EXPECT_EQ(info.fields[3].type, "char");
+  EXPECT_EQ(info.fields[3].count, 8u);
+  EXPECT_EQ(info.fields[4].type, "u8");
+  EXPECT_EQ(info.fields[5].type, "Point");
+  EXPECT_EQ(info.fields[5].count, 2u);
+  EXPECT_EQ(info.fields[5].element_size, sizeof(slat::test::Point));
+  ASSERT_EQ(info.fields[5].fields.size(), 2u);
+  EXPECT_EQ(info.fields[5].fields[1].offset, 4u);
+  EXPECT_EQ(info.fields[6].type, "bool");
+}
+
+TEST(Schema, JsonRoundTripKeepsTheDescription) {
+  const auto info = slat::shm::describe<Sample>();
+  const auto back = slat::shm::type_info_from_json(slat::shm::to_json(info));
+  EXPECT_EQ(slat::shm::to_json(back), slat::shm::to_json(info));
+}
+
+TEST(Schema, DecodesValuesThroughTheFieldList) {
+  Sample s;
+  s.stamp = -5;
+  s.value = 2.5;
+  s.xyz = {1, 2, 3};
+  std::snprintf(s.label, sizeof s.label, "abc");
+  s.flag = 7;
+  s.points[1] = {1.5f, -2.0f};
+  s.ok = true;
+  const auto j = slat::shm::to_json_value(s);
+  EXPECT_EQ(j["stamp"], -5);
+  EXPECT_DOUBLE_EQ(j["value"].get<double>(), 2.5);
+  EXPECT_EQ(j["xyz"], (nlohmann::json{1.0, 2.0, 3.0}));
+  EXPECT_EQ(j["label"], "abc");
+  EXPECT_EQ(j["flag"], 7);
+  EXPECT_DOUBLE_EQ(j["points"][1]["x"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(j["points"][1]["y"].get<double>(), -2.0);
+  EXPECT_EQ(j["ok"], true);
+}
+
+TEST(Schema, NonFiniteNumbersBecomeNull) {
+  Sample s;
+  s.value = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(slat::shm::to_json_value(s)["value"].is_null());
+}
+
+TEST(Schema, DecodeRefusesFieldsOutsideTheBytes) {
+  const auto info = slat::shm::describe<Sample>();
+  std::vector<std::byte> short_bytes(8);
+  EXPECT_THROW(slat::shm::decode(info.fields, short_bytes), std::runtime_error);
+}
+
+TEST(Schema, Fnv1aMatchesKnownValues) {
+  EXPECT_EQ(slat::shm::fnv1a64(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(slat::shm::fnv1a64("a"), 0xaf63dc4c8601ec8cull);
+}
