@@ -24,6 +24,7 @@ find_package(nanoflann REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(shm)
+add_subdirectory(runtime)
 add_subdirectory(tools)
 
 if(SLAT_BUILD_TESTS)

@@ -35,7 +35,7 @@ function(slat_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/include)
+  target_link_libraries(${name} PRIVATE slat_test_support)
   target_compile_definitions(${name} PRIVATE
     SLAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SLAT_BINARY_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

@@ -115,6 +115,11 @@ std::optional<SampleInfo> EntrySlots::read(std::span<std::byte> out) const noexc
   return std::nullopt;
 }
 
+bool EntrySlots::write_in_progress() const noexcept {
+  const std::uint64_t next = latest_version() + 1;
+  return slot_header(next)->sequence.load(std::memory_order_acquire) == writing(next);
+}
+
 bool EntrySlots::View::valid() const noexcept {
   std::atomic_thread_fence(std::memory_order_acquire);
   return slot->sequence.load(std::memory_order_relaxed) == complete(info.version);

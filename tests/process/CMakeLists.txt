@@ -1,1 +1,11 @@
+# Process-level tests: they start the real programs.
+add_executable(shm-probe shm_probe.cpp)
+target_link_libraries(shm-probe PRIVATE slat::runtime)
+slat_warnings(shm-probe)
 
+slat_test(test_blackboard_processes
+  SOURCES test_blackboard_processes.cpp
+  DEPS slat::runtime
+  LABELS process
+  TIMEOUT 600)
+add_dependencies(test_blackboard_processes shm-probe)

@@ -47,6 +47,10 @@ class EntrySlots {
   /// True when there is one.
   bool wait_newer(std::uint64_t after, core::Nanoseconds timeout) const noexcept;
 
+  /// True while the next version is half written: the writer is in the
+  /// middle of a write, or died there.
+  bool write_in_progress() const noexcept;
+
   /// Zero-copy access to a slot: valid while the writer has not reused it.
   struct View {
     const std::byte* data = nullptr;

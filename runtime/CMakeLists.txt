@@ -1,0 +1,3 @@
+slat_library(runtime
+  SOURCES src/process.cpp
+  DEPS slat::core slat::shm CLI11::CLI11 spdlog::spdlog)
