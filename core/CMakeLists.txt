@@ -1,0 +1,7 @@
+slat_library(core
+  SOURCES
+    src/time.cpp
+    src/logging.cpp
+    src/config.cpp
+    src/field.cpp
+  DEPS Eigen3::Eigen spdlog::spdlog yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,0 +1,7 @@
+slat_test(test_core
+  SOURCES
+    test_geometry.cpp
+    test_config.cpp
+    test_field.cpp
+  DEPS slat::core
+  LABELS unit)
