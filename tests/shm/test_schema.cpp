@@ -72,3 +72,35 @@ TEST(Schema, Fnv1aMatchesKnownValues) {
   EXPECT_EQ(slat::shm::fnv1a64(""), 0xcbf29ce484222325ull);
   EXPECT_EQ(slat::shm::fnv1a64("a"), 0xaf63dc4c8601ec8cull);
 }
+
+#include "slat/shm/core_types.hpp"
+
+namespace {
+struct WithPoses {
+  static constexpr std::string_view kTypeName = "WithPoses";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+  slat::core::RobotPose pose;
+  slat::core::Point2<slat::core::RobotFrame> seen;
+  std::array<slat::core::Point2<slat::core::FieldFrame>, 2> corners;
+  static constexpr auto fields() {
+    return std::tuple{slat::shm::field("pose", &WithPoses::pose),
+                      slat::shm::field("seen", &WithPoses::seen),
+                      slat::shm::field("corners", &WithPoses::corners)};
+  }
+};
+}  // namespace
+
+TEST(Schema, CoreTypesCarryTheirFramesInTheTypeName) {
+  const auto info = slat::shm::describe<WithPoses>();
+  EXPECT_EQ(info.fields[0].type, "Pose2D<field,robot>");
+  EXPECT_EQ(info.fields[1].type, "Point2<robot>");
+  EXPECT_EQ(info.fields[2].type, "Point2<field>");
+  EXPECT_EQ(info.fields[2].count, 2u);
+  WithPoses w;
+  w.pose = slat::core::RobotPose(100, -200, 0.25);
+  w.corners[1] = {4500, 3000};
+  const auto j = slat::shm::to_json_value(w);
+  EXPECT_DOUBLE_EQ(j["pose"]["x"].get<double>(), 100);
+  EXPECT_DOUBLE_EQ(j["pose"]["theta"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(j["corners"][1]["y"].get<double>(), 3000);
+}

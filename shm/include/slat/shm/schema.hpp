@@ -69,6 +69,17 @@ concept Representation = requires {
   T::fields();
 } && std::is_trivially_copyable_v<T> && std::is_default_constructible_v<T>;
 
+/// For value types that cannot carry a fields() list themselves (those of
+/// core/, which knows nothing of boards): specialise Describe<T> with a
+/// `static TypeInfo info()`. core_types.hpp does it for points and poses.
+template <class T>
+struct Describe;
+
+template <class T>
+concept Described = requires {
+  { Describe<T>::info() } -> std::same_as<TypeInfo>;
+} && std::is_trivially_copyable_v<T>;
+
 namespace detail {
 
 template <class T>
@@ -129,6 +140,11 @@ void describe_member_type(FieldInfo& info) {
     info.type = std::string(M::kTypeName);
     info.element_size = sizeof(M);
     info.fields = describe_fields<M>();
+  } else if constexpr (Described<M>) {
+    const TypeInfo described = Describe<M>::info();
+    info.type = described.name;
+    info.element_size = sizeof(M);
+    info.fields = described.fields;
   } else {
     info.type = std::string(scalar_name<M>());
     info.element_size = sizeof(M);
