@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <optional>
 
 #include <spdlog/spdlog.h>
 
@@ -97,15 +98,21 @@ shm::BoardName Context::board(const std::string& kind, int team, int player) con
   return shm::BoardName{options_.ns, team, player, kind};
 }
 
-shm::BoardLayout Context::with_stats(shm::BoardLayout layout) {
+shm::BoardLayout Context::with_runtime_entries(shm::BoardLayout layout) {
   layout.latest<ProcessStats>(std::string(kProcessStatsEntry));
+  layout.latest<StepAck>(std::string(kStepEntry));
   return layout;
 }
 
 void Context::attach(shm::BoardWriter& board) {
   board_ = &board;
   stats_writer_ = board.latest<ProcessStats>(kProcessStatsEntry);
+  step_writer_ = board.latest<StepAck>(kStepEntry);
   publish();
+}
+
+core::Nanoseconds Context::now() const {
+  return options_.lockstep ? sim_now_ : core::monotonic_ns();
 }
 
 bool Context::stop_requested() const { return g_stop.load(std::memory_order_relaxed); }
@@ -134,12 +141,8 @@ void Context::run_cycle(const std::function<void()>& cycle, core::Nanoseconds st
     stats_.count_error();
     spdlog::error("cycle failed: {}", e.what());
   }
-  const core::Nanoseconds end = core::monotonic_ns();
-  stats_.end(end, overrun);
-  if (board_) {
-    board_->heartbeat();
-    if (end - last_publish_ns_ >= kPublishInterval) publish();
-  }
+  stats_.end(core::monotonic_ns(), overrun);
+  publish_if_due();
 }
 
 void Context::run_fixed_rate(double rate_hz, const std::function<void()>& cycle) {
@@ -163,6 +166,52 @@ void Context::run_fixed_rate(double rate_hz, const std::function<void()>& cycle)
   publish();
 }
 
+void Context::run_periodic(double rate_hz, Phase phase, const std::function<void()>& cycle) {
+  if (options_.lockstep) {
+    run_lockstep(rate_hz, phase, cycle);
+  } else {
+    run_fixed_rate(rate_hz, cycle);
+  }
+}
+
+void Context::run_lockstep(double rate_hz, Phase phase, const std::function<void()>& cycle) {
+  if (!(rate_hz > 0)) throw std::invalid_argument("loop rate must be positive");
+  if (!board_) throw std::logic_error("lockstep needs attach() to a board for its acknowledgements");
+  target_rate_hz_ = rate_hz;
+  const auto clock_name = board(std::string(kClockBoard), 0, 0);
+  auto clock_board = shm::BoardReader::wait_open(clock_name, clock_layout(), 30 * core::kNanosPerSecond);
+  if (!clock_board) throw std::runtime_error("lockstep: no sim clock at " + clock_name.segment());
+  const auto clock = clock_board->latest<SimClock>(kClockEntry);
+  const auto period = static_cast<core::Nanoseconds>(1e9 / rate_hz);
+  std::optional<core::Nanoseconds> next_cycle;
+  std::uint64_t seen = 0;
+  while (!stop_requested()) {
+    if (!clock.wait_newer(seen, kInputPoll)) {
+      publish_if_due();
+      continue;
+    }
+    const auto tick = clock.read();
+    if (!tick) continue;
+    seen = tick->info.version;
+    if (!tick->value.running) break;
+    if (tick->value.phase != static_cast<std::uint32_t>(phase)) continue;
+    sim_now_ = tick->value.sim_time_ns;
+    // Work once per period of sim time; acknowledge every tick of the phase.
+    if (!next_cycle || sim_now_ >= *next_cycle) {
+      run_cycle(cycle, core::monotonic_ns(), false);
+      next_cycle = next_cycle ? *next_cycle + period : sim_now_ + period;
+    }
+    step_writer_.write(StepAck{tick->value.tick, tick->value.phase, sim_now_}, sim_now_);
+  }
+  publish();
+}
+
+void Context::publish_if_due() {
+  if (!board_) return;
+  board_->heartbeat();
+  if (core::monotonic_ns() - last_publish_ns_ >= kPublishInterval) publish();
+}
+
 void Context::run_on_input(const std::function<bool(core::Nanoseconds)>& wait_for_input,
                            const std::function<void()>& cycle) {
   target_rate_hz_ = 0;
@@ -170,9 +219,8 @@ void Context::run_on_input(const std::function<bool(core::Nanoseconds)>& wait_fo
     if (wait_for_input(kInputPoll)) {
       if (stop_requested()) break;
       run_cycle(cycle, core::monotonic_ns(), false);
-    } else if (board_) {
-      board_->heartbeat();
-      if (core::monotonic_ns() - last_publish_ns_ >= kPublishInterval) publish();
+    } else {
+      publish_if_due();
     }
   }
   publish();
@@ -188,6 +236,7 @@ Process::Process(std::string name, std::string description)
   app_.add_option("--config-dir", options_.config_dir, "folder of the YAML configuration")
       ->capture_default_str();
   app_.add_option("--ns", options_.ns, "namespace of the blackboards")->capture_default_str();
+  app_.add_flag("--lockstep", options_.lockstep, "step on the simulator's clock");
   app_.add_option("--log-level", options_.log_level,
                   "trace, debug, info, warn, error, critical or off")
       ->capture_default_str();

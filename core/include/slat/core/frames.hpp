@@ -19,6 +19,13 @@ struct RobotFrame {
   static constexpr const char* name = "robot";
 };
 
+/// Where the robot's odometry integrates: the robot frame at the moment its
+/// motion process started. It drifts against the field, so an odometry pose
+/// is Pose2D<OdometryFrame, RobotFrame>, never a RobotPose.
+struct OdometryFrame {
+  static constexpr const char* name = "odometry";
+};
+
 /// NAO torso: origin at the torso joint frame, x forward, y left, z up.
 struct TorsoFrame {
   static constexpr const char* name = "torso";

@@ -6,14 +6,14 @@
 //     double rate_hz = 100;
 //     process.cli().add_option("--rate", rate_hz, "cycle rate");
 //     return process.run(argc, argv, [&](slat::runtime::Context& ctx) {
-//       shm::BoardWriter board(ctx.board("motion"), ctx.with_stats(motion_layout()));
+//       shm::BoardWriter board(ctx.board("motion"), ctx.with_runtime_entries(motion_layout()));
 //       ctx.attach(board);
-//       ctx.run_fixed_rate(rate_hz, [&] { ... one cycle ... });
+//       ctx.run_periodic(rate_hz, runtime::Phase::motion, [&] { ... one cycle ... });
 //     });
 //   }
 //
 // run() parses the common options (--team, --player, --config-dir, --ns,
-// --log-level), sets up logging, makes SIGINT/SIGTERM end the loop cleanly,
+// --log-level, --lockstep), sets up logging, makes SIGINT/SIGTERM end the loop cleanly,
 // and turns exceptions into a logged error and a non-zero exit status.
 #include <atomic>
 #include <filesystem>
@@ -24,6 +24,7 @@
 #include <CLI/CLI.hpp>
 
 #include "slat/core/time.hpp"
+#include "slat/runtime/clock.hpp"
 #include "slat/runtime/process_stats.hpp"
 #include "slat/shm/board.hpp"
 
@@ -35,6 +36,7 @@ struct CommonOptions {
   std::filesystem::path config_dir = "config";
   std::string ns{shm::kDefaultNamespace};
   std::string log_level = "info";
+  bool lockstep = false;  // step on the sim's clock instead of keeping own time
 };
 
 /// Cycle-time bookkeeping of a loop (kept apart from the loop so it is testable).
@@ -70,10 +72,16 @@ class Context {
   /// The name of another robot's (or the sim's: team 0, player 0) board.
   shm::BoardName board(const std::string& kind, int team, int player) const;
 
-  /// Adds the process-stats entry to the layout of the board this process writes.
-  static shm::BoardLayout with_stats(shm::BoardLayout layout);
-  /// Heartbeat and statistics go to this board from now on.
+  /// Adds the runtime's entries (process stats, lockstep acknowledgement) to
+  /// the layout of the board this process writes.
+  static shm::BoardLayout with_runtime_entries(shm::BoardLayout layout);
+  /// Heartbeat, statistics and step acknowledgements go to this board from now on.
   void attach(shm::BoardWriter& board);
+
+  /// The time of the current cycle: the sim's tick time in lockstep, the
+  /// monotonic clock otherwise. Stamp everything a cycle writes with it.
+  core::Nanoseconds now() const;
+  bool lockstep() const { return options_.lockstep; }
 
   /// True once SIGINT or SIGTERM arrived (or request_stop was called).
   bool stop_requested() const;
@@ -82,20 +90,28 @@ class Context {
   /// Runs `cycle` at a fixed rate until stopped. An overrun starts the next
   /// cycle at once and counts it; the loop never bursts to catch up.
   void run_fixed_rate(double rate_hz, const std::function<void()>& cycle);
+  /// Runs `cycle` at rate_hz: on the monotonic clock, or in lockstep once per
+  /// period of sim time in the given phase (acknowledging every tick).
+  void run_periodic(double rate_hz, Phase phase, const std::function<void()>& cycle);
   /// Runs `cycle` whenever `wait_for_input(timeout)` returns true, until
   /// stopped; the heartbeat goes on while no input comes.
   void run_on_input(const std::function<bool(core::Nanoseconds timeout)>& wait_for_input,
                     const std::function<void()>& cycle);
   /// Publishes heartbeat and statistics now (loops do it on their own).
   void publish();
+  /// Beats the heartbeat, and publishes the statistics when they are due.
+  void publish_if_due();
 
  private:
   void run_cycle(const std::function<void()>& cycle, core::Nanoseconds start, bool overrun);
+  void run_lockstep(double rate_hz, Phase phase, const std::function<void()>& cycle);
 
   std::string process_name_;
   CommonOptions options_;
   shm::BoardWriter* board_ = nullptr;
   shm::EntryWriter<ProcessStats> stats_writer_;
+  shm::EntryWriter<StepAck> step_writer_;
+  core::Nanoseconds sim_now_ = 0;
   CycleStats stats_;
   double target_rate_hz_ = 0;
   core::Nanoseconds started_ns_ = 0;

@@ -1,0 +1,68 @@
+#pragma once
+// The simulator's clock, on its board <ns>.0.0.clock, and the acknowledgement
+// each process writes on its own board.
+//
+// Lockstep: every tick of the world runs in phases, in the order data flows
+// through a robot. The sim publishes (tick, phase); every process of that
+// phase steps once and acknowledges; only then the sim publishes the next
+// phase. So each process reads exactly what earlier phases of this tick and
+// earlier ticks wrote, never a value racing with it, and a run is
+// deterministic for a seed however fast or slow the machine is.
+#include <cstdint>
+#include <string_view>
+#include <tuple>
+
+#include "slat/shm/board.hpp"
+
+namespace slat::runtime {
+
+inline constexpr std::string_view kClockBoard = "clock";
+inline constexpr std::string_view kClockEntry = "clock";
+inline constexpr std::string_view kStepEntry = "step";
+
+/// The order in which a tick runs. The sim's own phase (world) comes first.
+enum class Phase : std::uint32_t { world = 0, motion = 1, perception = 2, behavior = 3, net = 4 };
+inline constexpr std::uint32_t kPhaseCount = 5;
+
+struct SimClock {
+  static constexpr std::string_view kTypeName = "SimClock";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+
+  std::int64_t sim_time_ns = 0;  // time of this tick (lockstep: from 0; real time: monotonic)
+  std::uint64_t tick = 0;
+  std::uint32_t phase = 0;       // Phase
+  std::uint8_t lockstep = 0;     // 1: processes step on this clock; 0: they keep their own time
+  std::uint8_t running = 1;      // 0: the run ended, processes stop
+  double tick_period_s = 0.01;
+
+  static constexpr auto fields() {
+    using S = SimClock;
+    return std::tuple{shm::field("sim_time_ns", &S::sim_time_ns), shm::field("tick", &S::tick),
+                      shm::field("phase", &S::phase),             shm::field("lockstep", &S::lockstep),
+                      shm::field("running", &S::running),
+                      shm::field("tick_period_s", &S::tick_period_s)};
+  }
+};
+
+/// "I have done my step of (tick, phase)", on the process's own board.
+struct StepAck {
+  static constexpr std::string_view kTypeName = "StepAck";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+
+  std::uint64_t tick = 0;
+  std::uint32_t phase = 0;
+  std::int64_t sim_time_ns = 0;
+
+  static constexpr auto fields() {
+    return std::tuple{shm::field("tick", &StepAck::tick), shm::field("phase", &StepAck::phase),
+                      shm::field("sim_time_ns", &StepAck::sim_time_ns)};
+  }
+};
+
+inline shm::BoardLayout clock_layout() {
+  shm::BoardLayout layout{std::string(kClockBoard)};
+  layout.latest<SimClock>(std::string(kClockEntry));
+  return layout;
+}
+
+}  // namespace slat::runtime
