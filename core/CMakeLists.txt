@@ -4,4 +4,6 @@ slat_library(core
     src/logging.cpp
     src/config.cpp
     src/field.cpp
+    src/camera.cpp
+    src/nao_kinematics.cpp
   DEPS Eigen3::Eigen spdlog::spdlog yaml-cpp nlohmann_json::nlohmann_json)
