@@ -333,7 +333,7 @@ int peer_board_echo(const std::string& ns, bool view) {
       } else {
         auto s = in.copy_latest(*copy);
         if (!s) continue;
-        seen = s->info.version;
+        seen = s->version;
         answer(copy->sequence, copy->stamp_ns);
       }
     }
@@ -692,7 +692,7 @@ void BM_Read(benchmark::State& state) {
           auto v = in.latest();
           if (v && v->valid()) sum += v->info().version; else ++misses;
         } else if constexpr (kind == ReadKind::copy) {
-          if (auto s = in.copy_latest(*out)) sum += s->info.version; else ++misses;
+          if (auto s = in.copy_latest(*out)) sum += s->version; else ++misses;
         } else {
           if (auto s = raw.read(std::span(reinterpret_cast<std::byte*>(out.get()), N))) sum += s->version; else ++misses;
         }

@@ -137,6 +137,7 @@ std::uint64_t layout_size(const BoardLayout& layout, std::vector<EntryRecord>& r
     r.slot_stride = EntrySlots::stride(e.type.size);
     r.slot_count = e.slots;
     r.kind = e.kind;
+    r.type_hash = type_hash(e.type);
     records.push_back(r);
     offset += EntrySlots::footprint(e.type.size, e.slots);
   }
@@ -285,11 +286,12 @@ EntrySlots typed_slots(const Mapping& m, std::string_view entry, const TypeInfo&
                        EntryKind kind) {
   const auto* r = m.find(entry);
   if (!r) throw BoardError("board " + m.segment + " has no entry '" + std::string(entry) + "'");
-  if (r->payload_size != type.size || r->kind != kind) {
+  if (r->payload_size != type.size || r->kind != kind || r->type_hash != type_hash(type)) {
     throw LayoutMismatch("board " + m.segment + ": entry '" + std::string(entry) + "' holds " +
-                         std::to_string(r->payload_size) + " bytes as " + kind_name(r->kind) +
-                         ", asked for " + type.name + " (" + std::to_string(type.size) +
-                         " bytes) as " + kind_name(kind));
+                         std::to_string(r->payload_size) + " bytes as " + kind_name(r->kind) + " (type hash " +
+                         hex(r->type_hash) + "), asked for " + type.name + " (" +
+                         std::to_string(type.size) + " bytes, type hash " + hex(type_hash(type)) +
+                         ") as " + kind_name(kind));
   }
   return m.slots(*r);
 }
@@ -348,19 +350,31 @@ BoardReader BoardReader::open(const BoardName& name, const BoardLayout& expected
   return BoardReader(name, std::move(m));
 }
 
-std::optional<BoardReader> BoardReader::wait_open(const BoardName& name,
-                                                  const BoardLayout& expected,
-                                                  core::Nanoseconds timeout) {
-  // A segment cannot be waited on before it exists; poll its name.
+namespace {
+// A segment cannot be waited on before it exists; poll its name.
+template <class Open>
+std::optional<BoardReader> poll_open(const Open& open, core::Nanoseconds timeout) {
   const core::Nanoseconds deadline = core::monotonic_ns() + timeout;
   while (true) {
     try {
-      return open(name, expected);
+      return open();
     } catch (const BoardNotFound&) {
       if (core::monotonic_ns() >= deadline) return std::nullopt;
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   }
+}
+}  // namespace
+
+std::optional<BoardReader> BoardReader::wait_open(const BoardName& name,
+                                                  const BoardLayout& expected,
+                                                  core::Nanoseconds timeout) {
+  return poll_open([&] { return open(name, expected); }, timeout);
+}
+
+std::optional<BoardReader> BoardReader::wait_open_any(const BoardName& name,
+                                                      core::Nanoseconds timeout) {
+  return poll_open([&] { return open_any(name); }, timeout);
 }
 
 BoardReader BoardReader::open_any(const BoardName& name) {

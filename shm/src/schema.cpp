@@ -117,4 +117,6 @@ std::uint64_t fnv1a64(std::string_view text) noexcept {
   return hash;
 }
 
+std::uint64_t type_hash(const TypeInfo& type) { return fnv1a64(to_json(type).dump()); }
+
 }  // namespace slat::shm

@@ -258,3 +258,25 @@ TEST(Board, ListFindsTheNamespacesBoards) {
   EXPECT_EQ(boards[0].player, 1);
   EXPECT_EQ(boards[1].player, 2);
 }
+
+namespace {
+struct OtherPoint {
+  static constexpr std::string_view kTypeName = "Point";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+  float a{};
+  float b{};
+  static constexpr auto fields() {
+    return std::tuple{shm::field("a", &OtherPoint::a), shm::field("b", &OtherPoint::b)};
+  }
+};
+}  // namespace
+
+TEST(Board, ReaderKnowingOneEntryChecksItsTypeHash) {
+  test::ScopedNamespace ns;
+  shm::BoardWriter writer(ns.board("probe"), sample_layout());
+  writer.latest<Point>("point").write(Point{3, 4});
+  const auto reader = shm::BoardReader::open_any(ns.board("probe"));
+  EXPECT_FLOAT_EQ(reader.latest<Point>("point").read()->value.y, 4.0f);
+  // Same size and name, other fields: refused by the type hash.
+  EXPECT_THROW(reader.latest<OtherPoint>("point"), shm::LayoutMismatch);
+}

@@ -139,12 +139,15 @@ class EntryReader {
   EntryReader(EntrySlots slots, std::shared_ptr<Mapping> keep) : slots_(slots), keep_(std::move(keep)) {}
   /// The latest complete value; nullopt if none was written yet.
   std::optional<Sample<T>> read() const noexcept {
-    Sample<T> sample;
-    const auto info =
-        slots_.read(std::span(reinterpret_cast<std::byte*>(&sample.value), sizeof(T)));
+    std::optional<Sample<T>> sample(std::in_place);
+    const auto info = read(sample->value);
     if (!info) return std::nullopt;
-    sample.info = *info;
+    sample->info = *info;
     return sample;
+  }
+  /// The same into a value the caller keeps (no second copy).
+  std::optional<SampleInfo> read(T& out) const noexcept {
+    return slots_.read(std::span(reinterpret_cast<std::byte*>(&out), sizeof(T)));
   }
   std::uint64_t version() const noexcept { return slots_.latest_version(); }
   /// Blocks until a version newer than `after` exists, at most `timeout`.
@@ -177,10 +180,8 @@ class RingReader {
     return View{*raw};
   }
   /// Copies the latest value (for readers that keep it longer than a few frames).
-  std::optional<Sample<T>> copy_latest(T& out) const noexcept {
-    const auto info = slots_.read(std::span(reinterpret_cast<std::byte*>(&out), sizeof(T)));
-    if (!info) return std::nullopt;
-    return Sample<T>{{}, *info};
+  std::optional<SampleInfo> copy_latest(T& out) const noexcept {
+    return slots_.read(std::span(reinterpret_cast<std::byte*>(&out), sizeof(T)));
   }
   std::uint64_t version() const noexcept { return slots_.latest_version(); }
   bool wait_newer(std::uint64_t after, core::Nanoseconds timeout) const noexcept {
@@ -241,8 +242,12 @@ class BoardReader {
   /// Waits for the board to appear (a reader may start before its writer).
   static std::optional<BoardReader> wait_open(const BoardName& name, const BoardLayout& expected,
                                               core::Nanoseconds timeout);
-  /// Opens any board from the schema stored in it (for tools).
+  /// Opens any board from the schema stored in it: for tools, and for a
+  /// reader that knows only the entries it reads (each typed entry access
+  /// still checks that entry's type hash).
   static BoardReader open_any(const BoardName& name);
+  static std::optional<BoardReader> wait_open_any(const BoardName& name,
+                                                  core::Nanoseconds timeout);
 
   template <Representation T>
   EntryReader<T> latest(std::string_view entry) const {

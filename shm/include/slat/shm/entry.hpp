@@ -39,7 +39,9 @@ class EntrySlots {
 
   /// Copies the latest complete value into out (payload_size bytes). nullopt
   /// when nothing was ever written. Never blocks: it retries only while the
-  /// writer overtakes it, which needs several writes within one copy.
+  /// writer overtakes it, which needs two complete writes within one copy;
+  /// after 1000 such retries in a row it gives up with nullopt as well (a
+  /// writer that fast leaves nothing to read anyway).
   std::optional<SampleInfo> read(std::span<std::byte> out) const noexcept;
   /// The latest complete version without reading it (0: never written).
   std::uint64_t latest_version() const noexcept;

@@ -39,6 +39,9 @@ struct EntryRecord {
   std::uint64_t slot_stride;   // bytes from one slot to the next
   std::uint32_t slot_count;
   EntryKind kind;
+  // Hash of the entry's type description, so that a reader that knows only
+  // this entry's type (not the whole board) can check it before reading.
+  std::uint64_t type_hash;
 };
 
 struct alignas(kAlignment) SegmentHeader {

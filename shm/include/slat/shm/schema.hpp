@@ -203,4 +203,7 @@ nlohmann::json to_json_value(const T& value) {
 /// FNV-1a, 64 bit: the schema hash of a board is this hash of its schema text.
 std::uint64_t fnv1a64(std::string_view text) noexcept;
 
+/// Hash of a type's full description (name, version, size, every field).
+std::uint64_t type_hash(const TypeInfo& type);
+
 }  // namespace slat::shm
