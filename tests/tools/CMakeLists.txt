@@ -1,0 +1,6 @@
+# slat-inspect, run as a real program against boards this test writes.
+slat_test(test_tools
+  SOURCES test_inspect.cpp
+  DEPS slat::shm nlohmann_json::nlohmann_json
+  LABELS process)
+add_dependencies(test_tools slat-inspect)
