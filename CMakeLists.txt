@@ -25,6 +25,8 @@ find_package(nanoflann REQUIRED)
 add_subdirectory(core)
 add_subdirectory(shm)
 add_subdirectory(runtime)
+add_subdirectory(motion)
+add_subdirectory(behavior)
 add_subdirectory(tools)
 
 if(SLAT_BUILD_TESTS)

@@ -21,7 +21,7 @@ namespace slat::shm::format {
 
 inline constexpr char kMagic[8] = {'S', 'L', 'A', 'T', 'B', 'R', 'D', '\0'};
 /// Bump when anything in this file changes.
-inline constexpr std::uint32_t kLayoutVersion = 1;
+inline constexpr std::uint32_t kLayoutVersion = 2;
 inline constexpr std::size_t kMaxEntries = 32;
 inline constexpr std::size_t kMaxNameLength = 47;
 inline constexpr std::size_t kAlignment = 64;  // a cache line: no false sharing between slots

@@ -1,0 +1,5 @@
+slat_library(motion
+  SOURCES src/walk.cpp
+  DEPS slat::core slat::shm slat::runtime)
+
+slat_executable(slat-motion SOURCES src/main.cpp DEPS slat::motion slat::runtime)

@@ -1,0 +1,102 @@
+#pragma once
+// The motion board, <ns>.<team>.<player>.motion, written by slat-motion:
+//   state   - MotionState: the latest odometry, executed walk, head and torso
+//   history - MotionHistory: the last samples, so that perception can take
+//             the head angles and torso pose at a camera frame's own time
+#include <array>
+#include <cstdint>
+#include <string_view>
+#include <tuple>
+
+#include "slat/core/pose2d.hpp"
+#include "slat/runtime/process_stats.hpp"
+#include "slat/shm/board.hpp"
+#include "slat/shm/core_types.hpp"
+
+namespace slat::motion {
+
+inline constexpr std::string_view kBoard = "motion";
+
+/// Where the robot's body is, at one instant.
+struct MotionSample {
+  static constexpr std::string_view kTypeName = "MotionSample";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+
+  std::int64_t stamp_ns = 0;
+  /// Integrated from the executed walk since motion started.
+  core::Pose2D<core::OdometryFrame, core::RobotFrame> odometry;
+  double head_yaw = 0;    // rad
+  double head_pitch = 0;  // rad, positive looks down
+  double torso_height_mm = 335;
+  double torso_roll = 0;   // rad, sway while walking
+  double torso_pitch = 0;  // rad
+
+  static constexpr auto fields() {
+    using S = MotionSample;
+    return std::tuple{shm::field("stamp_ns", &S::stamp_ns),
+                      shm::field("odometry", &S::odometry),
+                      shm::field("head_yaw", &S::head_yaw),
+                      shm::field("head_pitch", &S::head_pitch),
+                      shm::field("torso_height_mm", &S::torso_height_mm),
+                      shm::field("torso_roll", &S::torso_roll),
+                      shm::field("torso_pitch", &S::torso_pitch)};
+  }
+};
+
+struct MotionState {
+  static constexpr std::string_view kTypeName = "MotionState";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+
+  MotionSample sample;
+  double vx_mm_s = 0;  // the walk as executed (after limits), robot frame
+  double vy_mm_s = 0;
+  double omega_rad_s = 0;
+  std::uint8_t walking = 0;
+  std::uint8_t behavior_stale = 0;  // 1: behavior's board is stale, motion stands
+  std::uint64_t request_version = 0;  // the behavior request it executes
+
+  static constexpr auto fields() {
+    using S = MotionState;
+    return std::tuple{shm::field("sample", &S::sample),
+                      shm::field("vx_mm_s", &S::vx_mm_s),
+                      shm::field("vy_mm_s", &S::vy_mm_s),
+                      shm::field("omega_rad_s", &S::omega_rad_s),
+                      shm::field("walking", &S::walking),
+                      shm::field("behavior_stale", &S::behavior_stale),
+                      shm::field("request_version", &S::request_version)};
+  }
+};
+
+struct MotionHistory {
+  static constexpr std::string_view kTypeName = "MotionHistory";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+  static constexpr std::uint32_t kCapacity = 64;  // 0.64 s at 100 Hz
+
+  std::uint32_t count = 0;   // valid samples
+  std::uint32_t newest = 0;  // index of the newest sample
+  std::array<MotionSample, kCapacity> samples{};
+
+  void push(const MotionSample& s) {
+    newest = count == 0 ? 0 : (newest + 1) % kCapacity;
+    samples[newest] = s;
+    if (count < kCapacity) ++count;
+  }
+  /// The i-th newest sample (0: the newest), i < count.
+  const MotionSample& back(std::uint32_t i) const {
+    return samples[(newest + kCapacity - i) % kCapacity];
+  }
+
+  static constexpr auto fields() {
+    using S = MotionHistory;
+    return std::tuple{shm::field("count", &S::count), shm::field("newest", &S::newest),
+                      shm::field("samples", &S::samples)};
+  }
+};
+
+inline shm::BoardLayout board_layout() {
+  shm::BoardLayout layout{std::string(kBoard)};
+  layout.latest<MotionState>("state").latest<MotionHistory>("history");
+  return runtime::with_runtime_entries(std::move(layout));
+}
+
+}  // namespace slat::motion
