@@ -18,3 +18,8 @@ if(iceoryx_posh_FOUND)
 else()
   message(STATUS "bench_transport: without iceoryx (libiceoryx-posh-dev not found)")
 endif()
+
+# bench_render: one synthetic camera frame (sim/render).
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE slat::sim_render benchmark::benchmark)
+slat_warnings(bench_render)

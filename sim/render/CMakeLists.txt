@@ -1,0 +1,17 @@
+# Synthetic NAO camera images (YUYV) with their ground truth.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
+slat_library(sim_render
+  SOURCES
+    src/renderer.cpp
+    src/yuyv.cpp
+  DEPS slat::core opencv_core opencv_imgproc)
+target_include_directories(slat_sim_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+# slat-render: one view to PNG (docs/renders/ is made with it).
+slat_executable(slat-render
+  SOURCES tools/slat_render.cpp
+  DEPS slat::sim_render opencv_imgcodecs CLI11::CLI11)
+# GCC 12 sees a null dereference inside CLI11's vector<string> options (a
+# false positive in the library's inline code); only in the file that uses it.
+set_source_files_properties(tools/slat_render.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

@@ -1,0 +1,5 @@
+slat_test(test_sim_render
+  SOURCES
+    test_render.cpp
+  DEPS slat::sim_render
+  LABELS unit)
