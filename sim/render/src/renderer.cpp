@@ -408,11 +408,11 @@ struct Renderer::Impl {
     const double angle = core::kPi * (0.15 + 0.2 * ud(rng));
     for (int i = 0; i < 4; ++i) {
       const double off = (ud(rng) - 0.5) * 9000.0;
-      bands.push_back({std::cos(angle), std::sin(angle), off, 250.0 + 350.0 * ud(rng), 1.3});
+      bands.push_back({std::cos(angle), std::sin(angle), off, 250.0 + 350.0 * ud(rng), 1.4});
     }
     for (int i = 0; i < 3; ++i) {
       const double off = (ud(rng) - 0.5) * 9000.0;
-      bands.push_back({std::cos(angle), std::sin(angle), off, 150.0 + 150.0 * ud(rng), 0.8});
+      bands.push_back({std::cos(angle), std::sin(angle), off, 150.0 + 250.0 * ud(rng), 0.66});
     }
     for (int iy = 0; iy < light_h; ++iy) {
       for (int ix = 0; ix < light_w; ++ix) {
