@@ -27,6 +27,7 @@ add_subdirectory(shm)
 add_subdirectory(runtime)
 add_subdirectory(motion)
 add_subdirectory(behavior)
+add_subdirectory(sim)
 add_subdirectory(tools)
 
 if(SLAT_BUILD_TESTS)

@@ -13,8 +13,9 @@ using namespace slat;
 
 namespace {
 
-// Behavior is stale when its board has no live writer or its heartbeat is
-// older than this: motion then stands instead of walking on an old request.
+// Behavior is stale when its board has no live writer or its request is
+// older than this (in the loop's time, so lockstep stays deterministic):
+// motion then stands instead of walking on an old request.
 constexpr core::Nanoseconds kBehaviorStaleAfter = 500 * core::kNanosPerMilli;
 
 /// The request motion follows: behavior's latest, or standing when behavior
@@ -23,14 +24,13 @@ class RequestSource {
  public:
   explicit RequestSource(shm::BoardName behavior_board) : name_(std::move(behavior_board)) {}
 
-  motion::MotionRequest current(bool& stale, std::uint64_t& version) {
+  motion::MotionRequest current(core::Nanoseconds now, bool& stale, std::uint64_t& version) {
     if (!reader_ || reader_->replaced()) connect();
     stale = true;
     version = 0;
-    if (!reader_) return {};
-    if (reader_->writer_status(kBehaviorStaleAfter).stale) return {};
+    if (!reader_ || !reader_->writer_status().alive) return {};
     const auto request = entry_.read();
-    if (!request) return {};
+    if (!request || now - request->info.stamp_ns > kBehaviorStaleAfter) return {};
     stale = false;
     version = request->info.version;
     return request->value;
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
 
       bool stale = true;
       std::uint64_t version = 0;
-      const auto request = requests.current(stale, version);
+      const auto request = requests.current(now, stale, version);
       const auto executed = walk.step(request, dt);
 
       motion::MotionState state;

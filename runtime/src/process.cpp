@@ -98,12 +98,6 @@ shm::BoardName Context::board(const std::string& kind, int team, int player) con
   return shm::BoardName{options_.ns, team, player, kind};
 }
 
-shm::BoardLayout Context::with_runtime_entries(shm::BoardLayout layout) {
-  layout.latest<ProcessStats>(std::string(kProcessStatsEntry));
-  layout.latest<StepAck>(std::string(kStepEntry));
-  return layout;
-}
-
 void Context::attach(shm::BoardWriter& board) {
   board_ = &board;
   stats_writer_ = board.latest<ProcessStats>(kProcessStatsEntry);
@@ -193,7 +187,10 @@ void Context::run_lockstep(double rate_hz, Phase phase, const std::function<void
     const auto tick = clock.read();
     if (!tick) continue;
     seen = tick->info.version;
-    if (!tick->value.running) break;
+    board_->heartbeat();  // alive while the clock moves, whichever phase it is in
+    // The run is over: stay (heartbeat on) until told to stop, so that a
+    // supervisor does not take the end of the run for a crash.
+    if (!tick->value.running) continue;
     if (tick->value.phase != static_cast<std::uint32_t>(phase)) continue;
     sim_now_ = tick->value.sim_time_ns;
     // Work once per period of sim time; acknowledge every tick of the phase.

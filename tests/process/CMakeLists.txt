@@ -9,3 +9,10 @@ slat_test(test_blackboard_processes
   LABELS process
   TIMEOUT 600)
 add_dependencies(test_blackboard_processes shm-probe)
+
+slat_test(test_team
+  SOURCES test_team.cpp
+  DEPS slat::motion
+  LABELS process
+  TIMEOUT 600)
+add_dependencies(test_team slat-team slat-sim slat-motion slat-behavior)

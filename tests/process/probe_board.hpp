@@ -14,7 +14,7 @@ inline constexpr std::uint32_t kImageSlots = 4;
 inline shm::BoardLayout probe_layout() {
   shm::BoardLayout layout("probe");
   layout.latest<SmallPayload>("small").ring<ImagePayload>("image", kImageSlots);
-  return runtime::Context::with_runtime_entries(layout);
+  return runtime::with_runtime_entries(layout);
 }
 
 }  // namespace slat::test

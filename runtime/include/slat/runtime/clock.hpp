@@ -59,10 +59,4 @@ struct StepAck {
   }
 };
 
-inline shm::BoardLayout clock_layout() {
-  shm::BoardLayout layout{std::string(kClockBoard)};
-  layout.latest<SimClock>(std::string(kClockEntry));
-  return layout;
-}
-
 }  // namespace slat::runtime

@@ -6,7 +6,7 @@
 //     double rate_hz = 100;
 //     process.cli().add_option("--rate", rate_hz, "cycle rate");
 //     return process.run(argc, argv, [&](slat::runtime::Context& ctx) {
-//       shm::BoardWriter board(ctx.board("motion"), ctx.with_runtime_entries(motion_layout()));
+//       shm::BoardWriter board(ctx.board("motion"), motion::board_layout());
 //       ctx.attach(board);
 //       ctx.run_periodic(rate_hz, runtime::Phase::motion, [&] { ... one cycle ... });
 //     });
@@ -72,10 +72,8 @@ class Context {
   /// The name of another robot's (or the sim's: team 0, player 0) board.
   shm::BoardName board(const std::string& kind, int team, int player) const;
 
-  /// Adds the runtime's entries (process stats, lockstep acknowledgement) to
-  /// the layout of the board this process writes.
-  static shm::BoardLayout with_runtime_entries(shm::BoardLayout layout);
-  /// Heartbeat, statistics and step acknowledgements go to this board from now on.
+  /// Heartbeat, statistics and step acknowledgements go to this board from
+  /// now on; its layout must include runtime::with_runtime_entries.
   void attach(shm::BoardWriter& board);
 
   /// The time of the current cycle: the sim's tick time in lockstep, the

@@ -5,6 +5,8 @@
 #include <string_view>
 #include <tuple>
 
+#include "slat/runtime/clock.hpp"
+#include "slat/shm/board.hpp"
 #include "slat/shm/schema.hpp"
 
 namespace slat::runtime {
@@ -40,5 +42,21 @@ struct ProcessStats {
                       shm::field("errors", &S::errors)};
   }
 };
+
+/// Adds the entries every process keeps on its own board (process stats,
+/// lockstep acknowledgement). Each board's layout function calls it, so that
+/// writer and readers agree on the whole layout.
+inline shm::BoardLayout with_runtime_entries(shm::BoardLayout layout) {
+  layout.latest<ProcessStats>(std::string(kProcessStatsEntry));
+  layout.latest<StepAck>(std::string(kStepEntry));
+  return layout;
+}
+
+/// The sim's own board: its clock, and its process entries.
+inline shm::BoardLayout clock_layout() {
+  shm::BoardLayout layout{std::string(kClockBoard)};
+  layout.latest<SimClock>(std::string(kClockEntry));
+  return with_runtime_entries(std::move(layout));
+}
 
 }  // namespace slat::runtime

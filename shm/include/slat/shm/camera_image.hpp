@@ -1,0 +1,65 @@
+#pragma once
+// A camera frame as the NAO delivers it (YUV422, YUYV byte order), on a
+// robot's `camera` board: written by the simulator, or by the V4L2 source on
+// a robot. Each camera is a ring entry ("upper", "lower") that readers use in
+// place.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <tuple>
+
+#include "slat/core/pose3d.hpp"
+#include "slat/shm/board.hpp"
+#include "slat/shm/core_types.hpp"
+
+namespace slat::shm {
+
+inline constexpr std::string_view kCameraBoard = "camera";
+
+struct CameraImage {
+  static constexpr std::string_view kTypeName = "CameraImage";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+  static constexpr std::uint32_t kMaxWidth = 1280;
+  static constexpr std::uint32_t kMaxHeight = 960;
+  static constexpr std::uint32_t kRingSlots = 4;
+
+  std::int64_t stamp_ns = 0;  // exposure time
+  std::uint64_t frame_number = 0;
+  std::uint8_t camera = 0;  // core::CameraId: 0 upper, 1 lower
+  std::uint16_t width = 0;
+  std::uint16_t height = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;  // intrinsics used
+  /// The camera pose used for this frame (a source that knows it: the sim's
+  /// rendering pose; perception computes its own from the motion board).
+  core::Pose3D<core::RobotFrame, core::CameraFrame> extrinsics;
+  std::array<std::uint8_t, kMaxWidth * kMaxHeight * 2> yuyv;
+
+  std::size_t byte_count() const { return std::size_t{width} * height * 2; }
+  std::span<std::uint8_t> pixels() { return {yuyv.data(), byte_count()}; }
+  std::span<const std::uint8_t> pixels() const { return {yuyv.data(), byte_count()}; }
+
+  static constexpr auto fields() {
+    using S = CameraImage;
+    return std::tuple{shm::field("stamp_ns", &S::stamp_ns),
+                      shm::field("frame_number", &S::frame_number),
+                      shm::field("camera", &S::camera),
+                      shm::field("width", &S::width),
+                      shm::field("height", &S::height),
+                      shm::field("fx", &S::fx),
+                      shm::field("fy", &S::fy),
+                      shm::field("cx", &S::cx),
+                      shm::field("cy", &S::cy),
+                      shm::field("extrinsics", &S::extrinsics),
+                      shm::field("yuyv", &S::yuyv)};
+  }
+};
+
+inline BoardLayout camera_board_layout() {
+  BoardLayout layout{std::string(kCameraBoard)};
+  layout.ring<CameraImage>("upper", CameraImage::kRingSlots)
+      .ring<CameraImage>("lower", CameraImage::kRingSlots);
+  return layout;
+}
+
+}  // namespace slat::shm

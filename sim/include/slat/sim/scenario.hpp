@@ -1,0 +1,67 @@
+#pragma once
+// Scenarios (config/scenarios/*.yaml): who is on the field, who runs the slat
+// stack and who follows a script, how the ball moves, and how walking errs.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "slat/behavior/script.hpp"
+#include "slat/core/field.hpp"
+#include "slat/core/pose2d.hpp"
+
+namespace slat::sim {
+
+inline constexpr int kMaxRobotsPerTeam = 7;
+
+/// How a stack-run robot's true motion differs from what motion executed,
+/// so that odometry alone drifts like a real NAO's.
+struct ErrorModel {
+  double scale_forward = 0.06;    // true forward distance = commanded * (1 + this)
+  double scale_lateral = 0.10;
+  double scale_turn = -0.08;      // true turn = commanded * (1 + this)
+  double drift_rad_per_m = 0.06;  // heading drift per metre walked (one-sided feet)
+  double noise_translation = 0.04;  // per-tick noise, fraction of the step
+  double noise_rotation = 0.04;     // per-tick noise, fraction of the turn step
+  double slip_on_turn = 0.15;       // random slip, fraction of the turn step
+};
+
+struct ScenarioRobot {
+  int team = 1;
+  int player = 1;
+  core::RobotPose start;
+  bool stack = false;  // true: the slat processes run it; false: the sim walks its script
+  behavior::Script script;
+};
+
+struct BallKick {
+  double at_s = 0;
+  Eigen::Vector2d velocity_mm_s = Eigen::Vector2d::Zero();
+};
+
+struct BallScript {
+  core::Point2<core::FieldFrame> start{0, 0};
+  Eigen::Vector2d velocity_mm_s = Eigen::Vector2d::Zero();
+  double friction_mm_s2 = 300;  // rolling deceleration on carpet
+  std::vector<BallKick> kicks;
+};
+
+struct Scenario {
+  std::string name;
+  std::filesystem::path file;
+  double duration_s = 60;
+  std::uint64_t seed = 1;
+  double camera_rate_hz = 30;
+  bool lower_camera = false;  // render the lower camera too
+  ErrorModel error;
+  BallScript ball;
+  std::vector<ScenarioRobot> robots;
+
+  std::vector<const ScenarioRobot*> stack_robots() const;
+};
+
+/// Reads and checks a scenario file; bad files throw core::ConfigError with
+/// file, line and key (unknown keys included).
+Scenario load_scenario(const std::filesystem::path& file, const core::FieldModel& field);
+
+}  // namespace slat::sim

@@ -1,0 +1,84 @@
+#pragma once
+// The simulated world: the true poses of all robots and the ball. Stack-run
+// robots move by what their motion process executed, through the error
+// model; scripted robots walk their script exactly.
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "slat/behavior/script.hpp"
+#include "slat/core/field.hpp"
+#include "slat/motion/board.hpp"
+#include "slat/motion/walk.hpp"
+#include "slat/sim/scenario.hpp"
+
+namespace slat::sim {
+
+struct BodyState {
+  double head_yaw = 0;
+  double head_pitch = 0;
+  double torso_height_mm = 335;
+  double torso_roll = 0;
+  double torso_pitch = 0;
+};
+
+struct SimRobot {
+  ScenarioRobot config;
+  core::RobotPose pose;          // the truth
+  motion::WalkVelocity velocity; // true velocity in its own frame
+  BodyState body;
+  // Scripted robots only:
+  std::optional<behavior::ScriptFollower> follower;
+  motion::WalkController walk;
+  motion::MotionRequest last_request;
+  std::mt19937_64 rng;
+};
+
+struct Ball {
+  core::Point2<core::FieldFrame> position;
+  Eigen::Vector2d velocity_mm_s = Eigen::Vector2d::Zero();
+};
+
+class World {
+ public:
+  World(const Scenario& scenario, const core::FieldModel& field);
+
+  /// Advances by dt. motion_of(robot) gives a stack robot's latest motion
+  /// state (nullopt: its motion has not written yet, it stands).
+  template <class MotionOf>
+  void step(double dt_s, MotionOf&& motion_of) {
+    time_s_ += dt_s;
+    for (auto& r : robots_) {
+      if (r.config.stack) {
+        step_stack_robot(r, motion_of(r), dt_s);
+      } else {
+        step_scripted_robot(r, dt_s);
+      }
+    }
+    step_ball(dt_s);
+  }
+
+  double time_s() const { return time_s_; }
+  const std::vector<SimRobot>& robots() const { return robots_; }
+  const Ball& ball() const { return ball_; }
+
+  /// One tick of the error model: the true displacement (robot frame) for a
+  /// commanded one. Public so tests can check the drift it causes.
+  static core::OdometryDelta true_motion(const motion::WalkVelocity& executed, double dt_s,
+                                         const ErrorModel& error, std::mt19937_64& rng);
+
+ private:
+  void step_stack_robot(SimRobot& r, const std::optional<motion::MotionState>& state, double dt_s);
+  void step_scripted_robot(SimRobot& r, double dt_s);
+  void step_ball(double dt_s);
+  void keep_on_carpet(core::RobotPose& pose) const;
+
+  const Scenario& scenario_;
+  const core::FieldModel& field_;
+  std::vector<SimRobot> robots_;
+  Ball ball_;
+  std::size_t next_kick_ = 0;
+  double time_s_ = 0;
+};
+
+}  // namespace slat::sim

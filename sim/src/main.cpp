@@ -1,0 +1,408 @@
+// slat-sim: the simulated world of a scenario. It moves the robots (stack
+// robots by what their motion executed, through the error model; scripted
+// robots by their script), renders every stack robot's camera, writes the
+// ground truth, and in lockstep drives the whole team's clock.
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "slat/core/nao_kinematics.hpp"
+#include "slat/motion/board.hpp"
+#include "slat/runtime/process.hpp"
+#include "slat/shm/camera_image.hpp"
+#include "slat/sim/render/renderer.hpp"
+#include "slat/sim/run_output.hpp"
+#include "slat/sim/scenario.hpp"
+#include "slat/sim/truth_board.hpp"
+#include "slat/sim/world.hpp"
+
+using namespace slat;
+namespace fs = std::filesystem;
+namespace render = slat::sim::render;
+
+namespace {
+
+constexpr double kTickHz = 100;
+constexpr double kTick_s = 1.0 / kTickHz;
+constexpr auto kTickNs = static_cast<core::Nanoseconds>(1e9 / kTickHz);
+
+struct Options {
+  fs::path scenario;
+  fs::path out;
+  double duration_s = 0;  // 0: the scenario's
+  std::vector<std::string> expect;  // process kinds of each stack robot (lockstep)
+  double ack_timeout_s = 60;
+};
+
+std::string robot_id(int team, int player) {
+  return std::to_string(team) + "_" + std::to_string(player);
+}
+
+runtime::Phase phase_of(const std::string& kind) {
+  if (kind == "motion") return runtime::Phase::motion;
+  if (kind == "perception") return runtime::Phase::perception;
+  if (kind == "behavior") return runtime::Phase::behavior;
+  if (kind == "net") return runtime::Phase::net;
+  throw std::invalid_argument("--expect: unknown process kind '" + kind + "'");
+}
+
+/// What one stack robot has in the sim: its motion input, its camera output.
+struct StackRobot {
+  std::size_t index = 0;  // into World::robots()
+  shm::BoardName motion_board;
+  std::optional<shm::BoardReader> motion_reader;
+  shm::EntryReader<motion::MotionState> motion_state;
+  std::unique_ptr<shm::BoardWriter> camera_board;
+  shm::RingWriter<shm::CameraImage> upper;
+  shm::RingWriter<shm::CameraImage> lower;
+  std::optional<core::Pose2D<core::OdometryFrame, core::RobotFrame>> first_odometry;
+  std::unique_ptr<sim::TumWriter> odometry_tum;
+  double odometry_sq_error_sum = 0;
+  std::size_t odometry_samples = 0;
+  double path_mm = 0;
+  std::optional<motion::MotionState> latest;
+};
+
+struct AckWait {
+  runtime::Phase phase;
+  std::string process;
+  std::optional<shm::BoardReader> board;
+  shm::EntryReader<runtime::StepAck> ack;
+};
+
+class Simulation {
+ public:
+  Simulation(runtime::Context& ctx, const Options& options)
+      : ctx_(ctx),
+        options_(options),
+        field_(core::FieldModel::load(ctx.config_dir())),
+        cameras_(core::load_camera_config(ctx.config_dir())),
+        scenario_(sim::load_scenario(options.scenario, field_)),
+        world_(scenario_, field_),
+        renderer_(field_, render_options()),
+        clock_board_(ctx.board(std::string(runtime::kClockBoard), 0, 0), runtime::clock_layout()),
+        truth_board_(ctx.board(std::string(sim::kTruthBoard), 0, 0), sim::truth_board_layout()) {
+    ctx.attach(clock_board_);
+    clock_ = clock_board_.latest<runtime::SimClock>(runtime::kClockEntry);
+    truth_ = truth_board_.latest<sim::WorldTruth>("world");
+    duration_s_ = options.duration_s > 0 ? options.duration_s : scenario_.duration_s;
+    open_run_folder();
+    for (std::size_t i = 0; i < world_.robots().size(); ++i) {
+      const auto& r = world_.robots()[i];
+      truth_tum_.emplace(robot_id(r.config.team, r.config.player),
+                         std::make_unique<sim::TumWriter>(options.out / "truth" /
+                                                          ("robot_" + robot_id(r.config.team, r.config.player) + ".tum")));
+      if (r.config.stack) add_stack_robot(i);
+    }
+    ball_tum_ = std::make_unique<sim::TumWriter>(options.out / "truth" / "ball.tum");
+    spdlog::info("scenario {}: {} robots ({} run by the stack), {:.0f} s, {}", scenario_.name,
+                 world_.robots().size(), stack_.size(), duration_s_,
+                 ctx.lockstep() ? "lockstep" : "real time");
+  }
+
+  void run() {
+    wall_start_ = core::monotonic_ns();
+    if (ctx_.lockstep()) {
+      run_lockstep();
+    } else {
+      ctx_.run_fixed_rate(kTickHz, [&] {
+        if (world_.time_s() >= duration_s_) {
+          ctx_.request_stop();
+          return;
+        }
+        tick(core::monotonic_ns());
+        publish_clock(runtime::Phase::world);
+      });
+    }
+    finish();
+  }
+
+ private:
+  static render::RenderOptions render_options() { return {}; }
+
+  void open_run_folder() {
+    fs::create_directories(options_.out / "truth");
+    fs::create_directories(options_.out / "odometry");
+    visibility_.open(options_.out / "truth" / "visibility.jsonl");
+    if (!visibility_) throw std::runtime_error("cannot write to " + options_.out.string());
+  }
+
+  void add_stack_robot(std::size_t index) {
+    const auto& r = world_.robots()[index];
+    StackRobot s;
+    s.index = index;
+    s.motion_board = ctx_.board(std::string(motion::kBoard), r.config.team, r.config.player);
+    s.camera_board = std::make_unique<shm::BoardWriter>(
+        ctx_.board(std::string(shm::kCameraBoard), r.config.team, r.config.player),
+        shm::camera_board_layout());
+    s.upper = s.camera_board->ring<shm::CameraImage>("upper");
+    s.lower = s.camera_board->ring<shm::CameraImage>("lower");
+    s.odometry_tum = std::make_unique<sim::TumWriter>(
+        options_.out / "odometry" / ("robot_" + robot_id(r.config.team, r.config.player) + ".tum"));
+    stack_.push_back(std::move(s));
+    for (const auto& kind : options_.expect) {
+      AckWait w{phase_of(kind), kind, std::nullopt, {}};
+      waits_.push_back(std::move(w));
+      wait_robot_.push_back(index);
+    }
+  }
+
+  /// The latest motion state of a stack robot (its board may not exist yet).
+  std::optional<motion::MotionState> motion_of(StackRobot& s) {
+    if (!s.motion_reader) {
+      try {
+        s.motion_reader = shm::BoardReader::open(s.motion_board, motion::board_layout());
+        s.motion_state = s.motion_reader->latest<motion::MotionState>("state");
+      } catch (const shm::BoardNotFound&) {
+        return std::nullopt;
+      }
+    }
+    const auto state = s.motion_state.read();
+    if (!state) return std::nullopt;
+    return state->value;
+  }
+
+  void tick(core::Nanoseconds sim_now) {
+    sim_now_ = sim_now;
+    ++tick_;
+    for (auto& s : stack_) s.latest = motion_of(s);
+    const auto before = world_.robots();
+    world_.step(kTick_s, [&](const sim::SimRobot& robot) -> std::optional<motion::MotionState> {
+      for (auto& s : stack_) {
+        if (&world_.robots()[s.index] == &robot) return s.latest;
+      }
+      return std::nullopt;
+    });
+    write_truth();
+    const double t = world_.time_s();
+    if (t + 1e-9 >= next_frame_s_) {
+      render_cameras();
+      next_frame_s_ += 1.0 / scenario_.camera_rate_hz;
+    }
+    (void)before;
+  }
+
+  void write_truth() {
+    sim::WorldTruth truth;
+    truth.sim_time_ns = sim_now_;
+    truth.tick = tick_;
+    const double t = world_.time_s();
+    for (const auto& r : world_.robots()) {
+      if (truth.robot_count == sim::kMaxRobots) break;
+      auto& out = truth.robots[truth.robot_count++];
+      out.team = static_cast<std::uint8_t>(r.config.team);
+      out.player = static_cast<std::uint8_t>(r.config.player);
+      out.stack = r.config.stack ? 1 : 0;
+      out.pose = r.pose;
+      out.vx_mm_s = r.velocity.vx_mm_s;
+      out.vy_mm_s = r.velocity.vy_mm_s;
+      out.omega_rad_s = r.velocity.omega_rad_s;
+      out.head_yaw = r.body.head_yaw;
+      out.head_pitch = r.body.head_pitch;
+      truth_tum_.at(robot_id(r.config.team, r.config.player))->write(t, r.pose);
+    }
+    truth.ball = world_.ball().position;
+    truth.ball_velocity_mm_s = {world_.ball().velocity_mm_s.x(), world_.ball().velocity_mm_s.y()};
+    truth_.write(truth, sim_now_);
+    ball_tum_->write(t, core::RobotPose(world_.ball().position, 0.0));
+    for (auto& s : stack_) write_odometry(s, t);
+  }
+
+  void write_odometry(StackRobot& s, double t) {
+    if (!s.latest) return;
+    const auto& robot = world_.robots()[s.index];
+    const auto& odo = s.latest->sample.odometry;
+    if (!s.first_odometry) s.first_odometry = odo;
+    const core::RobotPose estimate = robot.config.start * (s.first_odometry->inverse() * odo);
+    s.odometry_tum->write(t, estimate);
+    const double error = core::distance(estimate.position(), robot.pose.position());
+    s.odometry_sq_error_sum += error * error;
+    ++s.odometry_samples;
+    s.path_mm += std::hypot(robot.velocity.vx_mm_s, robot.velocity.vy_mm_s) * kTick_s;
+  }
+
+  void render_cameras() {
+    std::vector<render::RenderRobot> robots;
+    for (const auto& r : world_.robots()) {
+      robots.push_back({r.pose, r.config.team, r.config.player, true});
+    }
+    for (auto& s : stack_) {
+      render_camera(s, core::CameraId::upper, s.upper, robots);
+      if (scenario_.lower_camera) render_camera(s, core::CameraId::lower, s.lower, robots);
+    }
+    ++frame_;
+  }
+
+  void render_camera(StackRobot& s, core::CameraId id, shm::RingWriter<shm::CameraImage>& ring,
+                     std::vector<render::RenderRobot>& robots) {
+    const auto& robot = world_.robots()[s.index];
+    const core::TorsoState torso{robot.body.torso_height_mm, robot.body.torso_roll,
+                                 robot.body.torso_pitch};
+    const auto model = core::camera_model(cameras_, id, torso, robot.body.head_yaw, robot.body.head_pitch);
+    for (std::size_t i = 0; i < robots.size(); ++i) robots[i].visible = i != s.index;
+    render::RenderScene scene{robots, world_.ball().position, frame_, robot.velocity.omega_rad_s};
+    const auto start = core::monotonic_ns();
+    auto& image = ring.begin();
+    image.stamp_ns = sim_now_;
+    image.frame_number = frame_;
+    image.camera = static_cast<std::uint8_t>(id);
+    image.width = static_cast<std::uint16_t>(model.width());
+    image.height = static_cast<std::uint16_t>(model.height());
+    image.fx = model.intrinsics().fx;
+    image.fy = model.intrinsics().fy;
+    image.cx = model.intrinsics().cx;
+    image.cy = model.intrinsics().cy;
+    image.extrinsics = model.extrinsics();
+    render::Visibility visibility;
+    renderer_.render(scene, render::CameraView::of_robot(robot.pose, model), image.pixels(), &visibility);
+    ring.commit(sim_now_);
+    render_ns_ += core::monotonic_ns() - start;
+    ++rendered_;
+    const auto observation = sim::observation_of(visibility, world_.time_s(), robot.config.team,
+                                                 robot.config.player, std::string(core::to_string(id)), frame_);
+    events_.observe(observation);
+    visibility_ << sim::visibility_json(observation, visibility, robot.pose).dump() << '\n';
+  }
+
+  void publish_clock(runtime::Phase phase, bool running = true) {
+    runtime::SimClock c;
+    c.sim_time_ns = sim_now_;
+    c.tick = tick_;
+    c.phase = static_cast<std::uint32_t>(phase);
+    c.lockstep = ctx_.lockstep() ? 1 : 0;
+    c.running = running ? 1 : 0;
+    c.tick_period_s = kTick_s;
+    clock_.write(c, sim_now_);
+  }
+
+  void open_ack_boards() {
+    for (std::size_t i = 0; i < waits_.size(); ++i) {
+      const auto& robot = world_.robots()[wait_robot_[i]];
+      auto& w = waits_[i];
+      const auto name = ctx_.board(w.process, robot.config.team, robot.config.player);
+      w.board = shm::BoardReader::wait_open_any(name, core::from_seconds(options_.ack_timeout_s));
+      if (!w.board) throw std::runtime_error("lockstep: " + name.segment() + " did not appear");
+      w.ack = w.board->latest<runtime::StepAck>(runtime::kStepEntry);
+    }
+  }
+
+  void wait_for_acks(runtime::Phase phase) {
+    for (auto& w : waits_) {
+      if (w.phase != phase) continue;
+      const auto start = core::monotonic_ns();
+      bool warned = false;
+      while (!ctx_.stop_requested()) {
+        const auto ack = w.ack.read();
+        if (ack && ack->value.tick == tick_ && ack->value.phase == static_cast<std::uint32_t>(phase)) break;
+        w.ack.wait_newer(ack ? ack->info.version : 0, 100 * core::kNanosPerMilli);
+        const double waited = core::to_seconds(core::monotonic_ns() - start);
+        if (!warned && waited > 5) {
+          spdlog::warn("lockstep: waiting for {} at tick {}", w.board->name().segment(), tick_);
+          warned = true;
+        }
+        if (waited > options_.ack_timeout_s) {
+          throw std::runtime_error("lockstep: " + w.board->name().segment() +
+                                   " did not step within " + std::to_string(options_.ack_timeout_s) + " s");
+        }
+        ctx_.publish_if_due();
+      }
+    }
+  }
+
+  void run_lockstep() {
+    open_ack_boards();
+    const runtime::Phase phases[] = {runtime::Phase::motion, runtime::Phase::perception,
+                                     runtime::Phase::behavior, runtime::Phase::net};
+    while (!ctx_.stop_requested() && world_.time_s() + 1e-9 < duration_s_) {
+      tick(static_cast<core::Nanoseconds>(tick_ + 1) * kTickNs);
+      for (const auto phase : phases) {
+        const bool anyone = std::any_of(waits_.begin(), waits_.end(),
+                                        [&](const AckWait& w) { return w.phase == phase; });
+        if (!anyone) continue;
+        publish_clock(phase);
+        wait_for_acks(phase);
+      }
+      ctx_.publish_if_due();
+    }
+  }
+
+  void finish() {
+    publish_clock(runtime::Phase::world, false);
+    const double wall_s = core::to_seconds(core::monotonic_ns() - wall_start_);
+    std::ofstream(options_.out / "events.json") << events_.events().dump(1) << '\n';
+    nlohmann::json robots = nlohmann::json::array();
+    for (const auto& s : stack_) {
+      const auto& r = world_.robots()[s.index];
+      const double rmse = s.odometry_samples ? std::sqrt(s.odometry_sq_error_sum / static_cast<double>(s.odometry_samples)) : 0.0;
+      robots.push_back({{"team", r.config.team},
+                        {"player", r.config.player},
+                        {"path_m", s.path_mm * 1e-3},
+                        {"odometry_position_rmse_mm", rmse},
+                        {"final_pose_mm", {r.pose.x(), r.pose.y(), r.pose.theta()}}});
+    }
+    const nlohmann::json summary{
+        {"scenario", scenario_.name},
+        {"lockstep", ctx_.lockstep()},
+        {"sim_time_s", world_.time_s()},
+        {"wall_time_s", wall_s},
+        {"speed_sim_s_per_s", wall_s > 0 ? world_.time_s() / wall_s : 0.0},
+        {"frames_rendered", rendered_},
+        {"render_ms_mean", rendered_ ? core::to_seconds(render_ns_) * 1e3 / static_cast<double>(rendered_) : 0.0},
+        {"events", events_.events().size()},
+        {"stack_robots", robots}};
+    std::ofstream(options_.out / "sim-summary.json") << summary.dump(2) << '\n';
+    spdlog::info("done: {:.1f} s simulated in {:.1f} s ({:.2f}x), {} frames at {:.2f} ms",
+                 world_.time_s(), wall_s, summary["speed_sim_s_per_s"].get<double>(), rendered_,
+                 summary["render_ms_mean"].get<double>());
+  }
+
+  runtime::Context& ctx_;
+  Options options_;
+  core::FieldModel field_;
+  core::CameraConfig cameras_;
+  sim::Scenario scenario_;
+  sim::World world_;
+  render::Renderer renderer_;
+  shm::BoardWriter clock_board_;
+  shm::BoardWriter truth_board_;
+  shm::EntryWriter<runtime::SimClock> clock_;
+  shm::EntryWriter<sim::WorldTruth> truth_;
+  std::vector<StackRobot> stack_;
+  std::vector<AckWait> waits_;
+  std::vector<std::size_t> wait_robot_;
+  std::map<std::string, std::unique_ptr<sim::TumWriter>> truth_tum_;
+  std::unique_ptr<sim::TumWriter> ball_tum_;
+  std::ofstream visibility_;
+  sim::EventDetector events_;
+  double duration_s_ = 0;
+  double next_frame_s_ = 0;
+  std::uint64_t tick_ = 0;
+  std::uint64_t frame_ = 0;
+  std::uint64_t rendered_ = 0;
+  core::Nanoseconds render_ns_ = 0;
+  core::Nanoseconds sim_now_ = 0;
+  core::Nanoseconds wall_start_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  runtime::Process process("slat-sim", "Simulated world, cameras and ground truth of a scenario");
+  Options o;
+  auto& cli = process.cli();
+  cli.add_option("--scenario", o.scenario, "scenario file")->required()->check(CLI::ExistingFile);
+  cli.add_option("--out", o.out, "run folder")->required();
+  cli.add_option("--duration", o.duration_s, "seconds to simulate (default: the scenario's)")
+      ->check(CLI::Range(0.0, 3600.0));
+  cli.add_option("--expect", o.expect, "lockstep: process kinds each stack robot runs")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"motion", "perception", "behavior", "net"}));
+  cli.add_option("--ack-timeout", o.ack_timeout_s, "lockstep: seconds to wait for a process");
+  return process.run(argc, argv, [&](runtime::Context& ctx) {
+    Simulation sim(ctx, o);
+    sim.run();
+  });
+}

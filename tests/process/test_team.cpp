@@ -1,0 +1,181 @@
+// The team on one host: slat-team starts the sim and every robot's
+// processes, supervises them, and leaves nothing behind.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "slat/motion/board.hpp"
+#include "slat/shm/board.hpp"
+#include "slat/testing/child_process.hpp"
+#include "slat/testing/unique_ns.hpp"
+
+using namespace slat;
+namespace fs = std::filesystem;
+using test::program;
+
+namespace {
+
+const std::string kSource = SLAT_SOURCE_DIR;
+
+fs::path fresh_dir(const std::string& name) {
+  const auto dir = fs::temp_directory_path() / ("slat-test-" + std::to_string(getpid()) + "-" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::vector<std::string> team_args(const std::string& scenario, const std::string& ns,
+                                   const fs::path& out, std::vector<std::string> extra) {
+  std::vector<std::string> argv{program("slat-team"),
+                                "--scenario", kSource + "/config/scenarios/" + scenario,
+                                "--config-dir", kSource + "/config",
+                                "--ns", ns,
+                                "--out", out.string(),
+                                "--log-level", "warn"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return argv;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Processes whose command line mentions the namespace.
+int processes_in_namespace(const std::string& ns) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const auto name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmdline = read_file(entry.path() / "cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find("--ns " + ns + " ") != std::string::npos) ++count;
+  }
+  return count;
+}
+
+bool wait_until(const std::function<bool()>& done, double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return done();
+}
+
+}  // namespace
+
+TEST(Team, LockstepRunsOfOneSeedGiveIdenticalTrajectories) {
+  std::string trajectories[2];
+  for (int run = 0; run < 2; ++run) {
+    test::ScopedNamespace ns;
+    const auto out = fresh_dir("det" + std::to_string(run));
+    const auto result = test::run_program(
+        team_args("three-robot-localization.yaml", ns.name(), out, {"--lockstep", "--duration", "3"}));
+    ASSERT_EQ(result.status, 0) << result.err;
+    for (const char* robot : {"robot_1_1", "robot_1_2", "robot_1_3"}) {
+      const auto truth = read_file(out / "truth" / (std::string(robot) + ".tum"));
+      const auto odometry = read_file(out / "odometry" / (std::string(robot) + ".tum"));
+      EXPECT_GT(std::count(truth.begin(), truth.end(), '\n'), 290) << robot;
+      trajectories[run] += truth + odometry;
+    }
+    fs::remove_all(out);
+  }
+  EXPECT_EQ(trajectories[0], trajectories[1]);
+  // The robots did walk: the trajectory is not the start pose repeated.
+  EXPECT_NE(trajectories[0].find("-3.4"), std::string::npos);
+}
+
+TEST(Team, StartsAndStopsWithNothingLeftBehind) {
+  test::ScopedNamespace ns;
+  const auto out = fresh_dir("clean");
+  const auto result = test::run_program(team_args("fig51a-still-watcher.yaml", ns.name(), out, {"--duration", "2"}));
+  ASSERT_EQ(result.status, 0) << result.err;
+  EXPECT_TRUE(shm::list_boards(ns.name()).empty());
+  EXPECT_EQ(processes_in_namespace(ns.name()), 0);
+  for (const char* file : {"summary.json", "sim-summary.json", "events.json", "scenario.yaml",
+                           "truth/robot_1_1.tum", "truth/robot_2_1.tum", "truth/ball.tum",
+                           "truth/visibility.jsonl", "odometry/robot_1_1.tum", "logs/sim.log",
+                           "logs/motion-1-1.log", "logs/behavior-1-1.log", "logs/supervisor.log"}) {
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  }
+  EXPECT_NE(result.out.find("run folder: " + out.string()), std::string::npos) << result.out;
+  fs::remove_all(out);
+}
+
+TEST(Team, SigtermStopsTheTeamEarlyAndCleansUp) {
+  test::ScopedNamespace ns;
+  const auto out = fresh_dir("term");
+  test::ChildProcess team(team_args("fig51a-still-watcher.yaml", ns.name(), out, {"--duration", "60"}));
+  ASSERT_TRUE(wait_until([&] { return shm::list_boards(ns.name()).size() >= 4; }, 60));
+  team.kill(SIGTERM);
+  EXPECT_EQ(team.wait(), 0) << team.err();
+  EXPECT_TRUE(shm::list_boards(ns.name()).empty());
+  EXPECT_EQ(processes_in_namespace(ns.name()), 0);
+  fs::remove_all(out);
+}
+
+TEST(Team, SigkilledRobotProcessIsRestartedAndWritesItsBoardAgain) {
+  test::ScopedNamespace ns;
+  const auto out = fresh_dir("restart");
+  test::ChildProcess team(team_args("fig51b-walking-watcher.yaml", ns.name(), out, {"--duration", "120"}));
+  const auto motion_board = ns.board("motion", 1, 1);
+  std::optional<shm::BoardReader> reader;
+  ASSERT_TRUE(wait_until([&] {
+    reader = shm::BoardReader::wait_open(motion_board, motion::board_layout(), 0);
+    return reader && reader->writer_status().alive &&
+           reader->latest<motion::MotionState>("state").version() > 10;
+  }, 60));
+  const auto first_pid = reader->writer_status().pid;
+  const auto versions_before = reader->latest<motion::MotionState>("state").version();
+  ASSERT_EQ(kill(first_pid, SIGKILL), 0);
+  ASSERT_TRUE(wait_until([&] {
+    const auto s = reader->writer_status();
+    return s.alive && s.pid != first_pid;
+  }, 30)) << "motion was not restarted";
+  // The restarted motion writes the same board again, numbering on.
+  const auto state = reader->latest<motion::MotionState>("state");
+  EXPECT_TRUE(wait_until([&] { return state.version() > versions_before + 20; }, 30));
+  EXPECT_EQ(reader->writer_status().generation, 2u);
+  team.kill(SIGTERM);
+  EXPECT_EQ(team.wait(), 0) << team.err();
+  const auto log = read_file(out / "logs" / "supervisor.log");
+  EXPECT_NE(log.find("motion-1-1 killed by signal 9"), std::string::npos) << log;
+  EXPECT_NE(log.find("restarted motion-1-1"), std::string::npos) << log;
+  EXPECT_TRUE(shm::list_boards(ns.name()).empty());
+  fs::remove_all(out);
+}
+
+TEST(Team, BadScenarioIsRefusedWithFileLineAndKey) {
+  test::ScopedNamespace ns;
+  const auto dir = fresh_dir("bad");
+  fs::create_directories(dir);
+  std::ofstream(dir / "bad.yaml") << "name: bad\nduration_s: 10\nrobots:\n  - team: 1\n    player: 9\n    pose: [0, 0, 0]\n";
+  auto args = team_args("default.yaml", ns.name(), dir / "run", {});
+  args[2] = (dir / "bad.yaml").string();
+  const auto result = test::run_program(args);
+  EXPECT_EQ(result.status, 1);
+  EXPECT_NE(result.err.find("bad.yaml:5: robots[0].player: expected an integer in [1,7], got '9'"),
+            std::string::npos)
+      << result.err;
+  EXPECT_TRUE(shm::list_boards(ns.name()).empty());
+  std::ofstream(dir / "typo.yaml") << "name: typo\nrobots:\n  - team: 1\n    player: 1\n    pose: [0, 0, 0]\n    contrl: stack\n";
+  args[2] = (dir / "typo.yaml").string();
+  const auto typo = test::run_program(args);
+  EXPECT_EQ(typo.status, 1);
+  EXPECT_NE(typo.err.find("typo.yaml:6: robots[0].contrl: unknown key"), std::string::npos) << typo.err;
+  fs::remove_all(dir);
+}
+
+TEST(Team, WrongCommandLineUseExitsWithTwo) {
+  EXPECT_EQ(test::run_program({program("slat-team")}).status, 2);
+  EXPECT_EQ(test::run_program({program("slat-team"), "--scenario", "/nonexistent.yaml"}).status, 2);
+  EXPECT_EQ(test::run_program({program("slat-team"), "--scenario",
+                               kSource + "/config/scenarios/default.yaml", "--ns", "a.b"}).status, 2);
+}
