@@ -10,8 +10,6 @@ slat_executable(bench_transport
 find_package(iceoryx_posh QUIET)
 if(iceoryx_posh_FOUND)
   target_sources(bench_transport PRIVATE iceoryx_endpoint.cpp)
-  # iceoryx's inline code trips -Wnull-dereference; only in the file that includes it.
-  set_source_files_properties(iceoryx_endpoint.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
   target_link_libraries(bench_transport PRIVATE iceoryx_posh::iceoryx_posh)
   target_compile_definitions(bench_transport PRIVATE SLAT_BENCH_ICEORYX)
   message(STATUS "bench_transport: with iceoryx ${iceoryx_posh_VERSION}")

@@ -1,17 +1,18 @@
 # Trajectory accuracy (thesis 5.3, Table 5.2): three robots of one team walk
 # their own loops, all run by the slat stack; their odometry drifts through
-# the error model (the thesis measured 320 to 640 mm odometry-only ATE).
+# the error model (the thesis measured 320 to 640 mm odometry-only ATE; each
+# NAO drifts its own way, so player 3 has its own turn error).
 name: three-robot-localization
 duration_s: 60
 seed: 4
 error_model:
   scale_forward: 0.06
   scale_lateral: 0.10
-  scale_turn: -0.08
+  scale_turn: -0.04
   drift_rad_per_m: 0.05
   noise_translation: 0.04
   noise_rotation: 0.05
-  slip_on_turn: 0.15
+  slip_on_turn: 0.08
 robots:
   - team: 1
     player: 1
@@ -51,6 +52,7 @@ robots:
     control: stack
     pose: [3000, 0, 180]
     head: {mode: scan, amplitude_deg: 50, period_s: 7, pitch_deg: 15}
+    error_model: {scale_turn: 0.02, drift_rad_per_m: -0.03}
     loop: true
     script:
       - go_to: [1500, 1200]

@@ -335,7 +335,9 @@ void BoardWriter::heartbeat() noexcept {
 }
 
 EntrySlots BoardWriter::slots_for(std::string_view entry, const TypeInfo& type, EntryKind kind) {
-  return typed_slots(*mapping_, entry, type, kind);
+  auto slots = typed_slots(*mapping_, entry, type, kind);
+  slots.beat_on_commit(&mapping_->header().heartbeat_ns);
+  return slots;
 }
 
 // ---------------------------------------------------------------- reader ---

@@ -78,8 +78,10 @@ std::byte* EntrySlots::begin_write() noexcept {
 
 void EntrySlots::commit(core::Nanoseconds stamp_ns) noexcept {
   auto* slot = slot_header(writing_);
+  const core::Nanoseconds now = core::monotonic_ns();
   slot->stamp_ns.store(stamp_ns, std::memory_order_relaxed);
-  slot->written_ns.store(core::monotonic_ns(), std::memory_order_relaxed);
+  slot->written_ns.store(now, std::memory_order_relaxed);
+  if (heartbeat_) heartbeat_->store(now, std::memory_order_relaxed);
   slot->sequence.store(complete(writing_), std::memory_order_release);
   // seq_cst on latest/notify and waiters pairs with wait_newer(): either the
   // waiter sees the new version or the writer sees the waiter and wakes it.

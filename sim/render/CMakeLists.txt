@@ -12,6 +12,3 @@ target_include_directories(slat_sim_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 slat_executable(slat-render
   SOURCES tools/slat_render.cpp
   DEPS slat::sim_render opencv_imgcodecs CLI11::CLI11)
-# GCC 12 sees a null dereference inside CLI11's vector<string> options (a
-# false positive in the library's inline code); only in the file that uses it.
-set_source_files_properties(tools/slat_render.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

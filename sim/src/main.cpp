@@ -4,6 +4,7 @@
 // ground truth, and in lockstep drives the whole team's clock.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -64,6 +65,8 @@ struct StackRobot {
   std::size_t odometry_samples = 0;
   double path_mm = 0;
   std::optional<motion::MotionState> latest;
+  double next_frame_s = 0;  // staggered per robot: one render per tick at most
+  double last_head_yaw = 0;
 };
 
 struct AckWait {
@@ -108,12 +111,18 @@ class Simulation {
     if (ctx_.lockstep()) {
       run_lockstep();
     } else {
+      // Real time: the world advances by the time that really passed, so it
+      // keeps pace with the processes even when a tick overruns.
+      core::Nanoseconds last = core::monotonic_ns();
       ctx_.run_fixed_rate(kTickHz, [&] {
         if (world_.time_s() >= duration_s_) {
           ctx_.request_stop();
           return;
         }
-        tick(core::monotonic_ns());
+        const core::Nanoseconds now = core::monotonic_ns();
+        const double dt = std::clamp(core::to_seconds(now - last), kTick_s / 2, 5 * kTick_s);
+        last = now;
+        tick(now, dt);
         publish_clock(runtime::Phase::world);
       });
     }
@@ -140,6 +149,7 @@ class Simulation {
         shm::camera_board_layout());
     s.upper = s.camera_board->ring<shm::CameraImage>("upper");
     s.lower = s.camera_board->ring<shm::CameraImage>("lower");
+    s.next_frame_s = static_cast<double>(stack_.size()) * kTick_s;
     s.odometry_tum = std::make_unique<sim::TumWriter>(
         options_.out / "odometry" / ("robot_" + robot_id(r.config.team, r.config.player) + ".tum"));
     stack_.push_back(std::move(s));
@@ -165,27 +175,21 @@ class Simulation {
     return state->value;
   }
 
-  void tick(core::Nanoseconds sim_now) {
+  void tick(core::Nanoseconds sim_now, double dt_s) {
     sim_now_ = sim_now;
     ++tick_;
     for (auto& s : stack_) s.latest = motion_of(s);
-    const auto before = world_.robots();
-    world_.step(kTick_s, [&](const sim::SimRobot& robot) -> std::optional<motion::MotionState> {
+    world_.step(dt_s, [&](const sim::SimRobot& robot) -> std::optional<motion::MotionState> {
       for (auto& s : stack_) {
         if (&world_.robots()[s.index] == &robot) return s.latest;
       }
       return std::nullopt;
     });
-    write_truth();
-    const double t = world_.time_s();
-    if (t + 1e-9 >= next_frame_s_) {
-      render_cameras();
-      next_frame_s_ += 1.0 / scenario_.camera_rate_hz;
-    }
-    (void)before;
+    write_truth(dt_s);
+    render_cameras();
   }
 
-  void write_truth() {
+  void write_truth(double dt_s) {
     sim::WorldTruth truth;
     truth.sim_time_ns = sim_now_;
     truth.tick = tick_;
@@ -208,10 +212,10 @@ class Simulation {
     truth.ball_velocity_mm_s = {world_.ball().velocity_mm_s.x(), world_.ball().velocity_mm_s.y()};
     truth_.write(truth, sim_now_);
     ball_tum_->write(t, core::RobotPose(world_.ball().position, 0.0));
-    for (auto& s : stack_) write_odometry(s, t);
+    for (auto& s : stack_) write_odometry(s, t, dt_s);
   }
 
-  void write_odometry(StackRobot& s, double t) {
+  void write_odometry(StackRobot& s, double t, double dt_s) {
     if (!s.latest) return;
     const auto& robot = world_.robots()[s.index];
     const auto& odo = s.latest->sample.odometry;
@@ -221,19 +225,25 @@ class Simulation {
     const double error = core::distance(estimate.position(), robot.pose.position());
     s.odometry_sq_error_sum += error * error;
     ++s.odometry_samples;
-    s.path_mm += std::hypot(robot.velocity.vx_mm_s, robot.velocity.vy_mm_s) * kTick_s;
+    s.path_mm += std::hypot(robot.velocity.vx_mm_s, robot.velocity.vy_mm_s) * dt_s;
   }
 
+  /// Renders the cameras whose frame is due. Robots' frames are staggered
+  /// over the ticks, so that no tick renders more than one robot's.
   void render_cameras() {
+    const double t = world_.time_s();
     std::vector<render::RenderRobot> robots;
-    for (const auto& r : world_.robots()) {
-      robots.push_back({r.pose, r.config.team, r.config.player, true});
-    }
     for (auto& s : stack_) {
+      if (t + 1e-9 < s.next_frame_s) continue;
+      s.next_frame_s += 1.0 / scenario_.camera_rate_hz;
+      if (robots.empty()) {
+        for (const auto& r : world_.robots()) robots.push_back({r.pose, r.config.team, r.config.player, true});
+      }
       render_camera(s, core::CameraId::upper, s.upper, robots);
       if (scenario_.lower_camera) render_camera(s, core::CameraId::lower, s.lower, robots);
+      s.last_head_yaw = world_.robots()[s.index].body.head_yaw;
+      ++frame_;
     }
-    ++frame_;
   }
 
   void render_camera(StackRobot& s, core::CameraId id, shm::RingWriter<shm::CameraImage>& ring,
@@ -243,7 +253,10 @@ class Simulation {
                                  robot.body.torso_pitch};
     const auto model = core::camera_model(cameras_, id, torso, robot.body.head_yaw, robot.body.head_pitch);
     for (std::size_t i = 0; i < robots.size(); ++i) robots[i].visible = i != s.index;
-    render::RenderScene scene{robots, world_.ball().position, frame_, robot.velocity.omega_rad_s};
+    // Blur follows how fast the camera turns: the body's turn plus the head's.
+    const double head_rate = (robot.body.head_yaw - s.last_head_yaw) * scenario_.camera_rate_hz;
+    render::RenderScene scene{robots, world_.ball().position, frame_,
+                              robot.velocity.omega_rad_s + head_rate};
     const auto start = core::monotonic_ns();
     auto& image = ring.begin();
     image.stamp_ns = sim_now_;
@@ -317,7 +330,7 @@ class Simulation {
     const runtime::Phase phases[] = {runtime::Phase::motion, runtime::Phase::perception,
                                      runtime::Phase::behavior, runtime::Phase::net};
     while (!ctx_.stop_requested() && world_.time_s() + 1e-9 < duration_s_) {
-      tick(static_cast<core::Nanoseconds>(tick_ + 1) * kTickNs);
+      tick(static_cast<core::Nanoseconds>(tick_ + 1) * kTickNs, kTick_s);
       for (const auto phase : phases) {
         const bool anyone = std::any_of(waits_.begin(), waits_.end(),
                                         [&](const AckWait& w) { return w.phase == phase; });
@@ -378,7 +391,6 @@ class Simulation {
   std::ofstream visibility_;
   sim::EventDetector events_;
   double duration_s_ = 0;
-  double next_frame_s_ = 0;
   std::uint64_t tick_ = 0;
   std::uint64_t frame_ = 0;
   std::uint64_t rendered_ = 0;

@@ -12,8 +12,7 @@ namespace {
 
 using core::ConfigNode;
 
-ErrorModel parse_error_model(const ConfigNode& n) {
-  ErrorModel e;
+ErrorModel parse_error_model(const ConfigNode& n, ErrorModel e) {
   const auto fraction = core::in_closed(-0.5, 0.5);
   e.scale_forward = n.get<double>("scale_forward", e.scale_forward, fraction);
   e.scale_lateral = n.get<double>("scale_lateral", e.scale_lateral, fraction);
@@ -52,8 +51,11 @@ bool inside(const core::FieldModel& field, const core::Point2<core::FieldFrame>&
   return carpet.contains(p);
 }
 
-ScenarioRobot parse_robot(const ConfigNode& n, const core::FieldModel& field) {
+ScenarioRobot parse_robot(const ConfigNode& n, const core::FieldModel& field,
+                          const ErrorModel& scenario_error) {
   ScenarioRobot r;
+  r.error = scenario_error;
+  if (auto e = n.optional_child("error_model")) r.error = parse_error_model(*e, scenario_error);
   r.team = n.require<int>("team", core::in_closed(1, 2));
   r.player = n.require<int>("player", core::in_closed(1, kMaxRobotsPerTeam));
   r.start = behavior::parse_pose(n);
@@ -88,11 +90,11 @@ Scenario load_scenario(const std::filesystem::path& file, const core::FieldModel
   s.seed = root.get<std::uint64_t>("seed", s.seed);
   s.camera_rate_hz = root.get<double>("camera_rate_hz", s.camera_rate_hz, core::in_closed(1.0, 60.0));
   s.lower_camera = root.get<bool>("lower_camera", s.lower_camera);
-  if (auto e = root.optional_child("error_model")) s.error = parse_error_model(*e);
+  if (auto e = root.optional_child("error_model")) s.error = parse_error_model(*e, ErrorModel{});
   if (auto b = root.optional_child("ball")) s.ball = parse_ball(*b);
   std::set<std::pair<int, int>> ids;
   for (const auto& n : root.sequence("robots")) {
-    auto robot = parse_robot(n, field);
+    auto robot = parse_robot(n, field, s.error);
     if (!ids.emplace(robot.team, robot.player).second) {
       n.fail("player", "robot " + std::to_string(robot.team) + "." + std::to_string(robot.player) +
                            " appears twice");

@@ -61,7 +61,7 @@ void World::step_stack_robot(SimRobot& r, const std::optional<motion::MotionStat
   const auto& s = state->sample;
   r.body = {s.head_yaw, s.head_pitch, s.torso_height_mm, s.torso_roll, s.torso_pitch};
   if (r.velocity.is_zero()) return;
-  r.pose = r.pose * true_motion(r.velocity, dt_s, scenario_.error, r.rng);
+  r.pose = r.pose * true_motion(r.velocity, dt_s, r.config.error, r.rng);
   keep_on_carpet(r.pose);
 }
 

@@ -64,6 +64,10 @@ class EntrySlots {
   };
   std::optional<View> view_latest() const noexcept;
 
+  /// The writer's commits also beat this heartbeat (the board header's):
+  /// every write is a sign of life.
+  void beat_on_commit(std::atomic<std::int64_t>* heartbeat) noexcept { heartbeat_ = heartbeat; }
+
   std::size_t payload_size() const noexcept { return payload_size_; }
   std::uint32_t slot_count() const noexcept { return slot_count_; }
 
@@ -81,6 +85,7 @@ class EntrySlots {
   std::size_t slot_stride_ = 0;
   std::uint32_t slot_count_ = 0;
   std::uint64_t writing_ = 0;  // version opened by begin_write (writer only)
+  std::atomic<std::int64_t>* heartbeat_ = nullptr;
 };
 
 }  // namespace slat::shm
