@@ -1,0 +1,12 @@
+# Perception: the stages are libraries that know no board (tests and
+# benchmarks call them directly); slat-perception wires them to the boards.
+add_library(slat_perception_representations INTERFACE)
+add_library(slat::perception_representations ALIAS slat_perception_representations)
+target_include_directories(slat_perception_representations INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(slat_perception_representations INTERFACE slat::core slat::shm)
+
+foreach(stage preprocessing detection)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
+    add_subdirectory(${stage})
+  endif()
+endforeach()
