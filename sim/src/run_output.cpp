@@ -1,6 +1,7 @@
 #include "slat/sim/run_output.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 
 namespace slat::sim {
@@ -10,6 +11,8 @@ namespace {
 // A robot counts as seen when enough of it shows to be detected.
 constexpr double kMinVisibleFraction = 0.25;
 constexpr std::size_t kMinRobotPixels = 150;
+// visibility.jsonl keeps this many line points per frame ([x_mm, y_mm, u, v]).
+constexpr std::size_t kLinePointsKept = 40;
 
 const char* landmark_name(render::LandmarkType t) {
   switch (t) {
@@ -68,10 +71,18 @@ nlohmann::json visibility_json(const CameraObservation& o, const render::Visibil
     landmarks.push_back({{"type", landmark_name(l.type)},
                          {"field_mm", {std::round(l.position.x), std::round(l.position.y)}}});
   }
-  nlohmann::json j{{"t", o.t_s},           {"team", o.team},
+  // A sample of the visible line points (the renderer spreads them evenly).
+  nlohmann::json line_points = nlohmann::json::array();
+  const std::size_t step = std::max<std::size_t>(1, v.line_points.size() / kLinePointsKept);
+  for (std::size_t i = 0; i < v.line_points.size(); i += step) {
+    const auto& p = v.line_points[i];
+    line_points.push_back({std::round(p.field.x), std::round(p.field.y), std::round(p.pixel.x()),
+                           std::round(p.pixel.y())});
+  }
+  nlohmann::json j{{"t", std::round(o.t_s * 1000) / 1000},           {"team", o.team},
                    {"player", o.player},   {"camera", o.camera},
                    {"frame", o.frame},     {"robots", robots},
-                   {"landmarks", landmarks}, {"line_points", v.line_points.size()}};
+                   {"landmarks", landmarks}, {"line_points", line_points}};
   if (v.ball) {
     const auto rel = field_to_robot * v.ball->position;
     j["ball"] = {{"pixel", {std::round(v.ball->centre.x()), std::round(v.ball->centre.y())}},
@@ -83,7 +94,7 @@ nlohmann::json visibility_json(const CameraObservation& o, const render::Visibil
 
 void EventDetector::emit(const CameraObservation& before, const CameraObservation& now) {
   auto event = [&](const char* type, nlohmann::json detail) {
-    events_.push_back({{"t", now.t_s},
+    events_.push_back({{"t", std::round(now.t_s * 1000) / 1000},
                        {"frame", now.frame},
                        {"team", now.team},
                        {"player", now.player},

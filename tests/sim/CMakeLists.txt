@@ -3,3 +3,8 @@ slat_test(test_sim_render
     test_render.cpp
   DEPS slat::sim_render
   LABELS unit)
+
+slat_test(test_sim_world
+  SOURCES test_world.cpp
+  DEPS slat::sim
+  LABELS unit)

@@ -1,0 +1,232 @@
+// The world, scenarios and the run output of the simulator, and the script
+// follower and walk that the sim shares with behavior and motion.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "slat/behavior/script.hpp"
+#include "slat/motion/walk.hpp"
+#include "slat/sim/run_output.hpp"
+#include "slat/sim/scenario.hpp"
+#include "slat/sim/world.hpp"
+
+using namespace slat;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kConfig = fs::path(SLAT_SOURCE_DIR) / "config";
+
+const core::FieldModel& field() {
+  static const auto model = core::FieldModel::load(kConfig);
+  return model;
+}
+
+fs::path write_scenario(const std::string& name, const std::string& text) {
+  const auto dir = fs::temp_directory_path() / ("slat-test-world-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const auto file = dir / name;
+  std::ofstream(file) << text;
+  return file;
+}
+
+std::string load_error(const std::string& text) {
+  try {
+    sim::load_scenario(write_scenario("s.yaml", text), field());
+  } catch (const core::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Scenario, EveryShippedScenarioLoads) {
+  for (const auto& file : fs::directory_iterator(kConfig / "scenarios")) {
+    const auto s = sim::load_scenario(file.path(), field());
+    EXPECT_FALSE(s.robots.empty()) << file.path();
+    EXPECT_FALSE(s.stack_robots().empty()) << file.path();
+  }
+}
+
+TEST(Scenario, ReadsRobotsScriptsBallAndErrorModel) {
+  const auto s = sim::load_scenario(write_scenario("ok.yaml", R"(name: ok
+duration_s: 12
+seed: 9
+error_model: {scale_forward: 0.1}
+ball: {position: [100, 200], kicks: [{at_s: 1, velocity: [500, 0]}]}
+robots:
+  - team: 1
+    player: 2
+    control: stack
+    pose: [-1000, 500, 90]
+    error_model: {drift_rad_per_m: 0.2}
+    script:
+      - go_to: [0, 0, 45]
+        speed: 150
+      - pause: 2
+      - turn_to: -90
+)"),
+                                     field());
+  EXPECT_EQ(s.name, "ok");
+  EXPECT_EQ(s.seed, 9u);
+  ASSERT_EQ(s.robots.size(), 1u);
+  const auto& r = s.robots[0];
+  EXPECT_TRUE(r.stack);
+  EXPECT_NEAR(r.start.theta(), core::kPi / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(r.error.scale_forward, 0.1);   // the scenario's
+  EXPECT_DOUBLE_EQ(r.error.drift_rad_per_m, 0.2);  // its own on top
+  ASSERT_EQ(r.script.waypoints.size(), 3u);
+  EXPECT_EQ(r.script.waypoints[0].kind, behavior::Waypoint::Kind::go_to);
+  EXPECT_NEAR(*r.script.waypoints[0].heading, core::kPi / 4, 1e-12);
+  EXPECT_DOUBLE_EQ(r.script.waypoints[1].duration_s, 2.0);
+  EXPECT_EQ(s.ball.kicks.size(), 1u);
+}
+
+TEST(Scenario, BadFilesNameFileLineAndKey) {
+  EXPECT_NE(load_error("robots:\n  - team: 3\n    player: 1\n    pose: [0, 0, 0]\n")
+                .find("s.yaml:2: robots[0].team: expected an integer in [1,2], got '3'"),
+            std::string::npos);
+  EXPECT_NE(load_error("robots:\n  - team: 1\n    player: 1\n    pose: [0, 0]\n")
+                .find("s.yaml:4: robots[0].pose: expected [x_mm, y_mm, heading_deg]"),
+            std::string::npos);
+  EXPECT_NE(load_error("robots:\n  - team: 1\n    player: 1\n    pose: [9000, 0, 0]\n")
+                .find("start position lies outside the carpet"),
+            std::string::npos);
+  EXPECT_NE(load_error("robots:\n  - {team: 1, player: 1, pose: [0, 0, 0]}\n  - {team: 1, player: 1, pose: [500, 0, 0]}\n")
+                .find("appears twice"),
+            std::string::npos);
+  EXPECT_NE(load_error("robots:\n  - team: 1\n    player: 1\n    pose: [0, 0, 0]\n    script:\n      - fly: 3\n")
+                .find("expected one of go_to, pause, turn_to"),
+            std::string::npos);
+  EXPECT_NE(load_error("duration_s: fast\nrobots: []\n").find("s.yaml:1: duration_s: expected a number"),
+            std::string::npos);
+  EXPECT_NE(load_error("robots: []\nspeed: 3\n").find("a scenario needs at least one robot"), std::string::npos);
+  EXPECT_NE(load_error("robots:\n  - {team: 1, player: 1, pose: [0, 0, 0]}\nsped: 3\n").find("s.yaml:3: sped: unknown key"),
+            std::string::npos);
+}
+
+TEST(ErrorModel, OdometryAloneDriftsAwayFromTheTruth) {
+  std::mt19937_64 rng(1);
+  sim::ErrorModel error;
+  core::OdometryDelta truth;
+  core::OdometryDelta commanded;
+  const motion::WalkVelocity walk{200, 0, 0.1};
+  for (int i = 0; i < 3000; ++i) {  // 30 s
+    truth = truth * sim::World::true_motion(walk, 0.01, error, rng);
+    commanded = commanded * core::OdometryDelta(walk.vx_mm_s * 0.01, 0, walk.omega_rad_s * 0.01);
+  }
+  const double drift = core::distance(truth.position(), commanded.position());
+  EXPECT_GT(drift, 150.0);
+  EXPECT_LT(drift, 1500.0);
+  // No error model: no drift.
+  sim::ErrorModel none{0, 0, 0, 0, 0, 0, 0};
+  core::OdometryDelta exact;
+  for (int i = 0; i < 3000; ++i) exact = exact * sim::World::true_motion(walk, 0.01, none, rng);
+  EXPECT_NEAR(core::distance(exact.position(), commanded.position()), 0.0, 1e-6);
+}
+
+TEST(World, ScriptedRobotReachesItsWaypointsAndTheBallRollsOut) {
+  const auto s = sim::load_scenario(write_scenario("walk.yaml", R"(robots:
+  - team: 2
+    player: 1
+    pose: [0, 0, 0]
+    script:
+      - go_to: [1000, 500, 90]
+        speed: 200
+ball: {position: [0, 0], velocity: [600, 0], friction_mm_s2: 300}
+)"),
+                                    field());
+  sim::World world(s, field());
+  for (int i = 0; i < 2000; ++i) world.step(0.01, [](const sim::SimRobot&) { return std::nullopt; });
+  const auto& pose = world.robots()[0].pose;
+  EXPECT_NEAR(pose.x(), 1000, 45);
+  EXPECT_NEAR(pose.y(), 500, 45);
+  EXPECT_NEAR(pose.theta(), core::kPi / 2, 0.06);
+  EXPECT_TRUE(world.robots()[0].follower->finished());
+  // v^2 / (2 a) = 600 mm: the ball stops there.
+  EXPECT_NEAR(world.ball().position.x, 600, 10);
+  EXPECT_NEAR(world.ball().velocity_mm_s.norm(), 0, 1e-9);
+}
+
+TEST(World, BallBouncesOffTheCarpetEdge) {
+  const auto s = sim::load_scenario(write_scenario("ball.yaml",
+                                                   "robots:\n  - {team: 1, player: 1, pose: [0, 0, 0]}\n"
+                                                   "ball: {position: [5000, 0], velocity: [2000, 0], friction_mm_s2: 0}\n"),
+                                    field());
+  sim::World world(s, field());
+  for (int i = 0; i < 50; ++i) world.step(0.01, [](const sim::SimRobot&) { return std::nullopt; });
+  EXPECT_LT(world.ball().velocity_mm_s.x(), 0);
+  EXPECT_LE(world.ball().position.x, field().carpet_area().x_max);
+}
+
+TEST(Walk, RespectsSpeedAndAccelerationLimitsAndIntegratesOdometry) {
+  motion::WalkController walk;
+  motion::MotionRequest request;
+  request.mode = motion::MotionMode::walk;
+  request.vx_mm_s = 1000;  // beyond the NAO's
+  request.omega_rad_s = 5;
+  const auto first = walk.step(request, 0.01);
+  EXPECT_NEAR(first.vx_mm_s, 5, 1e-9);  // 500 mm/s^2 * 10 ms
+  for (int i = 0; i < 200; ++i) walk.step(request, 0.01);
+  EXPECT_DOUBLE_EQ(walk.velocity().vx_mm_s, motion::WalkLimits{}.max_vx_mm_s);
+  EXPECT_DOUBLE_EQ(walk.velocity().omega_rad_s, motion::WalkLimits{}.max_omega_rad_s);
+  // Standing: decelerates to zero and the odometry stops changing.
+  request.mode = motion::MotionMode::stand;
+  for (int i = 0; i < 200; ++i) walk.step(request, 0.01);
+  EXPECT_TRUE(walk.velocity().is_zero());
+  const auto stopped = walk.odometry();
+  walk.step(request, 0.01);
+  EXPECT_TRUE(walk.odometry().is_approx(stopped));
+}
+
+TEST(Walk, StraightWalkOdometryMatchesDistance) {
+  motion::WalkController walk;
+  motion::MotionRequest request;
+  request.mode = motion::MotionMode::walk;
+  request.vx_mm_s = 200;
+  for (int i = 0; i < 1000; ++i) walk.step(request, 0.01);  // 10 s, 0.4 s to reach speed
+  EXPECT_NEAR(walk.odometry().x(), 200 * 10 - 200 * 0.4 / 2, 1.0);
+  EXPECT_NEAR(walk.odometry().y(), 0, 1e-9);
+}
+
+TEST(Follower, PausesTurnsAndLoops) {
+  behavior::Script script;
+  behavior::Waypoint pause;
+  pause.kind = behavior::Waypoint::Kind::pause;
+  pause.duration_s = 1;
+  behavior::Waypoint turn;
+  turn.kind = behavior::Waypoint::Kind::turn_to;
+  turn.heading = 1.0;
+  script.waypoints = {pause, turn};
+  behavior::ScriptFollower follower(script);
+  const core::RobotPose pose(0, 0, 0);
+  EXPECT_EQ(follower.step(pose, 0.0).mode, motion::MotionMode::stand);
+  EXPECT_STREQ(follower.state_name(), "pause");
+  const auto turning = follower.step(pose, 1.5);
+  EXPECT_STREQ(follower.state_name(), "turn_to");
+  EXPECT_GT(turning.omega_rad_s, 0);
+  EXPECT_EQ(turning.vx_mm_s, 0);
+  follower.step(core::RobotPose(0, 0, 1.0), 2.0);
+  EXPECT_TRUE(follower.finished());
+}
+
+TEST(Events, RobotEnteringAndLeavingAViewAreDetectedOnceEach) {
+  sim::EventDetector detector(3);
+  auto frame = [](double t, std::set<std::pair<int, int>> robots) {
+    return sim::CameraObservation{t, 1, 1, "upper", static_cast<std::uint64_t>(t * 30), std::move(robots), {"L"}};
+  };
+  for (int i = 0; i < 10; ++i) detector.observe(frame(i / 30.0, {}));
+  detector.observe(frame(10 / 30.0, {{2, 1}}));
+  detector.observe(frame(11 / 30.0, {}));  // a flicker: not an event
+  for (int i = 12; i < 20; ++i) detector.observe(frame(i / 30.0, {{2, 1}}));
+  for (int i = 20; i < 30; ++i) detector.observe(frame(i / 30.0, {}));
+  const auto& events = detector.events();
+  ASSERT_EQ(events.size(), 3u) << events.dump();
+  EXPECT_EQ(events[0]["type"], "robot_enters");
+  EXPECT_NEAR(events[0]["t"].get<double>(), 12 / 30.0, 1e-3);
+  EXPECT_EQ(events[1]["type"], "robot_count_rises");
+  EXPECT_EQ(events[2]["type"], "robot_leaves");
+  EXPECT_NEAR(events[2]["t"].get<double>(), 20 / 30.0, 1e-3);
+}
