@@ -4,8 +4,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 slat_library(sim_render
   SOURCES
     src/renderer.cpp
-    src/yuyv.cpp
-  DEPS slat::core opencv_core opencv_imgproc)
+  DEPS slat::core slat::core_image opencv_core opencv_imgproc)
 target_include_directories(slat_sim_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # slat-render: one view to PNG (docs/renders/ is made with it).

@@ -452,7 +452,7 @@ TEST(Render, WrongBufferSizeIsAClearError) {
   odd.intrinsics = camera.intrinsics().scaled(321, 240);
   std::vector<std::uint8_t> buffer(321 * 240 * 2);
   EXPECT_THROW(renderer().render(scene, odd, buffer), RenderError);
-  EXPECT_THROW(yuyv_to_bgr(small, 640, 480), RenderError);
+  EXPECT_THROW(yuyv_to_bgr(small, 640, 480), std::invalid_argument);
 }
 
 TEST(Render, NoiseDependsOnTheFrameNumberOnly) {

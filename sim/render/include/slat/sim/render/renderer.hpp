@@ -18,6 +18,7 @@
 #include "slat/core/point.hpp"
 #include "slat/core/pose2d.hpp"
 #include "slat/core/pose3d.hpp"
+#include "slat/core/yuyv.hpp"
 
 #include <Eigen/Core>
 
@@ -32,11 +33,7 @@
 
 namespace slat::sim::render {
 
-struct Yuv {
-  std::uint8_t y = 0;
-  std::uint8_t u = 128;
-  std::uint8_t v = 128;
-};
+using core::Yuv;
 
 /// A robot to draw. A robot is drawn standing (575 mm tall) at pose with its
 /// jersey in its team's colour. visible = false leaves it out (e.g. the robot
@@ -153,10 +150,7 @@ struct Visibility {
   std::vector<VisibleLandmark> landmarks;
 };
 
-/// The YUYV buffer size of a width x height image.
-constexpr std::size_t yuyv_size(int width, int height) {
-  return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 2u;
-}
+using core::yuyv_size;
 
 /// Thrown for a buffer of the wrong size or an unusable view; the message
 /// names the expected and the given sizes.

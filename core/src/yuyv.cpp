@@ -1,17 +1,18 @@
-#include "slat/sim/render/yuyv.hpp"
+#include "slat/core/yuyv.hpp"
 
 #include <opencv2/imgproc.hpp>
 
+#include <stdexcept>
 #include <string>
 #include <utility>
 
-namespace slat::sim::render {
+namespace slat::core {
 
 namespace {
 
 void check_size(std::size_t given, int width, int height) {
   if (width <= 0 || height <= 0 || width % 2 != 0 || given != yuyv_size(width, height)) {
-    throw RenderError("YUYV buffer of " + std::to_string(given) + " bytes does not fit a " +
+    throw std::invalid_argument("YUYV buffer of " + std::to_string(given) + " bytes does not fit a " +
                       std::to_string(width) + "x" + std::to_string(height) +
                       " image (expected " +
                       std::to_string(width > 0 && height > 0 ? yuyv_size(width, height) : 0) +
@@ -71,4 +72,4 @@ void bgr_to_yuyv(const cv::Mat& bgr, std::span<std::uint8_t> yuyv) {
   }
 }
 
-}  // namespace slat::sim::render
+}  // namespace slat::core
