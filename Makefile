@@ -6,7 +6,9 @@ JOBS ?= $(shell nproc)
 RUN_PRESET ?= release
 TEST_PRESET ?= dev
 
-.PHONY: run test deps build-% bench clean
+.PHONY: run test deps bench clean
+# Configured build trees stay (make would delete them as intermediate files).
+.PRECIOUS: build/%/build.ninja
 
 deps:
 	@scripts/install-deps
