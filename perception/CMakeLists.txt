@@ -5,8 +5,15 @@ add_library(slat::perception_representations ALIAS slat_perception_representatio
 target_include_directories(slat_perception_representations INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(slat_perception_representations INTERFACE slat::core slat::shm)
 
+add_subdirectory(camera)
+add_subdirectory(frames)
+
 foreach(stage preprocessing detection)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()
 endforeach()
+
+slat_executable(slat-perception
+  SOURCES src/main.cpp
+  DEPS slat::perception_camera slat::perception_frames slat::runtime slat::motion)

@@ -1,0 +1,186 @@
+// slat-perception: per camera frame, the camera model at the frame's time,
+// image preprocessing, the keyframe gate, and (on keyframes) object
+// detection; everything goes to the perception board.
+//
+// reads:  camera board (or V4L2, or an image folder), motion board (history)
+// writes: perception board (frame, camera_matrix, boundary, lines, moving,
+//         detections, timing)
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "slat/core/nao_kinematics.hpp"
+#include "slat/motion/board.hpp"
+#include "slat/perception/board.hpp"
+#include "slat/perception/camera/camera_at_frame.hpp"
+#include "slat/perception/frames/frame_source.hpp"
+#include "slat/runtime/process.hpp"
+
+using namespace slat;
+
+namespace {
+
+struct Options {
+  std::string source = "board";  // board, v4l2, folder
+  std::string camera = "upper";
+  std::string device = "/dev/video0";
+  std::filesystem::path folder;
+  // Folder frames have no motion board: the body they were taken with.
+  double head_yaw = 0, head_pitch = 0, torso_roll = 0, torso_pitch = 0;
+};
+
+float ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// The body a frame was taken with: from the motion board's history at the
+/// frame's stamp, or fixed (image folders).
+class BodySource {
+ public:
+  BodySource(runtime::Context& ctx, const Options& o) {
+    fixed_.head_yaw = o.head_yaw;
+    fixed_.head_pitch = o.head_pitch;
+    fixed_.torso_roll = o.torso_roll;
+    fixed_.torso_pitch = o.torso_pitch;
+    if (o.source == "folder") return;
+    auto board = shm::BoardReader::wait_open(ctx.board(std::string(motion::kBoard)), motion::board_layout(),
+                                             30 * core::kNanosPerSecond);
+    if (!board) throw std::runtime_error("no motion board appeared within 30 s");
+    motion_.emplace(std::move(*board));
+    history_ = motion_->latest<motion::MotionHistory>("history");
+  }
+
+  std::optional<motion::MotionSample> at(core::Nanoseconds stamp) {
+    if (!motion_) return fixed_;
+    if (!history_.read(history_copy_)) return std::nullopt;
+    return perception::body_at(history_copy_, stamp);
+  }
+
+ private:
+  motion::MotionSample fixed_;
+  std::optional<shm::BoardReader> motion_;
+  shm::EntryReader<motion::MotionHistory> history_;
+  motion::MotionHistory history_copy_;
+};
+
+std::unique_ptr<perception::FrameSource> open_source(runtime::Context& ctx, const Options& o,
+                                                     core::CameraId camera) {
+  if (o.source == "v4l2") {
+    perception::V4l2Settings settings;
+    settings.device = o.device;
+    return perception::v4l2_source(settings, camera);
+  }
+  if (o.source == "folder") return perception::image_folder_source(o.folder, camera);
+  return perception::camera_board_source(ctx.board(std::string(shm::kCameraBoard)), camera,
+                                         30 * core::kNanosPerSecond);
+}
+
+class Pipeline {
+ public:
+  Pipeline(runtime::Context& ctx, const Options& o)
+      : cameras_(core::load_camera_config(ctx.config_dir())),
+        camera_(o.camera == "lower" ? core::CameraId::lower : core::CameraId::upper),
+        board_(ctx.board(std::string(perception::kBoard)), perception::board_layout()),
+        source_(open_source(ctx, o, camera_)),
+        body_(ctx, o) {
+    ctx.attach(board_);
+    frame_out_ = board_.latest<perception::FrameInfo>("frame");
+    camera_out_ = board_.latest<perception::CameraMatrix>("camera_matrix");
+    timing_out_ = board_.latest<perception::StageTiming>("timing");
+  }
+
+  perception::FrameSource& source() { return *source_; }
+
+  /// Takes the next frame if one comes within timeout.
+  bool fetch(core::Nanoseconds timeout) {
+    pending_ = source_->next(timeout);
+    return pending_.has_value();
+  }
+  void process_pending() {
+    if (pending_) process(*pending_);
+    pending_.reset();
+  }
+
+ private:
+  void process(const perception::Frame& frame) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto& image = *frame.image;
+    perception::FrameInfo info;
+    info.stamp_ns = image.stamp_ns;
+    info.frame_number = image.frame_number;
+    info.camera = image.camera;
+    info.width = image.width;
+    info.height = image.height;
+    info.processed = ++processed_;
+
+    perception::StageTiming timing;
+    const auto body = body_.at(image.stamp_ns);
+    info.camera_valid = body ? 1 : 0;
+    if (body) {
+      const auto intrinsics = cameras_.mount(camera_).intrinsics.scaled(image.width, image.height);
+      const auto model = perception::camera_at(cameras_, camera_, *body, intrinsics);
+      camera_out_.write(perception::to_camera_matrix(model), image.stamp_ns);
+    }
+    timing.camera_ms = ms_since(start);
+    // Until the keyframe gate lands, every frame passes it.
+    info.keyframe = 1;
+    info.keyframes = ++keyframes_;
+    if (!frame.still_valid()) {
+      ++overtaken_;  // the ring slot was reused while we worked on it: drop the results
+      return;
+    }
+    info.dropped = source_->dropped() + overtaken_;
+    timing.total_ms = ms_since(start);
+    frame_out_.write(info, image.stamp_ns);
+    timing_out_.write(timing, image.stamp_ns);
+  }
+
+  core::CameraConfig cameras_;
+  core::CameraId camera_;
+  shm::BoardWriter board_;
+  std::unique_ptr<perception::FrameSource> source_;  // first: a bad device fails at once
+  BodySource body_;
+  std::optional<perception::Frame> pending_;
+  shm::EntryWriter<perception::FrameInfo> frame_out_;
+  shm::EntryWriter<perception::CameraMatrix> camera_out_;
+  shm::EntryWriter<perception::StageTiming> timing_out_;
+  std::uint64_t processed_ = 0;
+  std::uint64_t keyframes_ = 0;
+  std::uint64_t overtaken_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  runtime::Process process("slat-perception", "Perception: camera model, preprocessing, keyframe gate, detection");
+  Options o;
+  auto& cli = process.cli();
+  cli.add_option("--source", o.source, "board (the robot's camera board), v4l2, or folder")
+      ->check(CLI::IsMember({"board", "v4l2", "folder"}))
+      ->capture_default_str();
+  cli.add_option("--camera", o.camera, "upper or lower")->check(CLI::IsMember({"upper", "lower"}));
+  cli.add_option("--device", o.device, "V4L2 device (--source v4l2)")->capture_default_str();
+  cli.add_option("--folder", o.folder, "JPEG/PNG folder (--source folder)")->check(CLI::ExistingDirectory);
+  cli.add_option("--head-yaw", o.head_yaw, "folder frames: HeadYaw (rad)");
+  cli.add_option("--head-pitch", o.head_pitch, "folder frames: HeadPitch (rad)");
+  cli.add_option("--torso-roll", o.torso_roll, "folder frames: torso roll (rad)");
+  cli.add_option("--torso-pitch", o.torso_pitch, "folder frames: torso pitch (rad)");
+  return process.run(argc, argv, [&](runtime::Context& ctx) {
+    if (o.source == "folder" && o.folder.empty()) throw std::invalid_argument("--source folder needs --folder");
+    Pipeline pipeline(ctx, o);
+    const auto process_frame = [&] { pipeline.process_pending(); };
+    if (ctx.lockstep()) {
+      // Each tick of the perception phase takes the frame the sim rendered in it.
+      ctx.run_periodic(100, runtime::Phase::perception, [&] {
+        if (pipeline.fetch(0)) pipeline.process_pending();
+      });
+    } else if (o.source == "folder") {
+      while (!ctx.stop_requested() && pipeline.source().more()) {
+        if (pipeline.fetch(0)) pipeline.process_pending();
+      }
+      ctx.publish();
+    } else {
+      ctx.run_on_input([&](core::Nanoseconds timeout) { return pipeline.fetch(timeout); }, process_frame);
+    }
+  });
+}

@@ -1,0 +1,1 @@
+slat_test(test_perception_camera SOURCES test_camera_at_frame.cpp DEPS slat::perception_camera)

@@ -1,0 +1,90 @@
+// slat-perception as a process: it follows the camera board and the motion
+// board and writes the perception board.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "slat/perception/board.hpp"
+#include "slat/shm/camera_image.hpp"
+#include "slat/testing/child_process.hpp"
+#include "slat/testing/unique_ns.hpp"
+
+using namespace slat;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSource = SLAT_SOURCE_DIR;
+
+bool wait_until(const std::function<bool()>& done, double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return done();
+}
+
+}  // namespace
+
+TEST(PerceptionProcess, CameraModelAtFrameTimeMatchesTheRenderingCamera) {
+  test::ScopedNamespace ns;
+  const auto out = fs::temp_directory_path() / ("slat-test-perception-" + std::to_string(getpid()));
+  test::ChildProcess team({test::program("slat-team"), "--scenario",
+                           kSource + "/config/scenarios/fig51a-still-watcher.yaml", "--config-dir",
+                           kSource + "/config", "--ns", ns.name(), "--out", out.string(), "--duration", "60",
+                           "--log-level", "warn"});
+  std::optional<shm::BoardReader> board;
+  ASSERT_TRUE(wait_until([&] {
+    board = shm::BoardReader::wait_open(ns.board("perception"), perception::board_layout(), 0);
+    if (!board) return false;
+    const auto frame = board->latest<perception::FrameInfo>("frame").read();
+    return frame && frame->value.processed >= 10;
+  }, 90)) << "perception processed no frames";
+  const auto frame = board->latest<perception::FrameInfo>("frame").read();
+  EXPECT_EQ(frame->value.camera_valid, 1);
+  EXPECT_EQ(frame->value.width, 640);
+  EXPECT_EQ(frame->value.height, 480);
+  EXPECT_GE(frame->value.keyframes, 10u);
+
+  // The watcher stands still with a fixed head: the camera perception
+  // computes from the motion board is the one the sim rendered with.
+  const auto matrix = board->latest<perception::CameraMatrix>("camera_matrix").read();
+  ASSERT_TRUE(matrix);
+  auto camera = shm::BoardReader::open(ns.board("camera"), shm::camera_board_layout());
+  shm::CameraImage image;
+  ASSERT_TRUE(camera.ring<shm::CameraImage>("upper").copy_latest(image));
+  EXPECT_TRUE(matrix->value.extrinsics.is_approx(image.extrinsics, 1e-3, 1e-6));
+  EXPECT_NEAR(matrix->value.fx, image.fx, 1e-9);
+  EXPECT_GT(matrix->value.horizon_v_left, 0);  // pitched down 12 degrees: the horizon is in the image
+  EXPECT_LT(matrix->value.horizon_v_left, 240);
+
+  const auto timing = board->latest<perception::StageTiming>("timing").read();
+  ASSERT_TRUE(timing);
+  EXPECT_GE(timing->value.total_ms, timing->value.camera_ms);
+  team.kill(SIGTERM);
+  EXPECT_EQ(team.wait(), 0) << team.err();
+  fs::remove_all(out);
+}
+
+TEST(PerceptionProcess, ImageFolderWithoutImagesIsAClearError) {
+  const auto dir = fs::temp_directory_path() / ("slat-test-empty-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  test::ScopedNamespace ns;
+  const auto result = test::run_program({test::program("slat-perception"), "--source", "folder", "--folder",
+                                         dir.string(), "--ns", ns.name(), "--config-dir", kSource + "/config"});
+  EXPECT_EQ(result.status, 1);
+  EXPECT_NE(result.err.find("has no JPEG or PNG files"), std::string::npos) << result.err;
+  fs::remove_all(dir);
+}
+
+TEST(PerceptionProcess, MissingV4l2DeviceIsAClearError) {
+  test::ScopedNamespace ns;
+  const auto result = test::run_program({test::program("slat-perception"), "--source", "v4l2", "--device",
+                                         "/dev/video-none", "--ns", ns.name(), "--config-dir", kSource + "/config"});
+  EXPECT_EQ(result.status, 1);
+  EXPECT_NE(result.err.find("camera /dev/video-none: cannot open"), std::string::npos) << result.err;
+}
