@@ -68,11 +68,13 @@ nlohmann::json decode_scalar(const std::string& type, const std::byte* p) {
 }
 
 nlohmann::json decode_element(const FieldInfo& field, std::span<const std::byte> bytes,
-                              std::size_t offset) {
+                              std::size_t offset, std::size_t max_array_elements) {
   if (offset + field.element_size > bytes.size()) {
     throw std::runtime_error("schema: field '" + field.name + "' lies outside its record");
   }
-  if (!field.fields.empty()) return decode(field.fields, bytes.subspan(offset, field.element_size));
+  if (!field.fields.empty()) {
+    return decode(field.fields, bytes.subspan(offset, field.element_size), max_array_elements);
+  }
   return decode_scalar(field.type, bytes.data() + offset);
 }
 
@@ -87,7 +89,8 @@ TypeInfo type_info_from_json(const nlohmann::json& j) {
   return t;
 }
 
-nlohmann::json decode(const std::vector<FieldInfo>& fields, std::span<const std::byte> bytes) {
+nlohmann::json decode(const std::vector<FieldInfo>& fields, std::span<const std::byte> bytes,
+                      std::size_t max_array_elements) {
   nlohmann::json out = nlohmann::json::object();
   for (const auto& field : fields) {
     if (field.type == "char" && field.count > 1) {
@@ -97,11 +100,14 @@ nlohmann::json decode(const std::vector<FieldInfo>& fields, std::span<const std:
       const auto* text = reinterpret_cast<const char*>(bytes.data() + field.offset);
       out[field.name] = std::string(text, strnlen(text, field.count));
     } else if (field.count == 1) {
-      out[field.name] = decode_element(field, bytes, field.offset);
+      out[field.name] = decode_element(field, bytes, field.offset, max_array_elements);
+    } else if (field.count > max_array_elements) {
+      out[field.name] = "<" + std::to_string(field.count) + " x " + field.type + ">";
     } else {
       auto& arr = out[field.name] = nlohmann::json::array();
       for (std::size_t i = 0; i < field.count; ++i) {
-        arr.push_back(decode_element(field, bytes, field.offset + i * field.element_size));
+        arr.push_back(decode_element(field, bytes, field.offset + i * field.element_size,
+                                     max_array_elements));
       }
     }
   }

@@ -104,3 +104,27 @@ TEST(Schema, CoreTypesCarryTheirFramesInTheTypeName) {
   EXPECT_DOUBLE_EQ(j["pose"]["theta"].get<double>(), 0.25);
   EXPECT_DOUBLE_EQ(j["corners"][1]["y"].get<double>(), 3000);
 }
+
+namespace {
+struct BigArray {
+  static constexpr std::string_view kTypeName = "BigArray";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+  std::uint32_t count{};
+  std::array<std::uint8_t, 10000> bytes{};
+  static constexpr auto fields() {
+    return std::tuple{slat::shm::field("count", &BigArray::count), slat::shm::field("bytes", &BigArray::bytes)};
+  }
+};
+}  // namespace
+
+TEST(Schema, LongArraysAreSummarisedUnlessAskedFor) {
+  static BigArray big;
+  big.count = 3;
+  const auto j = slat::shm::to_json_value(big);
+  EXPECT_EQ(j["count"], 3);
+  EXPECT_EQ(j["bytes"], "<10000 x u8>");
+  const auto info = slat::shm::describe<BigArray>();
+  const auto full = slat::shm::decode(
+      info.fields, std::span(reinterpret_cast<const std::byte*>(&big), sizeof big), 20000);
+  EXPECT_EQ(full["bytes"].size(), 10000u);
+}

@@ -33,7 +33,7 @@ const Json* step_into(const Json& node, const PathStep& step) {
 Json ordered(const std::vector<shm::FieldInfo>& fields, const nlohmann::json& value);
 
 Json ordered_field(const shm::FieldInfo& field, const nlohmann::json& value) {
-  if (field.fields.empty()) return Json(value);
+  if (field.fields.empty() || value.is_string()) return Json(value);  // a string: an elided array
   if (!value.is_array()) return ordered(field.fields, value);
   Json array = Json::array();
   for (const auto& element : value) array.push_back(ordered(field.fields, element));

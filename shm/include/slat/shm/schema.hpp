@@ -188,9 +188,14 @@ nlohmann::json to_json(const TypeInfo& type);
 nlohmann::json to_json(const FieldInfo& field);
 TypeInfo type_info_from_json(const nlohmann::json& j);
 
+/// Arrays longer than this decode as a short string ("<2457600 x u8>")
+/// unless the caller asks for more: nobody reads a camera image as JSON.
+inline constexpr std::size_t kDefaultMaxArrayElements = 4096;
+
 /// Decodes raw bytes laid out as `fields` into JSON (records as objects,
 /// arrays as arrays, char arrays as strings up to their first NUL).
-nlohmann::json decode(const std::vector<FieldInfo>& fields, std::span<const std::byte> bytes);
+nlohmann::json decode(const std::vector<FieldInfo>& fields, std::span<const std::byte> bytes,
+                      std::size_t max_array_elements = kDefaultMaxArrayElements);
 
 /// A representation's value as JSON, through the same decoder the inspector uses.
 template <Representation T>
