@@ -1,0 +1,33 @@
+#pragma once
+// The shared real NAO v6 images (nao-v6-field-poses, outside the repository:
+// it has no licence): where the folder is and the head and torso angles of
+// each pose from its record.csv. For tests, tools and benchmarks.
+#include "slat/core/nao_kinematics.hpp"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace slat::perception::preprocessing {
+
+/// One pose's angles (rad) as record.csv gives them: HeadYaw/HeadPitch
+/// sensors, and the IMU's body angles X (roll) and Y (pitch).
+struct RealRecord {
+  double head_yaw = 0;
+  double head_pitch = 0;
+  double torso_roll = 0;
+  double torso_pitch = 0;
+};
+
+/// Reads poseN/record.csv (header line + one data line); throws
+/// std::runtime_error naming the file and the missing column.
+RealRecord read_real_record(const std::filesystem::path& csv);
+
+/// $SLAT_REAL_DATA, else fallback; nullopt if that folder has no pose1/.
+std::optional<std::filesystem::path> real_data_dir(const std::filesystem::path& fallback);
+
+/// The camera model of pose n's camera (1-based) with the record's angles.
+core::CameraModel real_camera(const core::CameraConfig& config, core::CameraId camera,
+                              const RealRecord& record, int width, int height);
+
+}  // namespace slat::perception::preprocessing

@@ -1,0 +1,61 @@
+#include "slat/perception/preprocessing/real_data.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace slat::perception::preprocessing {
+
+namespace {
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  return out;
+}
+}  // namespace
+
+RealRecord read_real_record(const std::filesystem::path& csv) {
+  std::ifstream in(csv);
+  if (!in) throw std::runtime_error(csv.string() + ": cannot open");
+  std::string header_line;
+  std::string data_line;
+  if (!std::getline(in, header_line) || !std::getline(in, data_line)) {
+    throw std::runtime_error(csv.string() + ": expected a header and a data line");
+  }
+  const auto header = split(header_line);
+  const auto data = split(data_line);
+  const auto column = [&](const std::string& name) {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name && i < data.size()) return std::stod(data[i]);
+    }
+    throw std::runtime_error(csv.string() + ":2: no value for column '" + name + "'");
+  };
+  return {column("headyawsens"), column("headpitchsens"), column("anglex"), column("angley")};
+}
+
+std::optional<std::filesystem::path> real_data_dir(const std::filesystem::path& fallback) {
+  std::filesystem::path dir = fallback;
+  if (const char* env = std::getenv("SLAT_REAL_DATA"); env != nullptr && *env != '\0') dir = env;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir / "pose1", ec)) return std::nullopt;
+  return dir;
+}
+
+core::CameraModel real_camera(const core::CameraConfig& config, core::CameraId camera,
+                              const RealRecord& record, int width, int height) {
+  core::CameraConfig c = config;
+  core::CameraMount& mount = camera == core::CameraId::upper ? c.upper : c.lower;
+  if (mount.intrinsics.width != width || mount.intrinsics.height != height) {
+    mount.intrinsics = mount.intrinsics.scaled(width, height);
+  }
+  core::TorsoState torso = c.upright();
+  torso.roll = record.torso_roll;
+  torso.pitch = record.torso_pitch;
+  return core::camera_model(c, camera, torso, record.head_yaw, record.head_pitch);
+}
+
+}  // namespace slat::perception::preprocessing
