@@ -1,0 +1,30 @@
+# Team communication: IDL types (fastddsgen at build time), the DDS transport,
+# the GameController link and slat-net.
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+# Generated code goes to the build tree only and is built without our
+# warnings; its headers come in as SYSTEM.
+set(SLAT_NET_IDL ${CMAKE_CURRENT_SOURCE_DIR}/idl/TeamMessage.idl)
+set(SLAT_NET_GEN ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(SLAT_NET_GEN_SOURCES
+  ${SLAT_NET_GEN}/TeamMessage.cxx ${SLAT_NET_GEN}/TeamMessagePubSubTypes.cxx)
+add_custom_command(
+  OUTPUT ${SLAT_NET_GEN_SOURCES} ${SLAT_NET_GEN}/TeamMessage.h ${SLAT_NET_GEN}/TeamMessagePubSubTypes.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${SLAT_NET_GEN}
+  COMMAND ${FASTDDSGEN} -replace -d ${SLAT_NET_GEN} ${SLAT_NET_IDL}
+  DEPENDS ${SLAT_NET_IDL}
+  COMMENT "fastddsgen TeamMessage.idl"
+  VERBATIM)
+add_library(slat_net_idl STATIC ${SLAT_NET_GEN_SOURCES})
+target_include_directories(slat_net_idl SYSTEM PUBLIC ${SLAT_NET_GEN})
+target_link_libraries(slat_net_idl PUBLIC fastrtps fastcdr)
+set_target_properties(slat_net_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+slat_library(net
+  SOURCES src/config.cpp src/validate.cpp src/team_tracker.cpp src/convert.cpp src/transport.cpp
+          src/dds_transport.cpp src/gamecontroller.cpp src/udp.cpp
+  DEPS slat::core slat::shm slat::runtime slat_net_idl)
+
+slat_executable(slat-net SOURCES src/main.cpp DEPS slat::net slat::runtime)

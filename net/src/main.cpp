@@ -1,0 +1,239 @@
+// slat-net: team communication of one robot. Publishes the outgoing team
+// measurement of this robot's perception board whenever perception writes a
+// new one (keyframes), writes what teammates send to the team board after
+// checking it, and keeps the GameController's state there too (answering
+// with the return packet about once a second).
+#include <arpa/inet.h>
+
+#include <cmath>
+#include <optional>
+
+#include <spdlog/spdlog.h>
+
+#include "slat/net/asan_options.hpp"
+#include "slat/net/board.hpp"
+#include "slat/net/config.hpp"
+#include "slat/net/dds_transport.hpp"
+#include "slat/net/gamecontroller.hpp"
+#include "slat/net/team_tracker.hpp"
+#include "slat/net/udp.hpp"
+#include "slat/runtime/process.hpp"
+
+using namespace slat;
+
+namespace {
+
+constexpr core::Nanoseconds kPollTimeout = 2 * core::kNanosPerMilli;
+
+/// The "outgoing" entry of this robot's perception board: each new version once.
+class OutgoingSource {
+ public:
+  explicit OutgoingSource(shm::BoardName name) : name_(std::move(name)) {}
+
+  std::optional<net::TeamMeasurement> next() {
+    if (!reader_ || reader_->replaced()) connect();
+    if (!reader_ || entry_.version() <= seen_) return std::nullopt;
+    auto sample = entry_.read();
+    if (!sample) return std::nullopt;
+    seen_ = sample->info.version;
+    return sample->value;
+  }
+
+ private:
+  void connect() {
+    reader_.reset();
+    seen_ = 0;
+    try {
+      reader_ = shm::BoardReader::open_any(name_);
+      entry_ = reader_->latest<net::TeamMeasurement>(net::kOutgoingEntry);
+    } catch (const shm::BoardNotFound&) {
+      // Perception has not started yet.
+    } catch (const shm::BoardError& e) {
+      spdlog::warn("perception board {}: {}", name_.segment(), e.what());
+      reader_.reset();
+    }
+  }
+
+  shm::BoardName name_;
+  std::optional<shm::BoardReader> reader_;
+  shm::EntryReader<net::TeamMeasurement> entry_;
+  std::uint64_t seen_ = 0;
+};
+
+/// Receives the GameController's packets and answers with return packets.
+class GameControllerLink {
+ public:
+  GameControllerLink(const std::string& address, int port, int return_port, core::Nanoseconds return_period)
+      : socket_(address, port), return_port_(return_port), return_period_(return_period) {}
+
+  /// Reads every waiting packet into `state`; true if anything changed.
+  bool poll(int team, core::Nanoseconds now, net::GameControllerState& state) {
+    bool changed = false;
+    std::array<std::byte, 512> buffer{};
+    sockaddr_in from{};
+    while (const auto n = socket_.receive(buffer, &from)) {
+      const std::size_t size = std::min(*n, buffer.size());
+      const auto result = net::parse_game_control(std::span(buffer.data(), *n > buffer.size() ? *n : size), team,
+                                                  state);
+      net::count_parse(result, state);
+      if (result == net::GcParse::ok) {
+        state.receive_ns = now;
+        gc_address_ = from;
+      }
+      changed = true;
+    }
+    return changed;
+  }
+
+  /// Sends the return packet when one is due and a GameController is known.
+  bool maybe_send_return(core::Nanoseconds now, const net::GcReturn& info) {
+    if (!gc_address_ || now - last_return_ < return_period_) return false;
+    last_return_ = now;
+    auto to = *gc_address_;
+    to.sin_port = htons(static_cast<std::uint16_t>(return_port_));
+    const auto packet = net::encode_return(info);
+    return socket_.send_to(packet, to);
+  }
+
+ private:
+  net::UdpSocket socket_;
+  int return_port_;
+  core::Nanoseconds return_period_;
+  std::optional<sockaddr_in> gc_address_;
+  core::Nanoseconds last_return_ = 0;
+};
+
+net::GcReturn return_info(const runtime::CommonOptions& o, const std::optional<net::TeamMeasurement>& last) {
+  net::GcReturn r;
+  r.player = static_cast<std::uint8_t>(o.player);
+  r.team = static_cast<std::uint8_t>(o.team);
+  if (!last) return r;
+  r.pose = {static_cast<float>(last->pose_x_mm), static_cast<float>(last->pose_y_mm),
+            static_cast<float>(last->pose_theta_rad)};
+  if (last->ball_count > 0) {
+    const auto& b = last->ball[0];
+    r.ball_age_s = 0.f;
+    r.ball = {static_cast<float>(b.range_mm * std::cos(b.bearing_rad)),
+              static_cast<float>(b.range_mm * std::sin(b.bearing_rad))};
+  }
+  return r;
+}
+
+struct Overrides {
+  int domain_id = -1;
+  int gc_port = -1;
+  int gc_return_port = -1;
+  std::string gc_address = "0.0.0.0";
+};
+
+net::NetConfig load_config(const runtime::Context& ctx, const Overrides& o) {
+  auto config = net::load_net_config(ctx.config_dir());
+  if (o.domain_id >= 0) config.domain_id = o.domain_id;
+  if (o.gc_port >= 0) config.gc_port = o.gc_port;
+  if (o.gc_return_port >= 0) config.gc_return_port = o.gc_return_port;
+  return config;
+}
+
+std::unique_ptr<net::TeamTransport> make_transport(const runtime::Context& ctx, const net::NetConfig& config) {
+  if (config.transport == net::TransportKind::spl) {
+    throw std::runtime_error("transport 'spl' is not available in this build of slat-net");
+  }
+  net::DdsSettings s;
+  s.profiles_file = core::config_path(ctx.config_dir(), config.dds_profiles);
+  s.participant_profile = config.participant_profile;
+  s.writer_profile = config.writer_profile;
+  s.reader_profile = config.reader_profile;
+  s.domain_id = config.domain_id;
+  s.team = ctx.options().team;
+  return std::make_unique<net::DdsTransport>(s);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  runtime::Process process("slat-net", "Team communication: Fast DDS team messages and the GameController");
+  Overrides overrides;
+  double lockstep_rate_hz = 100;
+  auto& cli = process.cli();
+  cli.add_option("--domain-id", overrides.domain_id, "DDS domain id (overrides team.yaml)")
+      ->check(CLI::Range(0, 232));
+  cli.add_option("--gc-port", overrides.gc_port, "GameController data port (overrides team.yaml)")
+      ->check(CLI::Range(0, 65535));
+  cli.add_option("--gc-return-port", overrides.gc_return_port, "GameController return port")
+      ->check(CLI::Range(1, 65535));
+  cli.add_option("--gc-address", overrides.gc_address, "address to receive GameController packets on");
+  cli.add_option("--lockstep-rate", lockstep_rate_hz, "cycle rate in lockstep (Hz)")->check(CLI::Range(1.0, 1000.0));
+
+  return process.run(argc, argv, [&](runtime::Context& ctx) {
+    const auto config = load_config(ctx, overrides);
+    const auto& opts = ctx.options();
+    shm::BoardWriter board(ctx.board(std::string(net::kBoard)), net::board_layout());
+    ctx.attach(board);
+    auto teammates_out = board.latest<net::TeamStatus>("teammates");
+    auto game_out = board.latest<net::GameControllerState>("game");
+
+    const net::Identity self{opts.team, opts.player, config.players};
+    const net::StampLimits limits{static_cast<std::int64_t>(config.max_age_s * 1e9),
+                                  static_cast<std::int64_t>(config.max_future_s * 1e9)};
+    net::TeamTracker tracker(self, limits, static_cast<std::int64_t>(2.5 * config.send_period_s * 1e9));
+    auto transport = make_transport(ctx, config);
+    GameControllerLink gc(overrides.gc_address, config.gc_port, config.gc_return_port,
+                          static_cast<core::Nanoseconds>(config.gc_return_period_s * 1e9));
+    OutgoingSource outgoing(ctx.board("perception"));
+    net::GameControllerState game;
+    std::optional<net::TeamMeasurement> last_own;
+    std::uint32_t sequence = 0;
+    std::vector<net::Incoming> incoming;
+    teammates_out.write(tracker.status(), ctx.now());
+    game_out.write(game, ctx.now());
+    spdlog::info("team {} player {}: domain {}, partition {}, GameController port {}", opts.team, opts.player,
+                 config.domain_id, net::team_partition(opts.team), config.gc_port);
+
+    auto cycle = [&] {
+      const core::Nanoseconds now = ctx.now();
+      bool team_changed = false;
+      if (auto m = outgoing.next()) {
+        m->team = opts.team;
+        m->player = opts.player;
+        m->sequence = ++sequence;
+        if (transport->send(*m)) {
+          tracker.count_published();
+        } else {
+          tracker.count_not_sent();
+        }
+        last_own = *m;
+        team_changed = true;
+      }
+      incoming.clear();
+      transport->receive(incoming);
+      for (const auto& item : incoming) {
+        if (item.malformed) {
+          tracker.reject(net::RejectReason::malformed);
+        } else {
+          tracker.accept(item.received.message, ctx.lockstep() ? now : item.received.receive_ns);
+        }
+        team_changed = true;
+      }
+      team_changed = tracker.check_silence(now) || team_changed;
+      if (team_changed) teammates_out.write(tracker.status(), now);
+      if (gc.poll(opts.team, now, game)) game_out.write(game, now);
+      if (gc.maybe_send_return(now, return_info(opts, last_own))) {
+        ++game.returns_sent;
+        game_out.write(game, now);
+      }
+    };
+
+    if (ctx.lockstep()) {
+      ctx.run_periodic(lockstep_rate_hz, runtime::Phase::net, cycle);
+    } else {
+      // Wakes at once for teammates' messages, and polls the perception
+      // board (a version counter) at least every kPollTimeout.
+      ctx.run_on_input(
+          [&](core::Nanoseconds timeout) {
+            transport->wait(std::min(timeout, kPollTimeout));
+            return true;
+          },
+          cycle);
+    }
+  });
+}

@@ -1,0 +1,230 @@
+// Real slat-net processes over real Fast DDS on this host. Each test has its
+// own board namespace, team number and DDS domain, so parallel runs never
+// cross-talk.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <iostream>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <thread>
+
+#include "slat/core/time.hpp"
+#include "slat/net/asan_options.hpp"
+#include "slat/net/board.hpp"
+#include "slat/net/dds_transport.hpp"
+#include "slat/testing/child_process.hpp"
+#include "slat/testing/unique_ns.hpp"
+
+using namespace slat;
+using namespace std::chrono_literals;
+
+namespace {
+
+int unique_domain() {
+  static int counter = 0;
+  return 20 + static_cast<int>((getpid() * 7 + counter++) % 200);
+}
+
+shm::BoardLayout perception_layout() {
+  shm::BoardLayout layout("perception");
+  layout.latest<net::TeamMeasurement>("outgoing");
+  return runtime::with_runtime_entries(std::move(layout));
+}
+
+net::TeamMeasurement measurement(int player, double x) {
+  net::TeamMeasurement m;
+  m.stamp_ns = core::monotonic_ns();
+  m.pose_x_mm = x;
+  m.pose_y_mm = 100.0 * player;
+  m.pose_covariance = {100, 0, 0, 0, 100, 0, 0, 0, 0.01};
+  m.keyframe = 1;
+  m.entropy = 0.7;
+  m.ball_count = 1;
+  m.ball[0] = {static_cast<std::uint8_t>(net::MeasurementKind::ball), 0, 1500, 0.2, {900, 0, 0.001}};
+  return m;
+}
+
+/// One robot: its perception board (written by the test) and its slat-net.
+struct Robot {
+  Robot(const test::ScopedNamespace& ns, int team, int player, int domain)
+      : perception(ns.board("perception", team, player), perception_layout()),
+        outgoing(perception.latest<net::TeamMeasurement>("outgoing")),
+        net_process({test::program("slat-net"), "--ns", ns.name(), "--team", std::to_string(team), "--player",
+                     std::to_string(player), "--config-dir", std::string(SLAT_SOURCE_DIR) + "/config",
+                     "--domain-id", std::to_string(domain), "--gc-port", "0", "--log-level", "warn"}),
+        team_board(ns.board("team", team, player)),
+        player_number(player) {}
+
+  void send(double x) {
+    outgoing.write(measurement(player_number, x));
+    perception.heartbeat();
+  }
+  std::optional<net::TeamStatus> status() {
+    try {
+      if (!reader) reader = shm::BoardReader::open(team_board, net::board_layout());
+      const auto s = reader->latest<net::TeamStatus>("teammates").read();
+      if (!s) return std::nullopt;
+      return s->value;
+    } catch (const shm::BoardError&) {
+      return std::nullopt;
+    }
+  }
+
+  shm::BoardWriter perception;
+  shm::EntryWriter<net::TeamMeasurement> outgoing;
+  test::ChildProcess net_process;
+  shm::BoardName team_board;
+  std::optional<shm::BoardReader> reader;
+  int player_number;
+};
+
+bool sees_all(Robot& r, int players) {
+  const auto s = r.status();
+  if (!s) return false;
+  for (int p = 1; p <= players; ++p) {
+    if (p != r.player_number && !s->of(p).active) return false;
+  }
+  return true;
+}
+
+void exchange(int players) {
+  test::ScopedNamespace ns("net");
+  const int team = 40 + static_cast<int>(getpid() % 50);
+  const int domain = unique_domain();
+  std::vector<std::unique_ptr<Robot>> robots;
+  for (int p = 1; p <= players; ++p) robots.push_back(std::make_unique<Robot>(ns, team, p, domain));
+
+  // Until discovery is done every robot sends every 50 ms.
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  bool all = false;
+  while (!all && std::chrono::steady_clock::now() < deadline) {
+    for (auto& r : robots) r->send(0);
+    std::this_thread::sleep_for(50ms);
+    all = true;
+    for (auto& r : robots) all = all && sees_all(*r, players);
+  }
+  for (auto& r : robots) {
+    if (all) break;
+    const auto s = r->status();
+    if (s) std::cerr << "robot " << r->player_number << " published " << s->published << " received " << s->received << " rejected " << s->rejected.total() << "\n";
+    std::cerr << r->net_process.read_out_line(10);
+  }
+  ASSERT_TRUE(all) << "not every robot heard every teammate within 30 s";
+
+  std::vector<net::TeamStatus> before;
+  for (auto& r : robots) before.push_back(*r->status());
+  constexpr int kMessages = 20;
+  for (int i = 1; i <= kMessages; ++i) {
+    for (auto& r : robots) r->send(10.0 * i);
+    std::this_thread::sleep_for(30ms);
+  }
+  std::this_thread::sleep_for(500ms);
+
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    auto& r = *robots[i];
+    const auto s = r.status();
+    ASSERT_TRUE(s);
+    EXPECT_TRUE(r.net_process.running());
+    EXPECT_EQ(s->published, before[i].published + kMessages) << "robot " << r.player_number;
+    EXPECT_EQ(s->rejected.total() - s->rejected.own_echo, 0u) << "robot " << r.player_number;
+    for (int p = 1; p <= players; ++p) {
+      if (p == r.player_number) continue;
+      const auto& mate = s->of(p);
+      const auto sender = *robots[static_cast<std::size_t>(p - 1)]->status();
+      SCOPED_TRACE("robot " + std::to_string(r.player_number) + " about player " + std::to_string(p));
+      EXPECT_EQ(mate.message.player, p);
+      EXPECT_EQ(mate.message.team, team);
+      EXPECT_EQ(mate.message.sequence, sender.published);  // the last message arrived
+      EXPECT_DOUBLE_EQ(mate.message.pose_x_mm, 10.0 * kMessages);
+      EXPECT_DOUBLE_EQ(mate.message.pose_y_mm, 100.0 * p);
+      EXPECT_EQ(mate.received - before[i].of(p).received, kMessages);  // one host: nothing lost
+      EXPECT_EQ(mate.lost, before[i].of(p).lost);
+      EXPECT_GT(mate.latency_ns, 0);
+      EXPECT_LT(mate.latency_ns, 200'000'000);
+    }
+  }
+  for (auto& r : robots) {
+    r->net_process.kill(SIGTERM);
+    EXPECT_EQ(r->net_process.wait(), 0) << r->net_process.err();
+  }
+}
+
+}  // namespace
+
+TEST(NetProcesses, TwoRobotsExchange) { exchange(2); }
+
+TEST(NetProcesses, FiveRobotsExchange) { exchange(5); }
+
+TEST(NetProcesses, BadMessagesAreCountedAndRejected) {
+  test::ScopedNamespace ns("netbad");
+  const int team = 100 + static_cast<int>(getpid() % 50);
+  const int domain = unique_domain();
+  Robot robot(ns, team, 1, domain);
+
+  net::DdsSettings settings;
+  settings.profiles_file = std::string(SLAT_SOURCE_DIR) + "/config/dds/profiles.xml";
+  settings.domain_id = domain;
+  settings.team = team;
+  settings.participant_name = "intruder";
+  net::DdsTransport injector(settings);
+
+  auto good = [&](std::uint32_t seq) {
+    auto m = measurement(2, 5);
+    m.team = team;
+    m.player = 2;
+    m.sequence = seq;
+    return m;
+  };
+  // Wait until slat-net hears the injector.
+  std::uint32_t seq = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    injector.send(good(++seq));
+    std::this_thread::sleep_for(50ms);
+    const auto s = robot.status();
+    if (s && s->of(2).active) break;
+  }
+  const auto before = robot.status();
+  ASSERT_TRUE(before && before->of(2).active);
+
+  const std::uint32_t last_accepted = seq;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto bad = [&](auto change) {
+    auto m = good(++seq);
+    change(m);
+    injector.send(m);
+    std::this_thread::sleep_for(5ms);
+  };
+  bad([&](net::TeamMeasurement& m) { m.team = team + 1; });
+  bad([](net::TeamMeasurement& m) { m.player = 1; });  // pretends to be the robot itself
+  bad([](net::TeamMeasurement& m) { m.player = 9; });
+  bad([&](net::TeamMeasurement& m) { m.pose_x_mm = nan; });
+  bad([&](net::TeamMeasurement& m) { m.ball[0].range_mm = nan; });
+  bad([](net::TeamMeasurement& m) { m.pose_theta_rad = 100; });
+  bad([](net::TeamMeasurement& m) { m.stamp_ns += 5'000'000'000; });
+  bad([](net::TeamMeasurement& m) { m.stamp_ns -= 10'000'000'000; });
+  injector.send(good(last_accepted));  // a duplicate of the last accepted number
+  std::this_thread::sleep_for(5ms);
+  injector.send(good(++seq));  // still fine afterwards
+  std::this_thread::sleep_for(500ms);
+
+  const auto s = robot.status();
+  ASSERT_TRUE(s);
+  EXPECT_TRUE(robot.net_process.running());
+  EXPECT_EQ(s->rejected.foreign_team - before->rejected.foreign_team, 1u);
+  EXPECT_EQ(s->rejected.own_echo - before->rejected.own_echo, 1u);
+  EXPECT_EQ(s->rejected.unknown_player, 1u);
+  EXPECT_EQ(s->rejected.invalid_value, 3u);
+  EXPECT_EQ(s->rejected.from_future, 1u);
+  EXPECT_EQ(s->rejected.too_old, 1u);
+  EXPECT_EQ(s->rejected.duplicate, 1u);
+  EXPECT_EQ(s->of(2).received - before->of(2).received, 1u);
+  EXPECT_EQ(s->of(2).message.sequence, seq);
+  EXPECT_DOUBLE_EQ(s->of(2).message.pose_x_mm, 5.0);  // nothing bad reached the board
+  EXPECT_FALSE(s->of(9 > net::kMaxPlayers ? 7 : 9).active);
+  robot.net_process.kill(SIGTERM);
+  EXPECT_EQ(robot.net_process.wait(), 0) << robot.net_process.err();
+}

@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "slat/net/convert.hpp"
+#include "slat/net/team_tracker.hpp"
+#include "slat/net/validate.hpp"
+
+using namespace slat::net;
+
+namespace {
+
+constexpr std::int64_t kNow = 100'000'000'000;
+
+TeamMeasurement full_message() {
+  TeamMeasurement m;
+  m.team = 3;
+  m.player = 2;
+  m.sequence = 7;
+  m.stamp_ns = kNow - 10'000'000;
+  m.odom_dx_mm = 12.5;
+  m.odom_dy_mm = -3;
+  m.odom_dtheta_rad = 0.05;
+  m.pose_x_mm = -1500;
+  m.pose_y_mm = 800;
+  m.pose_theta_rad = 1.0;
+  m.pose_covariance = {100, 5, 0.1, 5, 120, 0.2, 0.1, 0.2, 0.01};
+  m.keyframe = 1;
+  m.entropy = 0.72;
+  auto fill = [](auto& list, std::uint32_t& count, std::uint8_t kind) {
+    count = static_cast<std::uint32_t>(list.size());
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      list[i] = RangeBearing{kind, static_cast<std::uint8_t>(i), 1000.0 + static_cast<double>(i), 0.1,
+                             {400, 1, 0.004}};
+    }
+  };
+  fill(m.landmarks, m.landmark_count, static_cast<std::uint8_t>(MeasurementKind::corner_l));
+  fill(m.robots, m.robot_count, static_cast<std::uint8_t>(MeasurementKind::teammate));
+  fill(m.moving_objects, m.moving_object_count, static_cast<std::uint8_t>(MeasurementKind::opponent));
+  fill(m.ball, m.ball_count, static_cast<std::uint8_t>(MeasurementKind::ball));
+  return m;
+}
+
+const Identity kSelf{3, 1, 5};
+const StampLimits kLimits{};
+
+}  // namespace
+
+TEST(TeamMessageWire, FitsOneDatagram) {
+  EXPECT_LT(max_serialized_size(), 1400u);
+  EXPECT_LE(serialized_size(full_message()), max_serialized_size());
+  EXPECT_LT(serialized_size(TeamMeasurement{}), 100u);
+}
+
+TEST(TeamMessageWire, RoundTripKeepsEverything) {
+  const auto m = full_message();
+  TeamMeasurement back;
+  ASSERT_TRUE(from_idl(to_idl(m), back));
+  EXPECT_EQ(back.team, 3);
+  EXPECT_EQ(back.player, 2);
+  EXPECT_EQ(back.sequence, 7u);
+  EXPECT_EQ(back.stamp_ns, m.stamp_ns);
+  EXPECT_FLOAT_EQ(static_cast<float>(back.pose_x_mm), -1500.f);
+  EXPECT_FLOAT_EQ(static_cast<float>(back.pose_covariance[3]), 5.f);  // symmetric restore
+  EXPECT_FLOAT_EQ(static_cast<float>(back.pose_covariance[7]), 0.2f);
+  EXPECT_EQ(back.landmark_count, TeamMeasurement::kMaxLandmarks);
+  EXPECT_EQ(back.ball_count, 1u);
+  EXPECT_FLOAT_EQ(static_cast<float>(back.landmarks[15].range_mm), 1015.f);
+  EXPECT_EQ(back.robots[3].id, 3);
+  EXPECT_TRUE(values_valid(back));
+}
+
+TEST(TeamMessageWire, OverlongListIsRefused) {
+  auto msg = to_idl(full_message());
+  msg.landmarks().resize(TeamMeasurement::kMaxLandmarks + 1);
+  TeamMeasurement back;
+  EXPECT_FALSE(from_idl(msg, back));
+}
+
+TEST(Validate, AcceptsAGoodMessage) { EXPECT_EQ(check_message(full_message(), kSelf, kLimits, kNow), std::nullopt); }
+
+TEST(Validate, RejectsEachBadKind) {
+  auto with = [](auto change) {
+    auto m = full_message();
+    change(m);
+    return check_message(m, kSelf, kLimits, kNow);
+  };
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.team = 4; }), RejectReason::foreign_team);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.player = 1; }), RejectReason::own_echo);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.player = 6; }), RejectReason::unknown_player);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.player = 0; }), RejectReason::unknown_player);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(with([&](TeamMeasurement& m) { m.pose_x_mm = nan; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([&](TeamMeasurement& m) { m.landmarks[3].bearing_rad = nan; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.pose_y_mm = 1e6; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.pose_covariance[4] = -1; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.robots[0].range_mm = -5; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.ball_count = 2; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.entropy = std::numeric_limits<double>::infinity(); }),
+            RejectReason::invalid_value);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.stamp_ns = kNow + 1'000'000'000; }), RejectReason::from_future);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.stamp_ns = kNow - 5'000'000'000; }), RejectReason::too_old);
+}
+
+TEST(TeamTracker, CountsReceivedLostAndDuplicates) {
+  TeamTracker tracker(kSelf, kLimits, 1'000'000'000);
+  auto m = full_message();
+  for (const std::uint32_t seq : {1u, 2u, 5u, 5u, 4u, 6u}) {
+    m.sequence = seq;
+    tracker.accept(m, kNow);
+  }
+  const auto& mate = tracker.status().of(2);
+  EXPECT_EQ(mate.received, 4u);
+  EXPECT_EQ(mate.lost, 2u);  // 3 and 4 were missing when 5 came
+  EXPECT_EQ(tracker.status().rejected.duplicate, 2u);
+  EXPECT_EQ(mate.message.sequence, 6u);
+  EXPECT_EQ(mate.latency_ns, 10'000'000);
+  EXPECT_EQ(tracker.status().of(3).received, 0u);
+}
+
+TEST(TeamTracker, RestartedTeammateIsFollowed) {
+  TeamTracker tracker(kSelf, kLimits, 1'000'000'000);
+  auto m = full_message();
+  m.sequence = 500;
+  tracker.accept(m, kNow);
+  m.sequence = 1;
+  EXPECT_EQ(tracker.accept(m, kNow), std::nullopt);
+  EXPECT_EQ(tracker.status().of(2).received, 2u);
+}
+
+TEST(TeamTracker, SilenceBeyondTheDeadlineIsCounted) {
+  TeamTracker tracker(kSelf, kLimits, 1'000'000'000);
+  tracker.accept(full_message(), kNow);
+  EXPECT_FALSE(tracker.check_silence(kNow + 500'000'000));
+  EXPECT_TRUE(tracker.check_silence(kNow + 1'500'000'000));
+  EXPECT_FALSE(tracker.check_silence(kNow + 2'500'000'000));  // once per silence
+  EXPECT_EQ(tracker.status().of(2).deadline_missed, 1u);
+}
