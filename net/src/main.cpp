@@ -167,6 +167,10 @@ int main(int argc, char** argv) {
   return process.run(argc, argv, [&](runtime::Context& ctx) {
     const auto config = load_config(ctx, overrides);
     const auto& opts = ctx.options();
+    // Sockets and DDS first: once the board exists, readers may rely on them.
+    auto transport = make_transport(ctx, config);
+    GameControllerLink gc(overrides.gc_address, config.gc_port, config.gc_return_port,
+                          static_cast<core::Nanoseconds>(config.gc_return_period_s * 1e9));
     shm::BoardWriter board(ctx.board(std::string(net::kBoard)), net::board_layout());
     ctx.attach(board);
     auto teammates_out = board.latest<net::TeamStatus>("teammates");
@@ -176,9 +180,6 @@ int main(int argc, char** argv) {
     const net::StampLimits limits{static_cast<std::int64_t>(config.max_age_s * 1e9),
                                   static_cast<std::int64_t>(config.max_future_s * 1e9)};
     net::TeamTracker tracker(self, limits, static_cast<std::int64_t>(2.5 * config.send_period_s * 1e9));
-    auto transport = make_transport(ctx, config);
-    GameControllerLink gc(overrides.gc_address, config.gc_port, config.gc_return_port,
-                          static_cast<core::Nanoseconds>(config.gc_return_period_s * 1e9));
     OutgoingSource outgoing(ctx.board("perception"));
     net::GameControllerState game;
     std::optional<net::TeamMeasurement> last_own;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <iostream>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <thread>
@@ -15,6 +16,8 @@
 #include "slat/net/asan_options.hpp"
 #include "slat/net/board.hpp"
 #include "slat/net/dds_transport.hpp"
+#include "slat/net/gamecontroller.hpp"
+#include "slat/net/udp.hpp"
 #include "slat/testing/child_process.hpp"
 #include "slat/testing/unique_ns.hpp"
 
@@ -227,4 +230,75 @@ TEST(NetProcesses, BadMessagesAreCountedAndRejected) {
   EXPECT_FALSE(s->of(9 > net::kMaxPlayers ? 7 : 9).active);
   robot.net_process.kill(SIGTERM);
   EXPECT_EQ(robot.net_process.wait(), 0) << robot.net_process.err();
+}
+
+namespace {
+
+std::vector<std::byte> gc_packet(unsigned version, unsigned team) {
+  std::vector<std::byte> p(net::kGcDataSize, std::byte{0});
+  std::memcpy(p.data(), "RGme", 4);
+  p[4] = std::byte(static_cast<unsigned char>(version));
+  p[5] = std::byte{9};   // packet number
+  p[6] = std::byte{7};   // players per team
+  p[10] = std::byte{3};  // state: playing
+  p[14] = std::byte{0x2c};  // secs remaining 300 = 0x012c
+  p[15] = std::byte{0x01};
+  p[18] = std::byte(static_cast<unsigned char>(team));  // teams[0].teamNumber
+  p[26] = std::byte{0xb0};  // teams[0].messageBudget 1200 = 0x04b0
+  p[27] = std::byte{0x04};
+  return p;
+}
+
+}  // namespace
+
+TEST(NetProcesses, GameControllerStateAndReturnPacket) {
+  test::ScopedNamespace ns("netgc");
+  const int team = 60;
+  net::UdpSocket return_receiver("127.0.0.1", 0);
+  int gc_port = 0;
+  {
+    net::UdpSocket probe("127.0.0.1", 0);
+    gc_port = probe.port();
+  }
+  test::ChildProcess slat_net({test::program("slat-net"), "--ns", ns.name(), "--team", std::to_string(team),
+                               "--player", "2", "--config-dir", std::string(SLAT_SOURCE_DIR) + "/config",
+                               "--domain-id", std::to_string(unique_domain()), "--gc-address", "127.0.0.1",
+                               "--gc-port", std::to_string(gc_port), "--gc-return-port",
+                               std::to_string(return_receiver.port()), "--log-level", "warn"});
+  net::UdpSocket gc("127.0.0.1", 0);
+  auto board = shm::BoardReader::wait_open(ns.board("team", team, 2), net::board_layout(), 10 * core::kNanosPerSecond);
+  ASSERT_TRUE(board);
+  gc.send_to(gc_packet(17, team), "127.0.0.1", gc_port);
+  gc.send_to(gc_packet(18, team + 1), "127.0.0.1", gc_port);
+  auto short_packet = gc_packet(18, team);
+  short_packet.resize(50);
+  gc.send_to(short_packet, "127.0.0.1", gc_port);
+  gc.send_to(gc_packet(18, team), "127.0.0.1", gc_port);
+
+  std::optional<net::GcReturn> answer;
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (!answer && std::chrono::steady_clock::now() < deadline) {
+    std::array<std::byte, 64> buffer{};
+    if (const auto n = return_receiver.receive(buffer)) {
+      net::GcReturn r;
+      if (net::decode_return(std::span(buffer.data(), *n), r)) answer = r;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE(answer) << "no return packet";
+  EXPECT_EQ(answer->team, team);
+  EXPECT_EQ(answer->player, 2);
+
+  const auto game = board->latest<net::GameControllerState>("game").read();
+  ASSERT_TRUE(game);
+  EXPECT_EQ(game->value.valid, 1);
+  EXPECT_EQ(game->value.state, 3);
+  EXPECT_EQ(game->value.secs_remaining, 300);
+  EXPECT_EQ(game->value.own_team().message_budget, 1200);
+  EXPECT_EQ(game->value.packets, 1u);
+  EXPECT_EQ(game->value.rejected_version, 1u);
+  EXPECT_EQ(game->value.rejected_team, 1u);
+  EXPECT_EQ(game->value.rejected_size, 1u);
+  slat_net.kill(SIGTERM);
+  EXPECT_EQ(slat_net.wait(), 0) << slat_net.err();
 }
