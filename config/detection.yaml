@@ -1,0 +1,90 @@
+# Object detection (perception/detection): parameters of each detector.
+# Read by slat::perception::detection::DetectionParams (params.hpp, which
+# documents every key); every key is optional, unknown keys are an error.
+# Lengths in mm, angles in rad, pixels of a 640x480 frame.
+
+color:                      # single-pixel tests when verifying in the image
+  white_y_min: 165
+  white_chroma_max: 24      # |U-128| and |V-128|
+  black_y_max: 70
+  black_chroma_max: 30
+  field_u_max: 120          # carpet green: U and V below these
+  field_v_max: 127
+
+lines:                      # Hough on the candidates' ground points (thesis 3.2.3)
+  hough_theta_step_rad: 0.0349   # 2 degrees
+  hough_rho_step_mm: 40
+  max_range_mm: 7000
+  min_support: 8
+  inlier_base_mm: 40        # tolerance = base + per_mm2 * r^2
+  inlier_per_mm2: 4.0e-6
+  max_gap_base_mm: 250      # split at gaps wider than base + per_mm * r
+  max_gap_per_mm: 0.1
+  min_length_mm: 300
+  merge_angle_rad: 0.087
+  merge_distance_mm: 120
+  max_lines: 12
+
+circle:                     # RANSAC with the known radius
+  radius_mm: 750            # field.yaml centre_circle.diameter / 2
+  iterations: 120
+  min_support: 10
+  inlier_base_mm: 40
+  inlier_per_mm2: 4.0e-6
+  min_coverage_rad: 1.4     # longest arc of occupied bins (~80 degrees)
+  coverage_bin_rad: 0.1745
+  long_line_mm: 1100        # points of longer lines never support a circle
+  max_range_mm: 6000
+  seed: 7
+
+corners:
+  max_angle_error_rad: 0.26
+  end_tolerance_mm: 250
+  max_extension_mm: 400
+
+penalty_mark:
+  size_mm: 100
+  min_distance_to_line_mm: 250
+  min_white_share: 0.35
+  max_ring_white_share: 0.12
+  max_range_mm: 5000
+
+goal_post:
+  diameter_mm: 100
+  min_width_ratio: 0.5
+  max_width_ratio: 2.5
+  min_white_share: 0.3
+  min_height_ratio: 2.0
+  white_y_min: 215
+
+robots:
+  height_mm: 575
+  min_height_ratio: 0.55
+  max_height_ratio: 1.5
+  min_width_mm: 100
+  max_width_mm: 650
+  min_white_share: 0.15
+  max_black_share: 0.35
+  min_score: 0.5
+  min_green_below: 0.3      # carpet share just below the box (feet on the field)
+  max_range_mm: 7000
+  foot_offset_mm: 50        # foot point (front of the feet) to the robot's centre
+  jerseys:                  # [U, V] of team 1, team 2, ... (sim: blue, red)
+    - [188, 100]
+    - [104, 216]
+  jersey_chroma_tolerance: 28
+  min_jersey_share: 0.02
+
+ball:
+  radius_mm: 50
+  min_radius_ratio: 0.6
+  max_radius_ratio: 1.6
+  min_black_share: 0.08
+  min_white_share: 0.25
+  max_range_mm: 6000
+
+# sigma_range = range_base_mm + range_per_mm2 * r^2; sigma_bearing = bearing_base_rad + pixel_sigma_px / fx
+line_noise:     {range_base_mm: 40, range_per_mm2: 8.0e-6, bearing_base_rad: 0.02, pixel_sigma_px: 2.0}
+landmark_noise: {range_base_mm: 40, range_per_mm2: 8.0e-6, bearing_base_rad: 0.02, pixel_sigma_px: 2.0}
+robot_noise:    {range_base_mm: 80, range_per_mm2: 1.2e-5, bearing_base_rad: 0.03, pixel_sigma_px: 4.0}
+ball_noise:     {range_base_mm: 40, range_per_mm2: 1.0e-5, bearing_base_rad: 0.02, pixel_sigma_px: 2.0}

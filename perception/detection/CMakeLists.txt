@@ -1,0 +1,14 @@
+# Object detection (keyframes only): lines, centre circle, corners, penalty
+# marks, goal posts, robots and the ball from the preprocessing's candidates.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+
+slat_library(perception_detection
+  SOURCES
+    src/params.cpp
+    src/measurement.cpp
+    src/lines.cpp
+    src/circle.cpp
+    src/corners.cpp
+    src/field_features.cpp
+    src/objects.cpp
+  DEPS slat::perception_representations slat::core)

@@ -1,0 +1,65 @@
+#pragma once
+// Object detection (keyframes only): from the preprocessing's candidates,
+// the image and the camera model to Detections, each with a RangeBearing
+// measurement whose covariance grows with distance.
+//
+//   detect_field_features  lines (Hough on the ground points, least squares,
+//                          merged), centre circle (RANSAC, known radius),
+//                          corners (L/T/X with direction), penalty marks
+//   detect_objects         goal posts, robots (scored, team from the jersey),
+//                          the ball
+//   detect                 both, into one Detections
+//
+// All ground points are robot-relative (RobotFrame, mm). The functions are
+// plain and reentrant: no state between frames, no allocation that outlives
+// a call.
+#include "slat/core/camera.hpp"
+#include "slat/perception/detection/params.hpp"
+#include "slat/perception/representations.hpp"
+
+#include <cstdint>
+#include <span>
+
+namespace slat::perception::detection {
+
+/// A YUYV frame (Y0 U Y1 V per pixel pair) the caller owns.
+struct YuyvView {
+  std::span<const std::uint8_t> data;
+  int width = 0;
+  int height = 0;
+
+  struct Yuv {
+    std::uint8_t y, u, v;
+  };
+  bool valid() const {
+    return width > 0 && height > 0 && (width % 2) == 0 &&
+           data.size() == static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 2u;
+  }
+  /// Pixel (u, v), which must be inside the image.
+  Yuv at(int u, int v) const {
+    const std::size_t pair =
+        (static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + static_cast<std::size_t>(u)) / 2u * 4u;
+    return {data[pair + ((u & 1) != 0 ? 2u : 0u)], data[pair + 1], data[pair + 3]};
+  }
+};
+
+/// Range, bearing and their covariance of a robot-relative ground point
+/// (see MeasurementNoise for the model).
+RangeBearing measure(const RobotPoint& p, const MeasurementNoise& noise, double fx);
+
+/// Lines, centre circle, corners and penalty marks into out (lines and
+/// landmarks; the other fields are left alone). The image is only used to
+/// verify penalty marks (an invalid view skips them).
+void detect_field_features(const LineCandidates& candidates, const core::CameraModel& camera,
+                           const YuyvView& image, const DetectionParams& params, Detections& out);
+
+/// Goal posts (appended to out's landmarks), robots and the ball.
+void detect_objects(const MovingObjectCandidates& candidates, const core::CameraModel& camera,
+                    const YuyvView& image, const DetectionParams& params, Detections& out);
+
+/// Everything: out is cleared first.
+void detect(const LineCandidates& lines, const MovingObjectCandidates& objects,
+            const core::CameraModel& camera, const YuyvView& image, const DetectionParams& params,
+            Detections& out);
+
+}  // namespace slat::perception::detection

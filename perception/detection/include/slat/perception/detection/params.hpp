@@ -1,0 +1,134 @@
+#pragma once
+// Parameters of object detection, one struct per detector, read from
+// config/detection.yaml (every key optional; the defaults are the shipped
+// values, tuned on the sim's renders). Lengths in mm, angles in rad, pixels
+// of a 640x480 frame.
+#include "slat/core/config.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace slat::perception::detection {
+
+/// How a measurement's uncertainty grows with distance r (mm):
+///   sigma_range   = range_base_mm + range_per_mm2 * r^2
+///   sigma_bearing = bearing_base_rad + pixel_sigma_px / fx
+/// The r^2 term is the ground-plane error of a pixel error (a pixel at
+/// distance r covers r^2 / (h f) mm on the ground for a camera at height h).
+struct MeasurementNoise {
+  double range_base_mm = 40.0;
+  double range_per_mm2 = 8e-6;  // 2 px at h ~ 460 mm, f ~ 560 px
+  double bearing_base_rad = 0.02;
+  double pixel_sigma_px = 2.0;
+};
+
+/// Colour classes of single YUV pixels (for verifying detections in the image).
+struct ColorParams {
+  int white_y_min = 165;
+  int white_chroma_max = 24;  // |U - 128| and |V - 128|
+  int black_y_max = 70;
+  int black_chroma_max = 30;
+  int field_u_max = 120;  // the carpet's green: U and V below neutral
+  int field_v_max = 127;
+};
+
+struct LineParams {
+  double hough_theta_step_rad = 0.0349;  // 2 degrees
+  double hough_rho_step_mm = 40.0;
+  double max_range_mm = 7000.0;          // points farther away are too imprecise
+  std::uint32_t min_support = 8;         // points on a line
+  double inlier_base_mm = 40.0;          // tolerance = base + per_mm2 * r^2
+  double inlier_per_mm2 = 4e-6;
+  double max_gap_base_mm = 500.0;        // a line splits at a gap of base + per_mm * r
+  double max_gap_per_mm = 0.25;
+  double min_length_mm = 300.0;
+  double merge_angle_rad = 0.087;  // 5 degrees
+  double merge_distance_mm = 120.0;
+  std::uint32_t max_lines = 12;
+};
+
+struct CircleParams {
+  double radius_mm = 750.0;  // from the field model (centre_circle.diameter / 2)
+  std::uint32_t iterations = 120;
+  std::uint32_t min_support = 10;
+  double inlier_base_mm = 40.0;
+  double inlier_per_mm2 = 4e-6;
+  double min_coverage_rad = 1.2;  // angular span of occupied bins (~70 degrees)
+  double coverage_bin_rad = 0.1745;  // 10 degrees
+  double long_line_mm = 1100.0;      // inliers on lines longer than this do not count for a circle
+  double max_range_mm = 6000.0;
+  std::uint32_t seed = 7;
+};
+
+struct CornerParams {
+  double max_angle_error_rad = 0.26;  // 15 degrees from perpendicular
+  double end_tolerance_mm = 250.0;    // a line "ends" at the junction within this
+  double max_extension_mm = 400.0;    // the junction may lie this far beyond a segment's end
+};
+
+struct PenaltyMarkParams {
+  double size_mm = 100.0;
+  double min_distance_to_line_mm = 250.0;
+  double min_white_share = 0.35;  // of the mark's projected box
+  double max_ring_white_share = 0.12;  // of a ring at 2x the size around it
+  double max_range_mm = 5000.0;
+};
+
+struct GoalPostParams {
+  double diameter_mm = 100.0;
+  double min_width_ratio = 0.5;  // image width / expected width
+  double max_width_ratio = 2.5;
+  double min_white_share = 0.3;   // of the candidate region (posts, bar and net)
+  double min_height_ratio = 2.0;  // white column above the foot, in post widths
+  int white_y_min = 215;          // brighter than the net and the robots' shells
+};
+
+struct RobotParams {
+  double height_mm = 575.0;
+  double min_height_ratio = 0.55;  // box height / expected height at the foot's distance
+  double max_height_ratio = 1.5;
+  double min_width_mm = 100.0;
+  double max_width_mm = 650.0;
+  double min_white_share = 0.2;
+  double max_black_share = 0.35;
+  double min_score = 0.5;
+  double min_green_below = 0.3;  // share of carpet just below the box: the feet stand on the field
+  double max_range_mm = 7000.0;
+  double foot_offset_mm = 50.0;  // the foot point is the feet's front edge, the robot's centre is behind it
+  /// Jersey colours (U, V) of team t at jerseys[t - 1]; team 1 blue, team 2 red in the sim.
+  std::vector<std::vector<int>> jerseys{{188, 100}, {104, 216}};
+  int jersey_chroma_tolerance = 28;
+  double min_jersey_share = 0.02;  // of the box's pixels
+};
+
+struct BallParams {
+  double radius_mm = 50.0;
+  double min_radius_ratio = 0.6;  // box radius / expected radius at the distance
+  double max_radius_ratio = 1.6;
+  double min_black_share = 0.08;
+  double min_white_share = 0.25;
+  double max_range_mm = 6000.0;
+};
+
+struct DetectionParams {
+  ColorParams color;
+  LineParams lines;
+  CircleParams circle;
+  CornerParams corners;
+  PenaltyMarkParams penalty_mark;
+  GoalPostParams goal_post;
+  RobotParams robots;
+  BallParams ball;
+  MeasurementNoise line_noise;
+  MeasurementNoise landmark_noise;
+  MeasurementNoise robot_noise;
+  MeasurementNoise ball_noise;
+
+  /// Reads the layout of config/detection.yaml; unknown keys are an error.
+  static DetectionParams from_config(const core::ConfigNode& root);
+  /// config_dir/detection.yaml.
+  static DetectionParams load(const std::filesystem::path& config_dir);
+};
+
+}  // namespace slat::perception::detection

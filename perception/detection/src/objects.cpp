@@ -1,0 +1,263 @@
+// Goal posts, the ball and robots from the moving-object candidates.
+#include "slat/perception/detection/detection.hpp"
+
+#include "image_tests.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace slat::perception::detection {
+namespace {
+
+using internal::Box;
+
+Box box_of(const MovingObjectCandidate& c) { return {c.u0, c.v0, c.u1, c.v1}; }
+double box_width(const MovingObjectCandidate& c) { return c.u1 - c.u0 + 1.0; }
+double box_height(const MovingObjectCandidate& c) { return c.v1 - c.v0 + 1.0; }
+
+/// Where the ray through pixel (u, v) meets the plane z = height (robot frame).
+std::optional<Eigen::Vector3d> ray_at_height(const core::CameraModel& camera, double u, double v, double height) {
+  const core::RobotRay ray = camera.pixel_to_ray(u, v);
+  const double dz = ray.direction.z();
+  const double rise = height - ray.origin.z;
+  if (std::abs(dz) < 1e-9 || rise / dz <= 0.0) return std::nullopt;
+  return ray.origin.vec() + (rise / dz) * ray.direction;
+}
+
+double camera_distance(const core::CameraModel& camera, const Eigen::Vector3d& p) {
+  return (p - camera.extrinsics().translation()).norm();
+}
+
+// --- ball -------------------------------------------------------------------
+
+struct BallHypothesis {
+  DetectedBall ball;
+  double error = 1e9;  // |log(radius ratio)|, the smaller the better
+};
+
+std::optional<BallHypothesis> ball_from(const MovingObjectCandidate& c, const core::CameraModel& camera,
+                                        const DetectionParams& params) {
+  const auto& bp = params.ball;
+  if (static_cast<double>(c.black_share) < bp.min_black_share || static_cast<double>(c.white_share) < bp.min_white_share) return std::nullopt;
+  const double aspect = box_width(c) / box_height(c);
+  if (aspect < 0.6 || aspect > 1.6) return std::nullopt;
+  const double u = 0.5 * (c.u0 + c.u1);
+  const double v = 0.5 * (c.v0 + c.v1);
+  const double radius_px = 0.25 * (box_width(c) + box_height(c));
+  // The ball's centre is radius_mm above the ground on the ray through the
+  // box centre: more exact than the foot point, whose ground is the ball's
+  // touching point seen from the side.
+  const auto centre = ray_at_height(camera, u, v, bp.radius_mm);
+  if (!centre || Eigen::Vector2d(centre->x(), centre->y()).norm() > bp.max_range_mm) return std::nullopt;
+  const double expected_px = camera.intrinsics().fx * bp.radius_mm / camera_distance(camera, *centre);
+  const double ratio = radius_px / expected_px;
+  if (ratio < bp.min_radius_ratio || ratio > bp.max_radius_ratio) return std::nullopt;
+  BallHypothesis h;
+  h.error = std::abs(std::log(ratio));
+  h.ball.valid = 1;
+  h.ball.position = RobotPoint(centre->x(), centre->y());
+  h.ball.pixel = {static_cast<float>(u), static_cast<float>(v)};
+  h.ball.radius_px = static_cast<float>(radius_px);
+  h.ball.score = static_cast<float>(std::clamp(1.0 - h.error, 0.0, 1.0));
+  h.ball.measurement = measure(h.ball.position, params.ball_noise, camera.intrinsics().fx);
+  return h;
+}
+
+// --- goal posts -------------------------------------------------------------
+
+struct PostHit {
+  double u = 0.0;   // centre column of the post's foot
+  double v = 0.0;   // its foot row
+};
+
+/// White runs in row v of the box whose width is a post's at that row's
+/// ground distance.
+std::vector<std::pair<int, int>> post_runs(const YuyvView& image, const core::CameraModel& camera, const Box& box,
+                                           int v, const DetectionParams& params) {
+  std::vector<std::pair<int, int>> runs;
+  const auto ground = camera.pixel_to_ground(0.5 * (box.u0 + box.u1), v);
+  if (!ground) return runs;
+  const double dist = camera_distance(camera, {ground->x, ground->y, 0.0});
+  const double expected = camera.intrinsics().fx * params.goal_post.diameter_mm / dist;
+  int start = -1;
+  for (int u = box.u0; u <= box.u1 + 1; ++u) {
+    const bool white = u <= box.u1 && internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min);
+    if (white && start < 0) start = u;
+    if (!white && start >= 0) {
+      const double width = u - start;
+      if (width >= params.goal_post.min_width_ratio * expected && width <= params.goal_post.max_width_ratio * expected) {
+        runs.emplace_back(start, u - 1);
+      }
+      start = -1;
+    }
+  }
+  return runs;
+}
+
+/// A post rises as a white column of at least min_height_ratio widths from its foot.
+bool rises(const YuyvView& image, int u, int foot_v, int width, const DetectionParams& params) {
+  const int needed = static_cast<int>(params.goal_post.min_height_ratio * std::max(width, 2));
+  int white = 0;
+  for (int v = foot_v; v >= std::max(0, foot_v - needed); --v) {
+    white += internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min) ? 1 : 0;
+  }
+  return white >= static_cast<int>(0.8 * needed);
+}
+
+std::vector<PostHit> posts_in(const MovingObjectCandidate& c, const YuyvView& image, const core::CameraModel& camera,
+                              const DetectionParams& params) {
+  std::vector<PostHit> hits;
+  const Box box = box_of(c).clipped(image.width, image.height);
+  if (box.empty()) return hits;
+  const int step = std::max(2, (box.v1 - box.v0) / 16);
+  for (int v = box.v1; v >= box.v0 + (box.v1 - box.v0) / 2; v -= step) {
+    for (const auto& [a, b] : post_runs(image, camera, box, v, params)) {
+      const int u = (a + b) / 2;
+      if (std::any_of(hits.begin(), hits.end(), [&](const PostHit& h) { return std::abs(h.u - u) < 2 * (b - a + 1); })) continue;
+      // Walk down to the foot: the last white pixel of the column.
+      int foot = v;
+      while (foot + 1 < image.height &&
+             internal::is_white(image.at(u, foot + 1), params.color, params.goal_post.white_y_min)) {
+        ++foot;
+      }
+      if (foot + 1 >= image.height) continue;  // the foot is cut off: no ground point
+      if (!rises(image, u, foot, b - a + 1, params)) continue;
+      hits.push_back({static_cast<double>(u), foot + 0.5});
+    }
+  }
+  return hits;
+}
+
+bool could_hold_posts(const MovingObjectCandidate& c, const DetectionParams& params) {
+  // A post reaches above the field boundary (or out of the image's top).
+  return static_cast<double>(c.white_share) >= params.goal_post.min_white_share && (c.cuts_boundary != 0 || c.v0 == 0);
+}
+
+// --- robots -----------------------------------------------------------------
+
+/// The team whose jersey colour covers enough of the box, or 0.
+std::uint8_t jersey_team(const MovingObjectCandidate& c, const YuyvView& image, const RobotParams& rp) {
+  if (!image.valid()) return 0;
+  std::uint8_t best = 0;
+  double best_share = rp.min_jersey_share;
+  for (std::size_t t = 0; t < rp.jerseys.size(); ++t) {
+    const auto& j = rp.jerseys[t];
+    if (j.size() != 2) continue;
+    const double s = internal::share(image, box_of(c), 2, [&](const YuyvView::Yuv& p) {
+      return std::abs(p.u - j[0]) <= rp.jersey_chroma_tolerance && std::abs(p.v - j[1]) <= rp.jersey_chroma_tolerance;
+    });
+    if (s > best_share) {
+      best_share = s;
+      best = static_cast<std::uint8_t>(t + 1);
+    }
+  }
+  return best;
+}
+
+/// Whether the carpet shows just below the box: a robot's feet stand on the
+/// field, while a robot whose feet another one hides ends on that one.
+bool stands_on_field(const MovingObjectCandidate& c, const YuyvView& image, const DetectionParams& params) {
+  if (!image.valid()) return true;  // cannot tell
+  const int v0 = c.v1 + 2, v1 = c.v1 + 5;
+  if (v1 >= image.height) return false;
+  const int margin = (c.u1 - c.u0) / 4;
+  const Box below{c.u0 + margin, v0, c.u1 - margin, v1};
+  return internal::share(image, below, 1, [&](const YuyvView::Yuv& p) { return internal::is_field(p, params.color); }) >=
+         params.robots.min_green_below;
+}
+
+std::optional<DetectedRobot> robot_from(const MovingObjectCandidate& c, const core::CameraModel& camera,
+                                        const YuyvView& image, const DetectionParams& params) {
+  const auto& rp = params.robots;
+  if (!c.ground_valid || c.v1 + 2 >= camera.height()) return std::nullopt;  // feet not in view
+  const Eigen::Vector2d foot = c.ground.vec();
+  if (foot.norm() > rp.max_range_mm || foot.norm() < 1.0) return std::nullopt;
+  const double fx = camera.intrinsics().fx;
+  const double dist = camera_distance(camera, {foot.x(), foot.y(), 0.0});
+  // Height in the image against a standing robot's at that distance.
+  const auto head = camera.project(core::Point3<core::RobotFrame>(foot.x(), foot.y(), rp.height_mm));
+  const auto sole = camera.ground_to_pixel(c.ground);
+  if (!head || !sole) return std::nullopt;
+  const double expected_h = std::abs(sole->y() - head->y());
+  const double ratio = box_height(c) / std::max(1.0, expected_h);
+  const bool cut_at_top = c.v0 <= 1;
+  if (ratio > rp.max_height_ratio || (!cut_at_top && ratio < rp.min_height_ratio)) return std::nullopt;
+  const double width_mm = box_width(c) * dist / fx;
+  if (width_mm < rp.min_width_mm || width_mm > rp.max_width_mm) return std::nullopt;
+  if (!stands_on_field(c, image, params)) return std::nullopt;
+  if (static_cast<double>(c.white_share) < rp.min_white_share || static_cast<double>(c.black_share) > rp.max_black_share) return std::nullopt;
+
+  DetectedRobot r;
+  r.team = jersey_team(c, image, rp);
+  // The foot point is the feet's front edge: the robot stands behind it.
+  const Eigen::Vector2d centre = foot + rp.foot_offset_mm * foot.normalized();
+  r.position = RobotPoint(centre);
+  r.u0 = c.u0;
+  r.v0 = c.v0;
+  r.u1 = c.u1;
+  r.v1 = c.v1;
+  const double shape = std::clamp(1.0 - std::abs(std::log(cut_at_top ? 1.0 : ratio)), 0.0, 1.0);
+  r.score = static_cast<float>(0.5 + 0.3 * shape + (r.team != 0 ? 0.2 : 0.0));
+  if (static_cast<double>(r.score) < rp.min_score) return std::nullopt;
+  r.measurement = measure(r.position, params.robot_noise, fx);
+  return r;
+}
+
+void add_post(Detections& out, const PostHit& hit, const core::CameraModel& camera, const DetectionParams& params) {
+  if (out.landmark_count >= Detections::kMaxLandmarks) return;
+  const auto ground = camera.pixel_to_ground(hit.u, hit.v);
+  if (!ground) return;
+  // The foot pixel is the post's front; its centre is a radius behind.
+  const Eigen::Vector2d front = ground->vec();
+  const Eigen::Vector2d centre = front + 0.5 * params.goal_post.diameter_mm * front.normalized();
+  DetectedLandmark& l = out.landmarks[out.landmark_count++];
+  l.kind = LandmarkKind::goal_post;
+  l.position = RobotPoint(centre);
+  l.score = 0.8f;
+  l.measurement = measure(l.position, params.landmark_noise, camera.intrinsics().fx);
+}
+
+}  // namespace
+
+void detect_objects(const MovingObjectCandidates& candidates, const core::CameraModel& camera,
+                    const YuyvView& image, const DetectionParams& params, Detections& out) {
+  const std::size_t n = std::min<std::size_t>(candidates.count, MovingObjectCandidates::kMax);
+  std::vector<char> used(n, 0);
+  // The ball: the candidate that fits a ball's size best.
+  std::optional<BallHypothesis> best_ball;
+  std::size_t ball_index = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    auto h = ball_from(candidates.candidates[i], camera, params);
+    if (h && (!best_ball || h->error < best_ball->error)) {
+      best_ball = h;
+      ball_index = i;
+    }
+  }
+  out.ball = best_ball ? best_ball->ball : DetectedBall{};
+  if (ball_index < n) used[ball_index] = 1;
+  // Goal posts: white columns of a post's width in candidates cutting the boundary.
+  if (image.valid()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& c = candidates.candidates[i];
+      if (used[i] || !could_hold_posts(c, params)) continue;
+      const auto hits = posts_in(c, image, camera, params);
+      for (const auto& hit : hits) add_post(out, hit, camera, params);
+      // A region holding a post is the goal (perhaps with the net), not a robot.
+      if (!hits.empty()) used[i] = 1;
+    }
+  }
+  out.robot_count = 0;
+  for (std::size_t i = 0; i < n && out.robot_count < Detections::kMaxRobots; ++i) {
+    if (used[i]) continue;
+    if (auto r = robot_from(candidates.candidates[i], camera, image, params)) out.robots[out.robot_count++] = *r;
+  }
+}
+
+void detect(const LineCandidates& lines, const MovingObjectCandidates& objects, const core::CameraModel& camera,
+            const YuyvView& image, const DetectionParams& params, Detections& out) {
+  out = Detections{};
+  detect_field_features(lines, camera, image, params, out);
+  detect_objects(objects, camera, image, params, out);
+}
+
+}  // namespace slat::perception::detection
