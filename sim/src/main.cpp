@@ -11,7 +11,9 @@
 #include <map>
 
 #include "slat/core/nao_kinematics.hpp"
+#include "slat/behavior/board.hpp"
 #include "slat/motion/board.hpp"
+#include "slat/perception/board.hpp"
 #include "slat/runtime/process.hpp"
 #include "slat/shm/camera_image.hpp"
 #include "slat/sim/render/renderer.hpp"
@@ -67,7 +69,28 @@ struct StackRobot {
   std::optional<motion::MotionState> latest;
   double next_frame_s = 0;  // staggered per robot: one render per tick at most
   double last_head_yaw = 0;
+  // What the robot itself believes and decides, recorded for the run folder.
+  std::optional<shm::BoardReader> behavior_reader;
+  std::optional<shm::EntryReader<behavior::BehaviorStatus>> behavior_status;
+  std::uint64_t behavior_seen = 0;
+  std::unique_ptr<sim::TumWriter> estimate_tum;
+  std::optional<shm::BoardReader> perception_reader;
+  std::optional<shm::EntryReader<perception::FrameInfo>> perception_frame;
+  std::uint64_t perception_seen = 0;
+  std::ofstream keyframes;
 };
+
+/// Opens a board of a robot process once it exists (typed entries checked).
+template <class Open>
+bool ensure_open(std::optional<shm::BoardReader>& reader, const Open& open) {
+  if (reader) return true;
+  try {
+    reader = open();
+  } catch (const shm::BoardNotFound&) {
+    return false;
+  }
+  return true;
+}
 
 struct AckWait {
   runtime::Phase phase;
@@ -135,6 +158,8 @@ class Simulation {
   void open_run_folder() {
     fs::create_directories(options_.out / "truth");
     fs::create_directories(options_.out / "odometry");
+    fs::create_directories(options_.out / "estimate");
+    fs::create_directories(options_.out / "keyframes");
     visibility_.open(options_.out / "truth" / "visibility.jsonl");
     if (!visibility_) throw std::runtime_error("cannot write to " + options_.out.string());
   }
@@ -150,8 +175,10 @@ class Simulation {
     s.upper = s.camera_board->ring<shm::CameraImage>("upper");
     s.lower = s.camera_board->ring<shm::CameraImage>("lower");
     s.next_frame_s = static_cast<double>(stack_.size()) * kTick_s;
-    s.odometry_tum = std::make_unique<sim::TumWriter>(
-        options_.out / "odometry" / ("robot_" + robot_id(r.config.team, r.config.player) + ".tum"));
+    const std::string id = robot_id(r.config.team, r.config.player);
+    s.odometry_tum = std::make_unique<sim::TumWriter>(options_.out / "odometry" / ("robot_" + id + ".tum"));
+    s.estimate_tum = std::make_unique<sim::TumWriter>(options_.out / "estimate" / ("robot_" + id + ".tum"));
+    s.keyframes.open(options_.out / "keyframes" / ("robot_" + id + ".jsonl"));
     stack_.push_back(std::move(s));
     for (const auto& kind : options_.expect) {
       AckWait w{phase_of(kind), kind, std::nullopt, {}};
@@ -212,7 +239,45 @@ class Simulation {
     truth.ball_velocity_mm_s = {world_.ball().velocity_mm_s.x(), world_.ball().velocity_mm_s.y()};
     truth_.write(truth, sim_now_);
     ball_tum_->write(t, core::RobotPose(world_.ball().position, 0.0));
-    for (auto& s : stack_) write_odometry(s, t, dt_s);
+    for (auto& s : stack_) {
+      write_odometry(s, t, dt_s);
+      record_robot(s, t);
+    }
+  }
+
+  /// The robot's own estimate (behavior's believed pose) and the perception
+  /// gate's decision per frame.
+  void record_robot(StackRobot& s, double t) {
+    const auto& robot = world_.robots()[s.index].config;
+    if (ensure_open(s.behavior_reader, [&] {
+          return shm::BoardReader::open(ctx_.board(std::string(behavior::kBoard), robot.team, robot.player),
+                                        behavior::board_layout());
+        })) {
+      if (!s.behavior_status) s.behavior_status = s.behavior_reader->latest<behavior::BehaviorStatus>("status");
+      if (s.behavior_status->version() > s.behavior_seen) {
+        if (const auto status = s.behavior_status->read()) {
+          s.behavior_seen = status->info.version;
+          s.estimate_tum->write(t, status->value.believed_pose);
+        }
+      }
+    }
+    if (ensure_open(s.perception_reader, [&] {
+          return shm::BoardReader::open(ctx_.board(std::string(perception::kBoard), robot.team, robot.player),
+                                        perception::board_layout());
+        })) {
+      if (!s.perception_frame) s.perception_frame = s.perception_reader->latest<perception::FrameInfo>("frame");
+      if (s.perception_frame->version() > s.perception_seen) {
+        if (const auto frame = s.perception_frame->read()) {
+          s.perception_seen = frame->info.version;
+          s.keyframes << nlohmann::json{{"t", std::round(t * 1000) / 1000},
+                                        {"frame", frame->value.frame_number},
+                                        {"camera", frame->value.camera},
+                                        {"keyframe", frame->value.keyframe}}
+                             .dump()
+                      << '\n';
+        }
+      }
+    }
   }
 
   void write_odometry(StackRobot& s, double t, double dt_s) {

@@ -101,7 +101,8 @@ TEST(Team, StartsAndStopsWithNothingLeftBehind) {
   EXPECT_EQ(processes_in_namespace(ns.name()), 0);
   for (const char* file : {"summary.json", "sim-summary.json", "events.json", "scenario.yaml",
                            "truth/robot_1_1.tum", "truth/robot_2_1.tum", "truth/ball.tum",
-                           "truth/visibility.jsonl", "odometry/robot_1_1.tum", "logs/sim.log",
+                           "truth/visibility.jsonl", "odometry/robot_1_1.tum", "estimate/robot_1_1.tum",
+                           "keyframes/robot_1_1.jsonl", "logs/sim.log",
                            "logs/motion-1-1.log", "logs/behavior-1-1.log", "logs/supervisor.log"}) {
     EXPECT_TRUE(fs::exists(out / file)) << file;
   }
