@@ -21,3 +21,20 @@ endif()
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE slat::sim_render benchmark::benchmark)
 slat_warnings(bench_render)
+
+# bench_preprocessing: image preprocessing per frame, stage by stage (perception/preprocessing).
+add_executable(bench_preprocessing bench_preprocessing.cpp)
+target_link_libraries(bench_preprocessing PRIVATE slat::perception_preprocessing slat::sim_render opencv_imgcodecs benchmark::benchmark)
+target_compile_definitions(bench_preprocessing PRIVATE SLAT_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+slat_warnings(bench_preprocessing)
+
+# bench_detection: object detection per frame (perception/detection) on rendered
+# frames, with truth candidates and, when built, the preprocessing's.
+add_executable(bench_detection bench_detection.cpp ${PROJECT_SOURCE_DIR}/tests/perception/detection/harness.cpp)
+target_link_libraries(bench_detection PRIVATE slat::perception_detection slat::sim_render benchmark::benchmark)
+target_compile_definitions(bench_detection PRIVATE SLAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET slat::perception_preprocessing)
+  target_link_libraries(bench_detection PRIVATE slat::perception_preprocessing)
+  target_compile_definitions(bench_detection PRIVATE SLAT_BENCH_WITH_PREPROCESSING)
+endif()
+slat_warnings(bench_detection)

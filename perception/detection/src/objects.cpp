@@ -180,7 +180,10 @@ std::optional<DetectedRobot> robot_from(const MovingObjectCandidate& c, const co
   if (!head || !sole) return std::nullopt;
   const double expected_h = std::abs(sole->y() - head->y());
   const double ratio = box_height(c) / std::max(1.0, expected_h);
-  const bool cut_at_top = c.v0 <= 1;
+  // A region cut off at the image's top, or at the field boundary (the
+  // preprocessing looks below it only, and a near robot's head rises above
+  // it), can be shorter than a robot, never taller.
+  const bool cut_at_top = c.v0 <= 1 || c.cuts_boundary != 0;
   if (ratio > rp.max_height_ratio || (!cut_at_top && ratio < rp.min_height_ratio)) return std::nullopt;
   const double width_mm = box_width(c) * dist / fx;
   if (width_mm < rp.min_width_mm || width_mm > rp.max_width_mm) return std::nullopt;
