@@ -48,7 +48,10 @@ std::vector<ColumnPoint> drop_spikes(const std::vector<ColumnPoint>& points, flo
       if (j != i) around[n++] = points[j].v;
     }
     if (n >= 2) {
-      std::sort(around.begin(), around.begin() + static_cast<std::ptrdiff_t>(n));
+      // Insertion sort of at most four values.
+      for (std::size_t a = 1; a < n; ++a) {
+        for (std::size_t b = a; b > 0 && around[b - 1] > around[b]; --b) std::swap(around[b - 1], around[b]);
+      }
       const float median = around[n / 2];
       if (points[i].v < median - spike_px) continue;
     }

@@ -126,8 +126,13 @@ std::vector<Component> connected_components(CellGrid& g) {
   return out;
 }
 
+/// Fragments of one robot are stacked (feet, legs, jersey, head): they share
+/// columns and leave at most a small vertical gap. Side-by-side blobs (balls
+/// next to each other, a robot next to a post) stay apart.
 bool near(const Component& a, const Component& b, int gap) {
-  return a.c0 <= b.c1 + gap && b.c0 <= a.c1 + gap && a.r0 <= b.r1 + gap && b.r0 <= a.r1 + gap;
+  const int overlap = std::min(a.c1, b.c1) - std::max(a.c0, b.c0) + 1;
+  const int narrower = std::min(a.c1 - a.c0, b.c1 - b.c0) + 1;
+  return 2 * overlap >= narrower && a.r0 <= b.r1 + gap + 1 && b.r0 <= a.r1 + gap + 1;
 }
 
 void absorb(Component& a, const Component& b) {
@@ -166,11 +171,14 @@ void merge_fragments(std::vector<Component>& comps, int gap) {
   }
 }
 
-/// The lowest non-field row under the component's bottom cells: the cells
-/// only say which 8 rows hold the foot.
+/// The lowest non-field row under the component's bottom cells. White cells
+/// make no component (lines are white), so a robot's white shins hang below
+/// its grey knees: follow non-field pixels down, at most the component's
+/// height again.
 int foot_row(const ClassImage& img, const CellGrid& g, const Component& comp) {
   const int row_begin = comp.r1 * g.cell_rows;
-  const int row_end = std::min(img.height, row_begin + 2 * g.cell_rows);
+  const int reach = std::max(2, comp.r1 - comp.r0 + 1) * g.cell_rows;
+  const int row_end = std::min(img.height, row_begin + reach);
   int foot = row_begin + g.cell_rows - 1;
   for (int pair = comp.bottom_c0 * g.cell_pairs; pair < (comp.bottom_c1 + 1) * g.cell_pairs; ++pair) {
     int field_run = 0;

@@ -111,7 +111,22 @@ void Preprocessor::run(const YuyvView& frame, const core::CameraModel& camera,
   out.lines_ms = ms_since(t);
   t = clock::now();
   out.objects = find_moving_objects(classes_, out.boundary, camera, params_.objects);
+  remove_lines_in_objects(out.lines, out.objects);
   out.objects_ms = ms_since(t);
+}
+
+void remove_lines_in_objects(LineCandidates& lines, const MovingObjectCandidates& objects) {
+  std::uint32_t kept = 0;
+  for (std::uint32_t i = 0; i < lines.count; ++i) {
+    const Pixel& p = lines.points[i].pixel;
+    bool inside = false;
+    for (std::uint32_t k = 0; k < objects.count && !inside; ++k) {
+      const auto& o = objects.candidates[k];
+      inside = p.u >= o.u0 && p.u <= o.u1 && p.v >= o.v0 && p.v <= o.v1;
+    }
+    if (!inside) lines.points[kept++] = lines.points[i];
+  }
+  lines.count = kept;
 }
 
 }  // namespace slat::perception::preprocessing

@@ -144,6 +144,10 @@ MovingObjectCandidates find_moving_objects(const ClassImage& image, const FieldB
                                            const core::CameraModel& camera,
                                            const ObjectParams& params = {});
 
+/// Drops line candidates inside a moving-object box (a robot's white shins
+/// between green look like a line to the scans), keeping their order.
+void remove_lines_in_objects(LineCandidates& lines, const MovingObjectCandidates& objects);
+
 // --- all stages ----------------------------------------------------------
 
 struct PreprocessingParams {
