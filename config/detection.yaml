@@ -54,8 +54,8 @@ goal_post:
   min_width_ratio: 0.5
   max_width_ratio: 2.5
   min_white_share: 0.3
-  min_height_ratio: 2.0
-  white_y_min: 215
+  min_rise_mm: 680         # unbroken white column from the foot this high (robots: 575)
+  white_y_min: 175
 
 robots:
   height_mm: 575

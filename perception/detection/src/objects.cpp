@@ -94,14 +94,21 @@ std::vector<std::pair<int, int>> post_runs(const YuyvView& image, const core::Ca
   return runs;
 }
 
-/// A post rises as a white column of at least min_height_ratio widths from its foot.
-bool rises(const YuyvView& image, int u, int foot_v, int width, const DetectionParams& params) {
-  const int needed = static_cast<int>(params.goal_post.min_height_ratio * std::max(width, 2));
+/// A post rises as an unbroken white column from its foot to above a
+/// robot's height (or out of the image); a robot's white parts are broken by
+/// its grey joints and its jersey.
+bool rises(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v, const DetectionParams& params) {
+  const auto ground = camera.pixel_to_ground(u, foot_v + 0.5);
+  if (!ground) return false;
+  const auto top = camera.project(core::Point3<core::RobotFrame>(ground->x, ground->y, params.goal_post.min_rise_mm));
+  if (!top) return false;
+  const int top_v = std::max(0, static_cast<int>(std::lround(top->y())));
+  if (foot_v - top_v < 4) return false;
   int white = 0;
-  for (int v = foot_v; v >= std::max(0, foot_v - needed); --v) {
+  for (int v = foot_v; v >= top_v; --v) {
     white += internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min) ? 1 : 0;
   }
-  return white >= static_cast<int>(0.8 * needed);
+  return white >= static_cast<int>(0.85 * (foot_v - top_v + 1));
 }
 
 std::vector<PostHit> posts_in(const MovingObjectCandidate& c, const YuyvView& image, const core::CameraModel& camera,
@@ -121,7 +128,7 @@ std::vector<PostHit> posts_in(const MovingObjectCandidate& c, const YuyvView& im
         ++foot;
       }
       if (foot + 1 >= image.height) continue;  // the foot is cut off: no ground point
-      if (!rises(image, u, foot, b - a + 1, params)) continue;
+      if (!rises(image, camera, u, foot, params)) continue;
       hits.push_back({static_cast<double>(u), foot + 0.5});
     }
   }
@@ -166,10 +173,48 @@ bool stands_on_field(const MovingObjectCandidate& c, const YuyvView& image, cons
          params.robots.min_green_below;
 }
 
-std::optional<DetectedRobot> robot_from(const MovingObjectCandidate& c, const core::CameraModel& camera,
+/// The row where the robot meets the carpet: from the region's bottom down
+/// while the box's middle columns still show no carpet (a segmentation may
+/// cut a robot short at its white shins, or split off its feet). nullopt if
+/// that runs out of the image (the feet are not in view).
+std::optional<int> foot_row(const MovingObjectCandidate& c, const YuyvView& image, const DetectionParams& params) {
+  if (!image.valid()) return c.v1;
+  const int margin = (c.u1 - c.u0) / 4;
+  const int limit = std::min(image.height - 1, c.v1 + 2 * (c.v1 - c.v0 + 1) + 8);
+  auto field = [&](const YuyvView::Yuv& p) { return internal::is_field(p, params.color); };
+  int v = c.v1;
+  while (v < limit && internal::share(image, Box{c.u0 + margin, v + 1, c.u1 - margin, v + 1}, 1, field) < 0.7) ++v;
+  if (v >= limit || v + 3 >= image.height) return std::nullopt;
+  return v;
+}
+
+/// Whether the carpet shows beside the feet (on either side, the other may
+/// be another robot): a robot stands on the field, a region of the room
+/// above it that reaches down to the carpet does not.
+bool carpet_beside(const MovingObjectCandidate& c, const YuyvView& image, const DetectionParams& params) {
+  if (!image.valid()) return true;
+  const int w = std::max(4, (c.u1 - c.u0 + 1) / 4);
+  const int v1 = c.v1 - 1, v0 = std::max(0, c.v1 - 1 - std::max(2, (c.v1 - c.v0 + 1) / 8));
+  auto field = [&](const YuyvView::Yuv& p) { return internal::is_field(p, params.color); };
+  bool seen = false, carpet = false;
+  for (const Box side : {Box{c.u0 - w, v0, c.u0 - 1, v1}, Box{c.u1 + 1, v0, c.u1 + w, v1}}) {
+    if (side.u0 < 0 || side.u1 >= image.width) continue;
+    seen = true;
+    carpet = carpet || internal::share(image, side, 1, field) >= 0.5;
+  }
+  return !seen || carpet;
+}
+
+std::optional<DetectedRobot> robot_from(MovingObjectCandidate c, const core::CameraModel& camera,
                                         const YuyvView& image, const DetectionParams& params) {
   const auto& rp = params.robots;
-  if (!c.ground_valid || c.v1 + 2 >= camera.height()) return std::nullopt;  // feet not in view
+  const auto foot_v = foot_row(c, image, params);
+  if (!foot_v) return std::nullopt;
+  c.v1 = static_cast<std::uint16_t>(*foot_v);
+  // The foot point from the image: the box's centre column at the foot row.
+  const auto ground = camera.pixel_to_ground(0.5 * (c.u0 + c.u1), *foot_v + 0.5);
+  if (!ground || c.v1 + 2 >= camera.height()) return std::nullopt;
+  c.ground = *ground;
   const Eigen::Vector2d foot = c.ground.vec();
   if (foot.norm() > rp.max_range_mm || foot.norm() < 1.0) return std::nullopt;
   const double fx = camera.intrinsics().fx;
@@ -187,7 +232,7 @@ std::optional<DetectedRobot> robot_from(const MovingObjectCandidate& c, const co
   if (ratio > rp.max_height_ratio || (!cut_at_top && ratio < rp.min_height_ratio)) return std::nullopt;
   const double width_mm = box_width(c) * dist / fx;
   if (width_mm < rp.min_width_mm || width_mm > rp.max_width_mm) return std::nullopt;
-  if (!stands_on_field(c, image, params)) return std::nullopt;
+  if (!stands_on_field(c, image, params) || !carpet_beside(c, image, params)) return std::nullopt;
   if (static_cast<double>(c.white_share) < rp.min_white_share || static_cast<double>(c.black_share) > rp.max_black_share) return std::nullopt;
 
   DetectedRobot r;
@@ -204,6 +249,16 @@ std::optional<DetectedRobot> robot_from(const MovingObjectCandidate& c, const co
   if (static_cast<double>(r.score) < rp.min_score) return std::nullopt;
   r.measurement = measure(r.position, params.robot_noise, fx);
   return r;
+}
+
+/// Fragments of one robot (legs, jersey, arms as separate regions) find the
+/// same feet: keep the first.
+bool duplicate(const DetectedRobot& r, const Detections& out) {
+  for (std::uint32_t i = 0; i < out.robot_count; ++i) {
+    const double d = (out.robots[i].position.vec() - r.position.vec()).norm();
+    if (d < 150.0 + 0.1 * r.position.norm()) return true;
+  }
+  return false;
 }
 
 void add_post(Detections& out, const PostHit& hit, const core::CameraModel& camera, const DetectionParams& params) {
@@ -252,7 +307,8 @@ void detect_objects(const MovingObjectCandidates& candidates, const core::Camera
   out.robot_count = 0;
   for (std::size_t i = 0; i < n && out.robot_count < Detections::kMaxRobots; ++i) {
     if (used[i]) continue;
-    if (auto r = robot_from(candidates.candidates[i], camera, image, params)) out.robots[out.robot_count++] = *r;
+    const auto r = robot_from(candidates.candidates[i], camera, image, params);
+    if (r && !duplicate(*r, out)) out.robots[out.robot_count++] = *r;
   }
 }
 

@@ -79,7 +79,7 @@ void read_post(const ConfigNode& n, GoalPostParams& p) {
   read(n, "min_width_ratio", p.min_width_ratio);
   read(n, "max_width_ratio", p.max_width_ratio);
   read(n, "min_white_share", p.min_white_share);
-  read(n, "min_height_ratio", p.min_height_ratio);
+  read(n, "min_rise_mm", p.min_rise_mm);
   read(n, "white_y_min", p.white_y_min);
 }
 

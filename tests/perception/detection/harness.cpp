@@ -326,6 +326,9 @@ void Scores::add(const Frame& f, const Detections& det) {
                               r.box.v1 + 3 < f.camera.height();
     if (!r.ground_point_in_image || r.visible_fraction < 0.5 || !feet_visible || g.norm() > 4000.0) continue;
     ++robots_truth;
+    if (!match(g) && std::getenv("DETDBG")) {
+      std::fprintf(stderr, "MISSED robot box %d %d %d %d at %.0f %.0f\n", r.box.u0, r.box.v0, r.box.u1, r.box.v1, g.x(), g.y());
+    }
     if (const DetectedRobot* d = match(g)) {
       ++robots_found;
       robot_rel_error.push_back((d->position.vec() - g).norm() / g.norm());
@@ -347,6 +350,11 @@ void Scores::add(const Frame& f, const Detections& det) {
     if (!real && std::getenv("DETDBG")) {
       std::fprintf(stderr, "FP robot box %d %d %d %d at %.0f %.0f\n", det.robots[i].u0, det.robots[i].v0,
                    det.robots[i].u1, det.robots[i].v1, p.x(), p.y());
+      for (const auto& r : f.truth.robots) {
+        const Eigen::Vector2d g = f.to_robot(r.ground_point).vec();
+        std::fprintf(stderr, "   truth box %d %d %d %d at %.0f %.0f vis %.2f\n", r.box.u0, r.box.v0, r.box.u1, r.box.v1,
+                     g.x(), g.y(), r.visible_fraction);
+      }
     }
   }
   // Ball.

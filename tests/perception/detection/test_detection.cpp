@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -124,7 +125,11 @@ TEST(DetectionAccuracy, OnRenderedFramesFromTruthCandidates) {
     const auto t0 = std::chrono::steady_clock::now();
     detect(lines, objects, frame.camera, frame.view(), params, det);
     detect_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const int fp_before = scores.robot_detections - scores.robot_true_detections;
     scores.add(frame, det);
+    if (std::getenv("DETDBG") && scores.robot_detections - scores.robot_true_detections > fp_before) {
+      std::cerr << "seed " << seed << " has a false robot\n";
+    }
   }
   std::cout << "[detection accuracy, " << kFrames << " rendered frames, truth candidates]\n"
             << scores.report() << "mean detection time " << detect_ms / kFrames << " ms (this build)\n";

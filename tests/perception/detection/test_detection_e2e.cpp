@@ -15,8 +15,9 @@ namespace {
 
 TEST(DetectionEndToEnd, PreprocessingCandidatesOnRenderedFrames) {
   const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
-  auto params = DetectionParams::load(config);
-  params.robots.foot_offset_mm = 0.0;  // the preprocessing already moves the foot to the robot's centre
+  // Detection finds the feet in the image itself (and adds its own foot
+  // offset), so the preprocessing's foot shift does not add up.
+  const auto params = DetectionParams::load(config);
   preprocessing::Preprocessor pre(preprocessing::ColorTable::load(config));
   test::Scores scores;
   constexpr std::uint32_t kFrames = 100;

@@ -80,8 +80,8 @@ struct GoalPostParams {
   double min_width_ratio = 0.5;  // image width / expected width
   double max_width_ratio = 2.5;
   double min_white_share = 0.3;   // of the candidate region (posts, bar and net)
-  double min_height_ratio = 2.0;  // white column above the foot, in post widths
-  int white_y_min = 215;          // brighter than the net and the robots' shells
+  double min_rise_mm = 680.0;     // the white column reaches this high (robots are 575 mm)
+  int white_y_min = 175;          // posts in shade too
 };
 
 struct RobotParams {
