@@ -47,6 +47,7 @@ penalty_mark:
   min_distance_to_line_mm: 250
   min_white_share: 0.35
   max_ring_white_share: 0.12
+  min_ring_field_share: 0.75  # the ring around the mark is carpet
   max_range_mm: 5000
 
 goal_post:

@@ -69,14 +69,26 @@ bool looks_like_mark(const YuyvView& image, const core::CameraModel& camera, con
   const internal::Box clipped = inner->clipped(image.width, image.height);
   if (clipped.empty() || clipped.u0 != inner->u0 || clipped.u1 != inner->u1) return false;
   auto white = [&](const YuyvView::Yuv& p) { return internal::is_white(p, params.color); };
+  auto field = [&](const YuyvView::Yuv& p) { return internal::is_field(p, params.color); };
   const double inside = internal::share(image, *inner, 1, white);
-  // The ring: the outer box's pixels outside the inner box (approximated by
-  // the outer box's share minus the inner's white pixels).
+  // The ring: the outer box's pixels outside the inner box (from the two
+  // boxes' shares). It must be carpet: a robot's foot or the ball is white
+  // too, but stands on grey and white, not on green.
   const double outer_area = (outer->u1 - outer->u0 + 1.0) * (outer->v1 - outer->v0 + 1.0);
   const double inner_area = (inner->u1 - inner->u0 + 1.0) * (inner->v1 - inner->v0 + 1.0);
-  const double outer_white = internal::share(image, *outer, 1, white) * outer_area;
-  const double ring = (outer_white - inside * inner_area) / std::max(1.0, outer_area - inner_area);
-  return inside >= mp.min_white_share && ring <= mp.max_ring_white_share;
+  auto ring_share = [&](auto test) {
+    const double outer_hits = internal::share(image, *outer, 1, test) * outer_area;
+    const double inner_hits = internal::share(image, *inner, 1, test) * inner_area;
+    return (outer_hits - inner_hits) / std::max(1.0, outer_area - inner_area);
+  };
+  // The ball is white on green too, but has black patches.
+  auto black = [&](const YuyvView::Yuv& p) {
+    return p.y <= params.color.black_y_max && std::abs(p.u - 128) <= params.color.black_chroma_max &&
+           std::abs(p.v - 128) <= params.color.black_chroma_max;
+  };
+  const double black_share = internal::share(image, *outer, 1, black);
+  return inside >= mp.min_white_share && black_share < 0.03 && ring_share(white) <= mp.max_ring_white_share &&
+         ring_share(field) >= mp.min_ring_field_share;
 }
 
 /// Small clusters of line points that are on no line and not on the circle.
@@ -109,6 +121,8 @@ void detect_penalty_marks(std::span<const Eigen::Vector2d> points, std::span<con
                           const YuyvView& image, const DetectionParams& params, Detections& out) {
   if (!image.valid()) return;
   for (const auto& seed : mark_seeds(points, lines, circle, params)) {
+    // The centre mark is the same cross: at the circle's centre it is no penalty mark.
+    if (circle && (seed - circle->centre).norm() < 3.0 * params.penalty_mark.size_mm) continue;
     if (looks_like_mark(image, camera, seed, params)) {
       add_landmark(out, LandmarkKind::penalty_mark, seed, 0.0, 0.8, params.landmark_noise,
                    camera.intrinsics().fx);

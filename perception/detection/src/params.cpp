@@ -71,6 +71,7 @@ void read_mark(const ConfigNode& n, PenaltyMarkParams& p) {
   read(n, "min_distance_to_line_mm", p.min_distance_to_line_mm);
   read(n, "min_white_share", p.min_white_share);
   read(n, "max_ring_white_share", p.max_ring_white_share);
+  read(n, "min_ring_field_share", p.min_ring_field_share);
   read(n, "max_range_mm", p.max_range_mm);
 }
 

@@ -3,7 +3,7 @@ slat_test(test_perception_detection
   SOURCES
     test_detection.cpp
     harness.cpp
-  DEPS slat::perception_detection slat::sim_render
+  DEPS slat::perception_detection slat::sim_render opencv_imgcodecs
   LABELS unit
   TIMEOUT 600)
 

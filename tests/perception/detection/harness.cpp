@@ -300,8 +300,19 @@ void Scores::add(const Frame& f, const Detections& det) {
       ++corners;
       corners_right_type += (best < tol && best_type == truth_type(l.kind)) ? 1 : 0;
     } else if (l.kind == LandmarkKind::penalty_mark) {
+      // The centre mark is the same cross (detection cannot tell it from a
+      // penalty mark without the circle): counted apart.
+      if ((f.to_robot(FieldPoint(0.0, 0.0)).vec() - p).norm() < tol) {
+        ++centre_marks;
+        continue;
+      }
       ++marks;
       marks_true += best < tol ? 1 : 0;
+      if (best >= tol && std::getenv("DETDBG")) {
+        const auto px = f.camera.ground_to_pixel(l.position);
+        std::fprintf(stderr, "FP mark at %.0f %.0f px %.0f %.0f nearest true mark %.0f mm\n", p.x(), p.y(),
+                     px ? px->x() : -1.0, px ? px->y() : -1.0, best);
+      }
     } else if (l.kind == LandmarkKind::goal_post) {
       ++posts;
       posts_true += best < tol ? 1 : 0;
@@ -392,7 +403,7 @@ std::string Scores::report() const {
     << ", error/distance median " << 100.0 * percentile(ball_rel_error, 0.5) << "%, p95 "
     << 100.0 * percentile(ball_rel_error, 0.95) << "%, max " << 100.0 * percentile(ball_rel_error, 1.0) << "%\n";
   s << "corners: " << corners_right_type << "/" << corners << " at a true corner of the same type; penalty marks "
-    << marks_true << "/" << marks << " true; goal posts " << posts_true << "/" << posts << " true\n";
+    << marks_true << "/" << marks << " true (" << centre_marks << " more on the centre mark); goal posts " << posts_true << "/" << posts << " true\n";
   return s.str();
 }
 

@@ -53,7 +53,7 @@ struct Scores {
   std::vector<double> ball_rel_error;
   int balls_truth = 0, balls_found = 0, balls_false = 0;
   int corners = 0, corners_right_type = 0;
-  int marks = 0, marks_true = 0, posts = 0, posts_true = 0;
+  int marks = 0, marks_true = 0, centre_marks = 0, posts = 0, posts_true = 0;
 
   void add(const Frame& frame, const Detections& detections);
   std::string report() const;

@@ -5,6 +5,10 @@
 
 #include "slat/core/config.hpp"
 #include "slat/perception/detection/field_features.hpp"
+#include "slat/sim/render/yuyv.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <gtest/gtest.h>
 
@@ -126,9 +130,21 @@ TEST(DetectionAccuracy, OnRenderedFramesFromTruthCandidates) {
     detect(lines, objects, frame.camera, frame.view(), params, det);
     detect_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const int fp_before = scores.robot_detections - scores.robot_true_detections;
+    const int fp_marks_before = scores.marks - scores.marks_true;
     scores.add(frame, det);
     if (std::getenv("DETDBG") && scores.robot_detections - scores.robot_true_detections > fp_before) {
       std::cerr << "seed " << seed << " has a false robot\n";
+    }
+    if (std::getenv("DETDBG") && scores.marks - scores.marks_true > fp_marks_before) {
+      std::cerr << "seed " << seed << " has a false mark\n";
+      cv::Mat bgr = sim::render::yuyv_to_bgr(frame.yuyv, frame.camera.width(), frame.camera.height());
+      for (std::uint32_t i = 0; i < det.landmark_count; ++i) {
+        if (det.landmarks[i].kind != LandmarkKind::penalty_mark) continue;
+        if (const auto px = frame.camera.ground_to_pixel(det.landmarks[i].position)) {
+          cv::circle(bgr, {static_cast<int>(px->x()), static_cast<int>(px->y())}, 12, {0, 0, 255}, 1);
+        }
+      }
+      cv::imwrite("/tmp/det_mark_" + std::to_string(seed) + ".png", bgr);
     }
   }
   std::cout << "[detection accuracy, " << kFrames << " rendered frames, truth candidates]\n"
