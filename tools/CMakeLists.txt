@@ -1,2 +1,3 @@
 add_subdirectory(inspect)
 add_subdirectory(team)
+add_subdirectory(perception)

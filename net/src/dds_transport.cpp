@@ -22,7 +22,7 @@ namespace slat::net {
 
 namespace dds = eprosima::fastdds::dds;
 
-std::string team_partition(int team) { return "team" + std::to_string(team); }
+std::string team_partition(const std::string& ns, int team) { return ns + ".team" + std::to_string(team); }
 
 namespace {
 
@@ -75,9 +75,9 @@ struct DdsTransport::Impl {
     type.register_type(participant);
     auto* topic = participant->create_topic(kTeamTopic, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     dds::PublisherQos pub_qos;
-    pub_qos.partition().push_back(team_partition(s.team).c_str());
+    pub_qos.partition().push_back(team_partition(s.ns, s.team).c_str());
     dds::SubscriberQos sub_qos;
-    sub_qos.partition().push_back(team_partition(s.team).c_str());
+    sub_qos.partition().push_back(team_partition(s.ns, s.team).c_str());
     auto* publisher = participant->create_publisher(pub_qos);
     auto* subscriber = participant->create_subscriber(sub_qos);
     if (!topic || !publisher || !subscriber) throw std::runtime_error("Fast DDS: no topic or publisher");

@@ -145,6 +145,7 @@ std::unique_ptr<net::TeamTransport> make_transport(const runtime::Context& ctx, 
   s.reader_profile = config.reader_profile;
   s.domain_id = config.domain_id;
   s.team = ctx.options().team;
+  s.ns = ctx.options().ns;
   return std::make_unique<net::DdsTransport>(s);
 }
 
@@ -188,7 +189,7 @@ int main(int argc, char** argv) {
     teammates_out.write(tracker.status(), ctx.now());
     game_out.write(game, ctx.now());
     spdlog::info("team {} player {}: domain {}, partition {}, GameController port {}", opts.team, opts.player,
-                 config.domain_id, net::team_partition(opts.team), config.gc_port);
+                 config.domain_id, net::team_partition(opts.ns, opts.team), config.gc_port);
 
     auto cycle = [&] {
       const core::Nanoseconds now = ctx.now();

@@ -44,6 +44,9 @@ std::string robot_id(int team, int player) {
   return std::to_string(team) + "_" + std::to_string(player);
 }
 
+/// The board each robot process writes (net's is the team board).
+std::string board_of(const std::string& process) { return process == "net" ? "team" : process; }
+
 runtime::Phase phase_of(const std::string& kind) {
   if (kind == "motion") return runtime::Phase::motion;
   if (kind == "perception") return runtime::Phase::perception;
@@ -360,7 +363,7 @@ class Simulation {
     for (std::size_t i = 0; i < waits_.size(); ++i) {
       const auto& robot = world_.robots()[wait_robot_[i]];
       auto& w = waits_[i];
-      const auto name = ctx_.board(w.process, robot.config.team, robot.config.player);
+      const auto name = ctx_.board(board_of(w.process), robot.config.team, robot.config.player);
       w.board = shm::BoardReader::wait_open_any(name, core::from_seconds(options_.ack_timeout_s));
       if (!w.board) throw std::runtime_error("lockstep: " + name.segment() + " did not appear");
       w.ack = w.board->latest<runtime::StepAck>(runtime::kStepEntry);

@@ -171,6 +171,7 @@ TEST(NetProcesses, BadMessagesAreCountedAndRejected) {
   settings.profiles_file = std::string(SLAT_SOURCE_DIR) + "/config/dds/profiles.xml";
   settings.domain_id = domain;
   settings.team = team;
+  settings.ns = ns.name();  // the partition slat-net of this namespace listens on
   settings.participant_name = "intruder";
   net::DdsTransport injector(settings);
 

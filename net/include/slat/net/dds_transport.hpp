@@ -17,11 +17,15 @@ struct DdsSettings {
   std::string reader_profile = "slat_team_reader";
   int domain_id = 0;
   int team = 1;
+  /// The board namespace: runs in other namespaces (parallel tests, two
+  /// simulated teams on one host) never hear each other.
+  std::string ns = "slat";
   std::string participant_name = "slat-net";
 };
 
 inline constexpr const char* kTeamTopic = "slat_team";
-std::string team_partition(int team);
+/// One partition per team and board namespace: "<ns>.team<N>".
+std::string team_partition(const std::string& ns, int team);
 
 class DdsTransport final : public TeamTransport {
  public:
