@@ -55,6 +55,7 @@ goal_post:
   min_width_ratio: 0.5
   max_width_ratio: 2.5
   min_white_share: 0.3
+  max_range_mm: 6000        # farther foot points are too imprecise
   min_rise_mm: 680         # unbroken white column from the foot this high (robots: 575)
   white_y_min: 175
 

@@ -102,7 +102,11 @@ bool rises(const YuyvView& image, const core::CameraModel& camera, int u, int fo
   if (!ground) return false;
   const auto top = camera.project(core::Point3<core::RobotFrame>(ground->x, ground->y, params.goal_post.min_rise_mm));
   if (!top) return false;
-  const int top_v = std::max(0, static_cast<int>(std::lround(top->y())));
+  const int full_top_v = static_cast<int>(std::lround(top->y()));
+  // Most of the rise must be in view: a near robot's shin, cut by the image
+  // top, is white all the way up too.
+  if (full_top_v < 0 && foot_v < 0.6 * (foot_v - full_top_v)) return false;
+  const int top_v = std::max(0, full_top_v);
   if (foot_v - top_v < 4) return false;
   int white = 0;
   for (int v = foot_v; v >= top_v; --v) {
@@ -267,6 +271,8 @@ void add_post(Detections& out, const PostHit& hit, const core::CameraModel& came
   if (!ground) return;
   // The foot pixel is the post's front; its centre is a radius behind.
   const Eigen::Vector2d front = ground->vec();
+  // Far away a pixel of the foot row is metres on the ground.
+  if (front.norm() > params.goal_post.max_range_mm) return;
   const Eigen::Vector2d centre = front + 0.5 * params.goal_post.diameter_mm * front.normalized();
   DetectedLandmark& l = out.landmarks[out.landmark_count++];
   l.kind = LandmarkKind::goal_post;

@@ -81,6 +81,7 @@ void read_post(const ConfigNode& n, GoalPostParams& p) {
   read(n, "max_width_ratio", p.max_width_ratio);
   read(n, "min_white_share", p.min_white_share);
   read(n, "min_rise_mm", p.min_rise_mm);
+  read(n, "max_range_mm", p.max_range_mm);
   read(n, "white_y_min", p.white_y_min);
 }
 

@@ -316,6 +316,7 @@ void Scores::add(const Frame& f, const Detections& det) {
     } else if (l.kind == LandmarkKind::goal_post) {
       ++posts;
       posts_true += best < tol ? 1 : 0;
+      if (best >= tol && std::getenv("DETDBG")) std::fprintf(stderr, "FP post at %.0f %.0f (nearest %.0f mm)\n", p.x(), p.y(), best);
     }
   }
   // Robots.

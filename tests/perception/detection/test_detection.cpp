@@ -130,16 +130,16 @@ TEST(DetectionAccuracy, OnRenderedFramesFromTruthCandidates) {
     detect(lines, objects, frame.camera, frame.view(), params, det);
     detect_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const int fp_before = scores.robot_detections - scores.robot_true_detections;
-    const int fp_marks_before = scores.marks - scores.marks_true;
+    const int fp_marks_before = scores.marks - scores.marks_true + scores.posts - scores.posts_true;
     scores.add(frame, det);
     if (std::getenv("DETDBG") && scores.robot_detections - scores.robot_true_detections > fp_before) {
       std::cerr << "seed " << seed << " has a false robot\n";
     }
-    if (std::getenv("DETDBG") && scores.marks - scores.marks_true > fp_marks_before) {
+    if (std::getenv("DETDBG") && scores.marks - scores.marks_true + scores.posts - scores.posts_true > fp_marks_before) {
       std::cerr << "seed " << seed << " has a false mark\n";
       cv::Mat bgr = sim::render::yuyv_to_bgr(frame.yuyv, frame.camera.width(), frame.camera.height());
       for (std::uint32_t i = 0; i < det.landmark_count; ++i) {
-        if (det.landmarks[i].kind != LandmarkKind::penalty_mark) continue;
+        if (det.landmarks[i].kind != LandmarkKind::penalty_mark && det.landmarks[i].kind != LandmarkKind::goal_post) continue;
         if (const auto px = frame.camera.ground_to_pixel(det.landmarks[i].position)) {
           cv::circle(bgr, {static_cast<int>(px->x()), static_cast<int>(px->y())}, 12, {0, 0, 255}, 1);
         }

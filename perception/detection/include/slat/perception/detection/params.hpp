@@ -81,6 +81,7 @@ struct GoalPostParams {
   double min_width_ratio = 0.5;  // image width / expected width
   double max_width_ratio = 2.5;
   double min_white_share = 0.3;   // of the candidate region (posts, bar and net)
+  double max_range_mm = 6000.0;   // farther foot points are too imprecise
   double min_rise_mm = 680.0;     // the white column reaches this high (robots are 575 mm)
   int white_y_min = 175;          // posts in shade too
 };
