@@ -7,8 +7,9 @@ target_link_libraries(slat_perception_representations INTERFACE slat::core slat:
 
 add_subdirectory(camera)
 add_subdirectory(frames)
+add_subdirectory(preprocessing)
 
-foreach(stage preprocessing detection)
+foreach(stage detection)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()
@@ -16,4 +17,5 @@ endforeach()
 
 slat_executable(slat-perception
   SOURCES src/main.cpp
-  DEPS slat::perception_camera slat::perception_frames slat::runtime slat::motion)
+  DEPS slat::perception_camera slat::perception_frames slat::perception_preprocessing slat::runtime
+       slat::motion)

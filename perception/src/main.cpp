@@ -14,6 +14,8 @@
 #include "slat/perception/board.hpp"
 #include "slat/perception/camera/camera_at_frame.hpp"
 #include "slat/perception/frames/frame_source.hpp"
+#include "slat/perception/preprocessing/color_table.hpp"
+#include "slat/perception/preprocessing/preprocessing.hpp"
 #include "slat/runtime/process.hpp"
 
 using namespace slat;
@@ -82,10 +84,14 @@ class Pipeline {
         camera_(o.camera == "lower" ? core::CameraId::lower : core::CameraId::upper),
         board_(ctx.board(std::string(perception::kBoard)), perception::board_layout()),
         source_(open_source(ctx, o, camera_)),
-        body_(ctx, o) {
+        body_(ctx, o),
+        preprocessor_(perception::preprocessing::ColorTable::load(ctx.config_dir())) {
     ctx.attach(board_);
     frame_out_ = board_.latest<perception::FrameInfo>("frame");
     camera_out_ = board_.latest<perception::CameraMatrix>("camera_matrix");
+    boundary_out_ = board_.latest<perception::FieldBoundary>("boundary");
+    lines_out_ = board_.latest<perception::LineCandidates>("lines");
+    moving_out_ = board_.latest<perception::MovingObjectCandidates>("moving");
     timing_out_ = board_.latest<perception::StageTiming>("timing");
   }
 
@@ -116,23 +122,39 @@ class Pipeline {
     perception::StageTiming timing;
     const auto body = body_.at(image.stamp_ns);
     info.camera_valid = body ? 1 : 0;
-    if (body) {
-      const auto intrinsics = cameras_.mount(camera_).intrinsics.scaled(image.width, image.height);
-      const auto model = perception::camera_at(cameras_, camera_, *body, intrinsics);
-      camera_out_.write(perception::to_camera_matrix(model), image.stamp_ns);
+    if (!body) {
+      // No motion data for the frame's time: no camera model, nothing to project.
+      ++unusable_;
+      return;
     }
+    const auto intrinsics = cameras_.mount(camera_).intrinsics.scaled(image.width, image.height);
+    const auto model = perception::camera_at(cameras_, camera_, *body, intrinsics);
     timing.camera_ms = ms_since(start);
+
+    const auto preprocessing_start = std::chrono::steady_clock::now();
+    try {
+      preprocessor_.run({image.pixels(), image.width, image.height}, model, preprocessed_);
+    } catch (const perception::preprocessing::FrameError& e) {
+      ++unusable_;
+      spdlog::warn("frame {}: {}", image.frame_number, e.what());
+      return;
+    }
+    timing.preprocessing_ms = ms_since(preprocessing_start);
     // Until the keyframe gate lands, every frame passes it.
     info.keyframe = 1;
     info.keyframes = ++keyframes_;
     if (!frame.still_valid()) {
-      ++overtaken_;  // the ring slot was reused while we worked on it: drop the results
+      ++unusable_;  // the ring slot was reused while we worked on it: drop the results
       return;
     }
-    info.dropped = source_->dropped() + overtaken_;
+    info.dropped = source_->dropped() + unusable_;
     timing.total_ms = ms_since(start);
-    frame_out_.write(info, image.stamp_ns);
+    camera_out_.write(preprocessed_.camera_matrix, image.stamp_ns);
+    boundary_out_.write(preprocessed_.boundary, image.stamp_ns);
+    lines_out_.write(preprocessed_.lines, image.stamp_ns);
+    moving_out_.write(preprocessed_.objects, image.stamp_ns);
     timing_out_.write(timing, image.stamp_ns);
+    frame_out_.write(info, image.stamp_ns);  // last: readers take it as "this frame is complete"
   }
 
   core::CameraConfig cameras_;
@@ -140,13 +162,18 @@ class Pipeline {
   shm::BoardWriter board_;
   std::unique_ptr<perception::FrameSource> source_;  // first: a bad device fails at once
   BodySource body_;
+  perception::preprocessing::Preprocessor preprocessor_;
+  perception::preprocessing::PreprocessingOutput preprocessed_;
   std::optional<perception::Frame> pending_;
   shm::EntryWriter<perception::FrameInfo> frame_out_;
   shm::EntryWriter<perception::CameraMatrix> camera_out_;
+  shm::EntryWriter<perception::FieldBoundary> boundary_out_;
+  shm::EntryWriter<perception::LineCandidates> lines_out_;
+  shm::EntryWriter<perception::MovingObjectCandidates> moving_out_;
   shm::EntryWriter<perception::StageTiming> timing_out_;
   std::uint64_t processed_ = 0;
   std::uint64_t keyframes_ = 0;
-  std::uint64_t overtaken_ = 0;
+  std::uint64_t unusable_ = 0;  // no motion data, bad frame, or overtaken while processed
 };
 
 }  // namespace

@@ -48,21 +48,4 @@ core::CameraModel camera_at(const core::CameraConfig& cameras, core::CameraId ca
   return {intrinsics, core::camera_extrinsics(cameras, camera, torso, body.head_yaw, body.head_pitch)};
 }
 
-CameraMatrix to_camera_matrix(const core::CameraModel& model) {
-  CameraMatrix m;
-  const auto& k = model.intrinsics();
-  m.width = static_cast<std::uint16_t>(k.width);
-  m.height = static_cast<std::uint16_t>(k.height);
-  m.fx = k.fx;
-  m.fy = k.fy;
-  m.cx = k.cx;
-  m.cy = k.cy;
-  m.extrinsics = model.extrinsics();
-  if (const auto horizon = model.horizon()) {
-    m.horizon_v_left = static_cast<float>(horizon->v_at(0.0).value_or(0.0));
-    m.horizon_v_right = static_cast<float>(horizon->v_at(k.width - 1.0).value_or(0.0));
-  }
-  return m;
-}
-
 }  // namespace slat::perception

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "slat/perception/camera/camera_at_frame.hpp"
+#include "slat/perception/preprocessing/preprocessing.hpp"
 
 using namespace slat;
 
@@ -46,7 +47,7 @@ TEST(CameraMatrix, CarriesIntrinsicsExtrinsicsAndHorizon) {
   motion::MotionSample body;
   body.head_pitch = 0.2;
   const auto model = perception::camera_at(config, core::CameraId::upper, body, config.upper.intrinsics);
-  const auto m = perception::to_camera_matrix(model);
+  const auto m = perception::preprocessing::camera_matrix(model);
   EXPECT_EQ(m.width, 640);
   EXPECT_DOUBLE_EQ(m.fx, model.intrinsics().fx);
   EXPECT_TRUE(m.extrinsics.is_approx(model.extrinsics()));

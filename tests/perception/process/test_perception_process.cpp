@@ -62,9 +62,19 @@ TEST(PerceptionProcess, CameraModelAtFrameTimeMatchesTheRenderingCamera) {
   EXPECT_GT(matrix->value.horizon_v_left, 0);  // pitched down 12 degrees: the horizon is in the image
   EXPECT_LT(matrix->value.horizon_v_left, 240);
 
+  // Image preprocessing runs on every frame: the watcher sees field lines
+  // (the centre circle, the halfway line) below a field boundary.
+  const auto lines = board->latest<perception::LineCandidates>("lines").read();
+  ASSERT_TRUE(lines);
+  EXPECT_GT(lines->value.count, 20u);
+  const auto boundary = board->latest<perception::FieldBoundary>("boundary").read();
+  ASSERT_TRUE(boundary);
+  EXPECT_EQ(boundary->value.valid, 1);
+
   const auto timing = board->latest<perception::StageTiming>("timing").read();
   ASSERT_TRUE(timing);
-  EXPECT_GE(timing->value.total_ms, timing->value.camera_ms);
+  EXPECT_GE(timing->value.total_ms, timing->value.camera_ms + timing->value.preprocessing_ms - 1e-3f);
+  EXPECT_GT(timing->value.preprocessing_ms, 0);
   team.kill(SIGTERM);
   EXPECT_EQ(team.wait(), 0) << team.err();
   fs::remove_all(out);

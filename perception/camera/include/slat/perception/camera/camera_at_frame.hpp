@@ -24,7 +24,4 @@ std::optional<motion::MotionSample> body_at(const motion::MotionHistory& history
 core::CameraModel camera_at(const core::CameraConfig& cameras, core::CameraId camera,
                             const motion::MotionSample& body, const core::CameraIntrinsics& intrinsics);
 
-/// The board representation of a camera model (with its horizon rows).
-CameraMatrix to_camera_matrix(const core::CameraModel& model);
-
 }  // namespace slat::perception
