@@ -14,7 +14,7 @@ if(TARGET slat::perception_preprocessing)
     SOURCES
       test_detection_e2e.cpp
       harness.cpp
-    DEPS slat::perception_detection slat::perception_preprocessing slat::sim_render
+    DEPS slat::perception_detection slat::perception_preprocessing slat::sim_render opencv_imgcodecs
     LABELS unit
     TIMEOUT 600)
 endif()
