@@ -13,10 +13,12 @@
 #include "slat/shm/board.hpp"
 #include "slat/testing/child_process.hpp"
 #include "slat/testing/unique_ns.hpp"
+#include "slat/testing/wait.hpp"
 
 using namespace slat;
 namespace fs = std::filesystem;
 using test::program;
+using test::wait_until;
 
 namespace {
 
@@ -60,14 +62,6 @@ int processes_in_namespace(const std::string& ns) {
   return count;
 }
 
-bool wait_until(const std::function<bool()>& done, double seconds) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return done();
-}
 
 }  // namespace
 

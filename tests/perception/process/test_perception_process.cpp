@@ -11,22 +11,16 @@
 #include "slat/shm/camera_image.hpp"
 #include "slat/testing/child_process.hpp"
 #include "slat/testing/unique_ns.hpp"
+#include "slat/testing/wait.hpp"
 
 using namespace slat;
 namespace fs = std::filesystem;
+using test::wait_until;
 
 namespace {
 
 const std::string kSource = SLAT_SOURCE_DIR;
 
-bool wait_until(const std::function<bool()>& done, double seconds) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return done();
-}
 
 }  // namespace
 
