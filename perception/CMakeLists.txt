@@ -8,14 +8,9 @@ target_link_libraries(slat_perception_representations INTERFACE slat::core slat:
 add_subdirectory(camera)
 add_subdirectory(frames)
 add_subdirectory(preprocessing)
-
-foreach(stage detection)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
-    add_subdirectory(${stage})
-  endif()
-endforeach()
+add_subdirectory(detection)
 
 slat_executable(slat-perception
   SOURCES src/main.cpp
-  DEPS slat::perception_camera slat::perception_frames slat::perception_preprocessing slat::runtime
-       slat::motion)
+  DEPS slat::perception_camera slat::perception_frames slat::perception_preprocessing
+       slat::perception_detection slat::runtime slat::motion)

@@ -13,6 +13,8 @@
 #include "slat/motion/board.hpp"
 #include "slat/perception/board.hpp"
 #include "slat/perception/camera/camera_at_frame.hpp"
+#include "slat/perception/detection/detection.hpp"
+#include "slat/perception/detection/params.hpp"
 #include "slat/perception/frames/frame_source.hpp"
 #include "slat/perception/preprocessing/color_table.hpp"
 #include "slat/perception/preprocessing/preprocessing.hpp"
@@ -85,13 +87,16 @@ class Pipeline {
         board_(ctx.board(std::string(perception::kBoard)), perception::board_layout()),
         source_(open_source(ctx, o, camera_)),
         body_(ctx, o),
-        preprocessor_(perception::preprocessing::ColorTable::load(ctx.config_dir())) {
+        preprocessor_(perception::preprocessing::ColorTable::load(ctx.config_dir())),
+        detection_params_(perception::detection::DetectionParams::load(ctx.config_dir())),
+        detections_(std::make_unique<perception::Detections>()) {
     ctx.attach(board_);
     frame_out_ = board_.latest<perception::FrameInfo>("frame");
     camera_out_ = board_.latest<perception::CameraMatrix>("camera_matrix");
     boundary_out_ = board_.latest<perception::FieldBoundary>("boundary");
     lines_out_ = board_.latest<perception::LineCandidates>("lines");
     moving_out_ = board_.latest<perception::MovingObjectCandidates>("moving");
+    detections_out_ = board_.latest<perception::Detections>("detections");
     timing_out_ = board_.latest<perception::StageTiming>("timing");
   }
 
@@ -140,9 +145,14 @@ class Pipeline {
       return;
     }
     timing.preprocessing_ms = ms_since(preprocessing_start);
-    // Until the keyframe gate lands, every frame passes it.
+    // Until the keyframe gate lands, every frame passes it and goes on to
+    // object detection.
     info.keyframe = 1;
     info.keyframes = ++keyframes_;
+    const auto detection_start = std::chrono::steady_clock::now();
+    perception::detection::detect(preprocessed_.lines, preprocessed_.objects, model,
+                                  {image.pixels(), image.width, image.height}, detection_params_, *detections_);
+    timing.detection_ms = ms_since(detection_start);
     if (!frame.still_valid()) {
       ++unusable_;  // the ring slot was reused while we worked on it: drop the results
       return;
@@ -153,6 +163,7 @@ class Pipeline {
     boundary_out_.write(preprocessed_.boundary, image.stamp_ns);
     lines_out_.write(preprocessed_.lines, image.stamp_ns);
     moving_out_.write(preprocessed_.objects, image.stamp_ns);
+    if (info.keyframe) detections_out_.write(*detections_, image.stamp_ns);
     timing_out_.write(timing, image.stamp_ns);
     frame_out_.write(info, image.stamp_ns);  // last: readers take it as "this frame is complete"
   }
@@ -164,12 +175,15 @@ class Pipeline {
   BodySource body_;
   perception::preprocessing::Preprocessor preprocessor_;
   perception::preprocessing::PreprocessingOutput preprocessed_;
+  perception::detection::DetectionParams detection_params_;
+  std::unique_ptr<perception::Detections> detections_;  // 10 KB: not on the stack
   std::optional<perception::Frame> pending_;
   shm::EntryWriter<perception::FrameInfo> frame_out_;
   shm::EntryWriter<perception::CameraMatrix> camera_out_;
   shm::EntryWriter<perception::FieldBoundary> boundary_out_;
   shm::EntryWriter<perception::LineCandidates> lines_out_;
   shm::EntryWriter<perception::MovingObjectCandidates> moving_out_;
+  shm::EntryWriter<perception::Detections> detections_out_;
   shm::EntryWriter<perception::StageTiming> timing_out_;
   std::uint64_t processed_ = 0;
   std::uint64_t keyframes_ = 0;

@@ -65,6 +65,19 @@ TEST(PerceptionProcess, CameraModelAtFrameTimeMatchesTheRenderingCamera) {
   ASSERT_TRUE(boundary);
   EXPECT_EQ(boundary->value.valid, 1);
 
+  // Every frame is a keyframe until the gate lands: detection runs and finds
+  // the halfway line and centre circle the watcher looks at.
+  const auto detections = board->latest<perception::Detections>("detections").read();
+  ASSERT_TRUE(detections);
+  EXPECT_GT(detections->value.line_count, 0u);
+  EXPECT_TRUE(wait_until([&] {
+    const auto d = board->latest<perception::Detections>("detections").read();
+    for (std::uint32_t i = 0; d && i < d->value.landmark_count; ++i) {
+      if (d->value.landmarks[i].kind == perception::LandmarkKind::centre_circle) return true;
+    }
+    return false;
+  }, 30)) << "the centre circle 2.5 m ahead was never detected";
+
   const auto timing = board->latest<perception::StageTiming>("timing").read();
   ASSERT_TRUE(timing);
   EXPECT_GE(timing->value.total_ms, timing->value.camera_ms + timing->value.preprocessing_ms - 1e-3f);
