@@ -22,6 +22,13 @@ target_include_directories(slat_net_idl SYSTEM PUBLIC ${SLAT_NET_GEN})
 target_link_libraries(slat_net_idl PUBLIC fastrtps fastcdr)
 set_target_properties(slat_net_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# The team measurement as a board type, for perception (which writes it)
+# without linking Fast DDS.
+add_library(slat_net_types INTERFACE)
+add_library(slat::net_types ALIAS slat_net_types)
+target_include_directories(slat_net_types INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(slat_net_types INTERFACE slat::shm)
+
 slat_library(net
   SOURCES src/config.cpp src/validate.cpp src/team_tracker.cpp src/convert.cpp src/transport.cpp
           src/dds_transport.cpp src/gamecontroller.cpp src/udp.cpp

@@ -3,14 +3,15 @@
 add_library(slat_perception_representations INTERFACE)
 add_library(slat::perception_representations ALIAS slat_perception_representations)
 target_include_directories(slat_perception_representations INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slat_perception_representations INTERFACE slat::core slat::shm)
+target_link_libraries(slat_perception_representations INTERFACE slat::core slat::shm slat::net_types)
 
 add_subdirectory(camera)
 add_subdirectory(frames)
 add_subdirectory(preprocessing)
 add_subdirectory(detection)
+add_subdirectory(team)
 
 slat_executable(slat-perception
   SOURCES src/main.cpp
   DEPS slat::perception_camera slat::perception_frames slat::perception_preprocessing
-       slat::perception_detection slat::runtime slat::motion)
+       slat::perception_detection slat::perception_team slat::runtime slat::motion)

@@ -18,6 +18,7 @@
 #include "slat/perception/frames/frame_source.hpp"
 #include "slat/perception/preprocessing/color_table.hpp"
 #include "slat/perception/preprocessing/preprocessing.hpp"
+#include "slat/perception/team/team_message.hpp"
 #include "slat/runtime/process.hpp"
 
 using namespace slat;
@@ -97,6 +98,7 @@ class Pipeline {
     lines_out_ = board_.latest<perception::LineCandidates>("lines");
     moving_out_ = board_.latest<perception::MovingObjectCandidates>("moving");
     detections_out_ = board_.latest<perception::Detections>("detections");
+    outgoing_out_ = board_.latest<net::TeamMeasurement>(net::kOutgoingEntry);
     timing_out_ = board_.latest<perception::StageTiming>("timing");
   }
 
@@ -163,9 +165,21 @@ class Pipeline {
     boundary_out_.write(preprocessed_.boundary, image.stamp_ns);
     lines_out_.write(preprocessed_.lines, image.stamp_ns);
     moving_out_.write(preprocessed_.objects, image.stamp_ns);
-    if (info.keyframe) detections_out_.write(*detections_, image.stamp_ns);
+    if (info.keyframe) {
+      detections_out_.write(*detections_, image.stamp_ns);
+      write_team_message(*body, image.stamp_ns);
+    }
     timing_out_.write(timing, image.stamp_ns);
     frame_out_.write(info, image.stamp_ns);  // last: readers take it as "this frame is complete"
+  }
+
+  /// The keyframe's message for the teammates, with the odometry since the last one.
+  void write_team_message(const motion::MotionSample& body, core::Nanoseconds stamp) {
+    std::optional<core::OdometryDelta> moved;
+    if (last_message_odometry_) moved = last_message_odometry_->inverse() * body.odometry;
+    last_message_odometry_ = body.odometry;
+    // e_t is 0 until the keyframe gate computes it (every frame passes now).
+    outgoing_out_.write(perception::team_message(*detections_, stamp, moved, 0.0), stamp);
   }
 
   core::CameraConfig cameras_;
@@ -184,6 +198,8 @@ class Pipeline {
   shm::EntryWriter<perception::LineCandidates> lines_out_;
   shm::EntryWriter<perception::MovingObjectCandidates> moving_out_;
   shm::EntryWriter<perception::Detections> detections_out_;
+  shm::EntryWriter<net::TeamMeasurement> outgoing_out_;
+  std::optional<core::Pose2D<core::OdometryFrame, core::RobotFrame>> last_message_odometry_;
   shm::EntryWriter<perception::StageTiming> timing_out_;
   std::uint64_t processed_ = 0;
   std::uint64_t keyframes_ = 0;

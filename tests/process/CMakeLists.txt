@@ -12,7 +12,7 @@ add_dependencies(test_blackboard_processes shm-probe)
 
 slat_test(test_team
   SOURCES test_team.cpp
-  DEPS slat::motion
+  DEPS slat::motion slat::net
   LABELS process
   TIMEOUT 600)
-add_dependencies(test_team slat-team slat-sim slat-motion slat-behavior)
+add_dependencies(test_team slat-team slat-sim slat-motion slat-behavior slat-perception slat-net)

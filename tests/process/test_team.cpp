@@ -10,6 +10,8 @@
 #include <thread>
 
 #include "slat/motion/board.hpp"
+#include "slat/net/board.hpp"
+#include "slat/net/team_measurement.hpp"
 #include "slat/shm/board.hpp"
 #include "slat/testing/child_process.hpp"
 #include "slat/testing/unique_ns.hpp"
@@ -173,4 +175,32 @@ TEST(Team, WrongCommandLineUseExitsWithTwo) {
   EXPECT_EQ(test::run_program({program("slat-team"), "--scenario", "/nonexistent.yaml"}).status, 2);
   EXPECT_EQ(test::run_program({program("slat-team"), "--scenario",
                                kSource + "/config/scenarios/default.yaml", "--ns", "a.b"}).status, 2);
+}
+
+TEST(Team, TeammatesHearEachOthersKeyframesThroughPerceptionAndNet) {
+  test::ScopedNamespace ns;
+  const auto out = fresh_dir("teammates");
+  test::ChildProcess team(team_args("three-robot-localization.yaml", ns.name(), out, {"--duration", "120"}));
+  std::optional<shm::BoardReader> board;
+  const bool heard = wait_until([&] {
+    if (!board) board = shm::BoardReader::wait_open(ns.board("team", 1, 1), net::board_layout(), 0);
+    if (!board) return false;
+    const auto status = board->latest<net::TeamStatus>("teammates").read();
+    return status && status->value.teammates[1].received >= 5 && status->value.teammates[2].received >= 5;
+  }, 90);
+  ASSERT_TRUE(heard) << "robot 1.1 did not hear players 2 and 3";
+  const auto status = board->latest<net::TeamStatus>("teammates").read();
+  EXPECT_EQ(status->value.teammates[0].received, 0u);  // its own slot stays empty
+  EXPECT_EQ(status->value.teammates[1].active, 1);
+  EXPECT_EQ(status->value.rejected.invalid_value, 0u);  // perception's messages pass slat-net's checks
+  EXPECT_EQ(status->value.rejected.too_old, 0u);
+  // What arrives is what perception measured: the message carries landmarks.
+  auto perception = shm::BoardReader::open_any(ns.board("perception", 1, 2));
+  const auto outgoing = perception.latest<net::TeamMeasurement>(net::kOutgoingEntry).read();
+  ASSERT_TRUE(outgoing);
+  EXPECT_EQ(outgoing->value.keyframe, 1);
+  team.kill(SIGTERM);
+  EXPECT_EQ(team.wait(), 0) << team.err();
+  EXPECT_TRUE(shm::list_boards(ns.name()).empty());
+  fs::remove_all(out);
 }

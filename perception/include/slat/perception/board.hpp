@@ -6,10 +6,12 @@
 //   boundary, lines, moving - image preprocessing (the keyframe gate's inputs)
 //   detections     - object detection (keyframes only)
 //   timing         - StageTiming: the cost of each stage on this frame
+//   outgoing       - net::TeamMeasurement: a new version per keyframe, for slat-net
 #include <cstdint>
 #include <string_view>
 #include <tuple>
 
+#include "slat/net/team_measurement.hpp"
 #include "slat/perception/representations.hpp"
 #include "slat/runtime/process_stats.hpp"
 #include "slat/shm/board.hpp"
@@ -72,7 +74,8 @@ inline shm::BoardLayout board_layout() {
       .latest<LineCandidates>("lines")
       .latest<MovingObjectCandidates>("moving")
       .latest<Detections>("detections")
-      .latest<StageTiming>("timing");
+      .latest<StageTiming>("timing")
+      .latest<net::TeamMeasurement>(std::string(net::kOutgoingEntry));
   return runtime::with_runtime_entries(std::move(layout));
 }
 

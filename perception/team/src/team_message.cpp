@@ -1,0 +1,67 @@
+#include "slat/perception/team/team_message.hpp"
+
+#include <algorithm>
+
+namespace slat::perception {
+
+namespace {
+
+// No pose estimate yet: the largest variance the team protocol carries
+// (net::kMaxVariance, a 10 m standard deviation), which no filter takes for
+// information.
+constexpr double kUnknownPositionVariance = 1e8;  // mm^2
+constexpr double kUnknownHeadingVariance = 1e2;    // rad^2
+
+net::MeasurementKind kind_of(LandmarkKind k) {
+  switch (k) {
+    case LandmarkKind::l_corner: return net::MeasurementKind::corner_l;
+    case LandmarkKind::t_corner: return net::MeasurementKind::corner_t;
+    case LandmarkKind::x_corner: return net::MeasurementKind::corner_x;
+    case LandmarkKind::centre_circle: return net::MeasurementKind::center_circle;
+    case LandmarkKind::penalty_mark: return net::MeasurementKind::penalty_mark;
+    case LandmarkKind::goal_post: return net::MeasurementKind::goal_post;
+  }
+  return net::MeasurementKind::unknown;
+}
+
+net::RangeBearing wire(const RangeBearing& m, net::MeasurementKind kind, std::uint8_t id = 0) {
+  net::RangeBearing out;
+  out.kind = static_cast<std::uint8_t>(kind);
+  out.id = id;
+  out.range_mm = m.range_mm;
+  out.bearing_rad = m.bearing_rad;
+  out.covariance = {m.var_range, m.cov_range_bearing, m.var_bearing};
+  return out;
+}
+
+}  // namespace
+
+net::TeamMeasurement team_message(const Detections& d, core::Nanoseconds stamp_ns,
+                                  const std::optional<core::OdometryDelta>& odometry_since_last,
+                                  double entropy) {
+  net::TeamMeasurement m;
+  m.stamp_ns = stamp_ns;
+  if (odometry_since_last) {
+    m.odom_dx_mm = odometry_since_last->x();
+    m.odom_dy_mm = odometry_since_last->y();
+    m.odom_dtheta_rad = odometry_since_last->theta();
+  }
+  m.pose_covariance = {kUnknownPositionVariance, 0, 0, 0, kUnknownPositionVariance, 0, 0, 0,
+                       kUnknownHeadingVariance};
+  m.keyframe = 1;
+  m.entropy = entropy;
+  // Landmarks first, then the closest lines, as many as the message holds.
+  for (std::uint32_t i = 0; i < d.landmark_count && m.landmark_count < net::TeamMeasurement::kMaxLandmarks; ++i) {
+    m.landmarks[m.landmark_count++] = wire(d.landmarks[i].measurement, kind_of(d.landmarks[i].kind));
+  }
+  for (std::uint32_t i = 0; i < d.line_count && m.landmark_count < net::TeamMeasurement::kMaxLandmarks; ++i) {
+    m.landmarks[m.landmark_count++] = wire(d.lines[i].closest, net::MeasurementKind::line);
+  }
+  for (std::uint32_t i = 0; i < d.robot_count && m.robot_count < net::TeamMeasurement::kMaxRobots; ++i) {
+    m.robots[m.robot_count++] = wire(d.robots[i].measurement, net::MeasurementKind::robot, d.robots[i].team);
+  }
+  if (d.ball.valid) m.ball[m.ball_count++] = wire(d.ball.measurement, net::MeasurementKind::ball);
+  return m;
+}
+
+}  // namespace slat::perception
