@@ -10,4 +10,4 @@ target_include_directories(slat_sim_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # slat-render: one view to PNG (docs/renders/ is made with it).
 slat_executable(slat-render
   SOURCES tools/slat_render.cpp
-  DEPS slat::sim_render opencv_imgcodecs CLI11::CLI11)
+  DEPS slat::sim_render slat::runtime opencv_imgcodecs CLI11::CLI11)

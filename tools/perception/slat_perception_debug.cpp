@@ -3,6 +3,7 @@
 // the horizon (cyan), field boundary (yellow), line candidates (red) and
 // moving-object boxes (magenta, foot point blue) drawn on it, plus the class
 // image when asked. Prints a summary, or --json.
+#include "slat/runtime/cli_values.hpp"
 #include "slat/core/angle.hpp"
 #include "slat/core/field.hpp"
 #include "slat/core/nao_kinematics.hpp"
@@ -25,16 +26,6 @@ namespace core = slat::core;
 namespace render = slat::sim::render;
 
 namespace {
-
-std::vector<double> numbers(const std::string& text, std::size_t lo, std::size_t hi,
-                            const std::string& what) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) out.push_back(std::stod(cell));
-  if (out.size() < lo || out.size() > hi) throw std::invalid_argument(what + ": bad list '" + text + "'");
-  return out;
-}
 
 cv::Mat draw(const cv::Mat& bgr, const core::CameraModel& camera, const pre::PreprocessingOutput& r) {
   cv::Mat out = bgr.clone();
@@ -173,14 +164,14 @@ int main(int argc, char** argv) {
       core::TorsoState torso = cameras.upright();
       torso.roll = torso_roll;
       torso.pitch = torso_pitch;
-      const auto p = numbers(pose_text, 3, 3, "--pose");
+      const auto p = slat::runtime::parse_numbers(pose_text, 3, 3, "--pose");
       const core::RobotPose pose(p[0], p[1], core::deg_to_rad(p[2]));
       Frame f;
       f.name = "render_" + camera_name;
       f.camera = core::camera_model(cameras, id, torso, head_yaw, head_pitch);
       std::vector<render::RenderRobot> robots;
       for (const auto& text : robot_texts) {
-        const auto r = numbers(text, 3, 4, "--robot");
+        const auto r = slat::runtime::parse_numbers(text, 3, 4, "--robot");
         robots.push_back({core::RobotPose(r[0], r[1], core::deg_to_rad(r[2])),
                           r.size() > 3 ? static_cast<int>(r[3]) : 1,
                           static_cast<int>(robots.size() + 1)});
@@ -189,7 +180,7 @@ int main(int argc, char** argv) {
       scene.robots = robots;
       scene.ball = std::nullopt;
       if (!ball_text.empty()) {
-        const auto b = numbers(ball_text, 2, 2, "--ball");
+        const auto b = slat::runtime::parse_numbers(ball_text, 2, 2, "--ball");
         scene.ball = core::Point2<core::FieldFrame>(b[0], b[1]);
       }
       scene.frame_number = frame_number;

@@ -6,6 +6,7 @@
 // Poses in mm and degrees, head and torso angles in radians (as the NAO's
 // sensors report them). --stats prints the mean Y/U/V of carpet and line
 // pixels (and of the --compare image, classified the same way).
+#include "slat/runtime/cli_values.hpp"
 #include "slat/core/camera.hpp"
 #include "slat/core/field.hpp"
 #include "slat/core/nao_kinematics.hpp"
@@ -25,20 +26,6 @@
 namespace {
 
 using namespace slat;
-
-std::vector<double> numbers(const std::string& text, std::size_t min, std::size_t max,
-                            const std::string& what) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(std::stod(item));
-  if (out.size() < min || out.size() > max) {
-    throw CLI::ValidationError(what, "expected " + std::to_string(min) + ".." +
-                                         std::to_string(max) + " comma-separated numbers, got '" +
-                                         text + "'");
-  }
-  return out;
-}
 
 struct Stats {
   double carpet[3] = {0, 0, 0};
@@ -139,14 +126,14 @@ int main(int argc, char** argv) {
     if (torso_height > 0.0) torso.height_mm = torso_height;
     torso.roll = torso_roll;
     torso.pitch = torso_pitch;
-    const auto p = numbers(pose_text, 3, 3, "--pose");
+    const auto p = runtime::parse_numbers(pose_text, 3, 3, "--pose");
     const core::RobotPose pose(p[0], p[1], core::deg_to_rad(p[2]));
     const core::CameraModel camera = core::camera_model(config, id, torso, head_yaw, head_pitch);
     const auto view = sim::render::CameraView::of_robot(pose, camera);
 
     std::vector<sim::render::RenderRobot> robots;
     for (const auto& text : robot_texts) {
-      const auto r = numbers(text, 3, 5, "--robot");
+      const auto r = runtime::parse_numbers(text, 3, 5, "--robot");
       robots.push_back({core::RobotPose(r[0], r[1], core::deg_to_rad(r[2])),
                         r.size() > 3 ? static_cast<int>(r[3]) : 1,
                         r.size() > 4 ? static_cast<int>(r[4]) : static_cast<int>(robots.size() + 1)});
@@ -155,7 +142,7 @@ int main(int argc, char** argv) {
     scene.robots = robots;
     scene.ball = std::nullopt;
     if (!ball_text.empty()) {
-      const auto b = numbers(ball_text, 2, 2, "--ball");
+      const auto b = runtime::parse_numbers(ball_text, 2, 2, "--ball");
       scene.ball = core::Point2<core::FieldFrame>(b[0], b[1]);
     }
     scene.frame_number = frame;
