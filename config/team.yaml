@@ -19,3 +19,6 @@ spl:
   port_base: 10000       # compact messages on port_base + team
   address: 255.255.255.255
   budget_reserve: 10     # messages kept back from the GameController's budget
+  half_duration_s: 600   # in the first half the budget must last for the second too
+  burst: 3               # keyframes that may go at once after a quiet spell
+  require_gamecontroller: false  # true: send nothing until the GameController states the budget

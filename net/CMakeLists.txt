@@ -31,7 +31,8 @@ target_link_libraries(slat_net_types INTERFACE slat::shm)
 
 slat_library(net
   SOURCES src/config.cpp src/validate.cpp src/team_tracker.cpp src/convert.cpp src/transport.cpp
-          src/dds_transport.cpp src/gamecontroller.cpp src/udp.cpp
+          src/dds_transport.cpp src/gamecontroller.cpp src/udp.cpp src/compact.cpp src/budget.cpp
+          src/spl_transport.cpp
   DEPS slat::core slat::shm slat::runtime slat_net_idl)
 
 slat_executable(slat-net SOURCES src/main.cpp DEPS slat::net slat::runtime)

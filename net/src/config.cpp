@@ -29,6 +29,9 @@ void parse_spl(const core::ConfigNode& spl, NetConfig& c) {
   c.spl_port_base = spl.get<int>("port_base", c.spl_port_base, core::in_closed(1024, 65000));
   c.spl_address = spl.get<std::string>("address", c.spl_address);
   c.spl_budget_reserve = spl.get<int>("budget_reserve", c.spl_budget_reserve, core::in_closed(0, 1200));
+  c.spl_half_duration_s = spl.get<double>("half_duration_s", c.spl_half_duration_s, core::in_closed(1.0, 3600.0));
+  c.spl_burst = spl.get<double>("burst", c.spl_burst, core::in_closed(1.0, 100.0));
+  c.spl_require_gamecontroller = spl.get<bool>("require_gamecontroller", c.spl_require_gamecontroller);
 }
 
 }  // namespace

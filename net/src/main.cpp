@@ -12,9 +12,11 @@
 
 #include "slat/net/asan_options.hpp"
 #include "slat/net/board.hpp"
+#include "slat/net/budget.hpp"
 #include "slat/net/config.hpp"
 #include "slat/net/dds_transport.hpp"
 #include "slat/net/gamecontroller.hpp"
+#include "slat/net/spl_transport.hpp"
 #include "slat/net/team_tracker.hpp"
 #include "slat/net/udp.hpp"
 #include "slat/runtime/process.hpp"
@@ -119,11 +121,24 @@ net::GcReturn return_info(const runtime::CommonOptions& o, const std::optional<n
   return r;
 }
 
+net::GameBudget game_budget(const net::GameControllerState& game) {
+  net::GameBudget b;
+  b.known = game.valid != 0;
+  b.remaining = game.own_team().message_budget;
+  b.secs_remaining = game.secs_remaining;
+  b.first_half = game.first_half != 0;
+  b.packet_count = game.packets;
+  return b;
+}
+
 struct Overrides {
   int domain_id = -1;
   int gc_port = -1;
   int gc_return_port = -1;
   std::string gc_address = "0.0.0.0";
+  std::string transport;  // empty: team.yaml's
+  std::string spl_address;
+  int spl_port_base = -1;
 };
 
 net::NetConfig load_config(const runtime::Context& ctx, const Overrides& o) {
@@ -131,12 +146,20 @@ net::NetConfig load_config(const runtime::Context& ctx, const Overrides& o) {
   if (o.domain_id >= 0) config.domain_id = o.domain_id;
   if (o.gc_port >= 0) config.gc_port = o.gc_port;
   if (o.gc_return_port >= 0) config.gc_return_port = o.gc_return_port;
+  if (!o.transport.empty()) config.transport = o.transport == "spl" ? net::TransportKind::spl : net::TransportKind::dds;
+  if (!o.spl_address.empty()) config.spl_address = o.spl_address;
+  if (o.spl_port_base >= 0) config.spl_port_base = o.spl_port_base;
   return config;
 }
 
 std::unique_ptr<net::TeamTransport> make_transport(const runtime::Context& ctx, const net::NetConfig& config) {
   if (config.transport == net::TransportKind::spl) {
-    throw std::runtime_error("transport 'spl' is not available in this build of slat-net");
+    net::SplSettings s;
+    s.team = ctx.options().team;
+    s.port_base = config.spl_port_base;
+    s.address = config.spl_address;
+    s.clock = [&ctx] { return ctx.now(); };
+    return std::make_unique<net::SplTransport>(s);
   }
   net::DdsSettings s;
   s.profiles_file = core::config_path(ctx.config_dir(), config.dds_profiles);
@@ -163,6 +186,11 @@ int main(int argc, char** argv) {
   cli.add_option("--gc-return-port", overrides.gc_return_port, "GameController return port")
       ->check(CLI::Range(1, 65535));
   cli.add_option("--gc-address", overrides.gc_address, "address to receive GameController packets on");
+  cli.add_option("--transport", overrides.transport, "dds or spl (overrides team.yaml)")
+      ->check(CLI::IsMember({"dds", "spl"}));
+  cli.add_option("--spl-address", overrides.spl_address, "where compact messages go (overrides team.yaml)");
+  cli.add_option("--spl-port-base", overrides.spl_port_base, "compact messages on this port + team")
+      ->check(CLI::Range(1024, 65000));
   cli.add_option("--lockstep-rate", lockstep_rate_hz, "cycle rate in lockstep (Hz)")->check(CLI::Range(1.0, 1000.0));
 
   return process.run(argc, argv, [&](runtime::Context& ctx) {
@@ -186,6 +214,12 @@ int main(int argc, char** argv) {
     std::optional<net::TeamMeasurement> last_own;
     std::uint32_t sequence = 0;
     std::vector<net::Incoming> incoming;
+    // The SPL budget applies to compact messages only (DDS is not SPL-legal anyway).
+    std::optional<net::BudgetGovernor> governor;
+    if (config.transport == net::TransportKind::spl) {
+      governor.emplace(net::BudgetParams{config.players, config.spl_budget_reserve, config.spl_half_duration_s, 32,
+                                         config.spl_burst, config.spl_require_gamecontroller});
+    }
     teammates_out.write(tracker.status(), ctx.now());
     game_out.write(game, ctx.now());
     spdlog::info("team {} player {}: domain {}, partition {}, GameController port {}", opts.team, opts.player,
@@ -197,11 +231,16 @@ int main(int argc, char** argv) {
       if (auto m = outgoing.next()) {
         m->team = opts.team;
         m->player = opts.player;
-        m->sequence = ++sequence;
-        if (transport->send(*m)) {
-          tracker.count_published();
+        if (governor && governor->offer(now, m->entropy, game_budget(game)) != net::BudgetDecision::send) {
+          tracker.count_withheld();
         } else {
-          tracker.count_not_sent();
+          m->sequence = ++sequence;  // numbers of messages sent: gaps are losses
+          if (transport->send(*m)) {
+            tracker.count_published();
+            tracker.count_wire(transport->last_message_bytes(), transport->last_measurements_dropped());
+          } else {
+            tracker.count_not_sent();
+          }
         }
         last_own = *m;
         team_changed = true;

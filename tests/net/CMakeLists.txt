@@ -1,4 +1,4 @@
-slat_test(test_net SOURCES test_net_unit.cpp test_gamecontroller.cpp DEPS slat::net)
+slat_test(test_net SOURCES test_net_unit.cpp test_gamecontroller.cpp test_compact.cpp DEPS slat::net)
 
 # Real slat-net processes over real DDS.
 slat_test(test_net_processes

@@ -1,9 +1,12 @@
 // Real slat-net processes over real Fast DDS on this host. Each test has its
 // own board namespace, team number and DDS domain, so parallel runs never
 // cross-talk.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <cmath>
@@ -15,11 +18,14 @@
 #include "slat/core/time.hpp"
 #include "slat/net/asan_options.hpp"
 #include "slat/net/board.hpp"
+#include "slat/net/compact.hpp"
+#include "slat/net/convert.hpp"
 #include "slat/net/dds_transport.hpp"
 #include "slat/net/gamecontroller.hpp"
 #include "slat/net/udp.hpp"
 #include "slat/testing/child_process.hpp"
 #include "slat/testing/unique_ns.hpp"
+#include "slat/testing/wait.hpp"
 
 using namespace slat;
 using namespace std::chrono_literals;
@@ -50,14 +56,43 @@ net::TeamMeasurement measurement(int player, double x) {
   return m;
 }
 
+std::vector<std::string> net_command(const test::ScopedNamespace& ns, int team, int player, int domain,
+                                     std::vector<std::string> extra) {
+  std::vector<std::string> argv{test::program("slat-net"), "--ns", ns.name(), "--team", std::to_string(team),
+                                "--player", std::to_string(player), "--config-dir",
+                                std::string(SLAT_SOURCE_DIR) + "/config", "--domain-id", std::to_string(domain),
+                                "--log-level", "warn"};
+  if (std::find(extra.begin(), extra.end(), "--gc-port") == extra.end()) extra.insert(extra.end(), {"--gc-port", "0"});
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return argv;
+}
+
+/// A UDP port no one is bound to now (bound once without SO_REUSEADDR).
+int free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_ANY);
+  ::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a);
+  socklen_t len = sizeof a;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+/// slat-net options for the compact transport on this host: broadcast on
+/// loopback, on a port of this test's own.
+std::vector<std::string> spl_options(int team) {
+  return {"--transport", "spl", "--spl-address", "127.255.255.255", "--spl-port-base",
+          std::to_string(free_udp_port() - team)};
+}
+
 /// One robot: its perception board (written by the test) and its slat-net.
 struct Robot {
-  Robot(const test::ScopedNamespace& ns, int team, int player, int domain)
+  Robot(const test::ScopedNamespace& ns, int team, int player, int domain, std::vector<std::string> extra = {})
       : perception(ns.board("perception", team, player), perception_layout()),
         outgoing(perception.latest<net::TeamMeasurement>("outgoing")),
-        net_process({test::program("slat-net"), "--ns", ns.name(), "--team", std::to_string(team), "--player",
-                     std::to_string(player), "--config-dir", std::string(SLAT_SOURCE_DIR) + "/config",
-                     "--domain-id", std::to_string(domain), "--gc-port", "0", "--log-level", "warn"}),
+        net_process(net_command(ns, team, player, domain, std::move(extra))),
         team_board(ns.board("team", team, player)),
         player_number(player) {}
 
@@ -93,12 +128,13 @@ bool sees_all(Robot& r, int players) {
   return true;
 }
 
-void exchange(int players) {
+void exchange(int players, bool spl = false) {
   test::ScopedNamespace ns("net");
   const int team = 40 + static_cast<int>(getpid() % 50);
   const int domain = unique_domain();
+  const auto extra = spl ? spl_options(team) : std::vector<std::string>{};
   std::vector<std::unique_ptr<Robot>> robots;
-  for (int p = 1; p <= players; ++p) robots.push_back(std::make_unique<Robot>(ns, team, p, domain));
+  for (int p = 1; p <= players; ++p) robots.push_back(std::make_unique<Robot>(ns, team, p, domain, extra));
 
   // Until discovery is done every robot sends every 50 ms.
   const auto deadline = std::chrono::steady_clock::now() + 30s;
@@ -132,6 +168,11 @@ void exchange(int players) {
     ASSERT_TRUE(s);
     EXPECT_TRUE(r.net_process.running());
     EXPECT_EQ(s->published, before[i].published + kMessages) << "robot " << r.player_number;
+    if (spl) {
+      EXPECT_EQ(s->last_message_bytes, net::compact_size(1));  // the ball only
+    } else {
+      EXPECT_EQ(s->last_message_bytes, net::serialized_size(measurement(1, 0)));
+    }
     EXPECT_EQ(s->rejected.total() - s->rejected.own_echo, 0u) << "robot " << r.player_number;
     for (int p = 1; p <= players; ++p) {
       if (p == r.player_number) continue;
@@ -160,6 +201,8 @@ void exchange(int players) {
 TEST(NetProcesses, TwoRobotsExchange) { exchange(2); }
 
 TEST(NetProcesses, FiveRobotsExchange) { exchange(5); }
+
+TEST(NetProcesses, TwoRobotsExchangeCompactMessages) { exchange(2, true); }
 
 TEST(NetProcesses, BadMessagesAreCountedAndRejected) {
   test::ScopedNamespace ns("netbad");
@@ -302,4 +345,47 @@ TEST(NetProcesses, GameControllerStateAndReturnPacket) {
   EXPECT_EQ(game->value.rejected_size, 1u);
   slat_net.kill(SIGTERM);
   EXPECT_EQ(slat_net.wait(), 0) << slat_net.err();
+}
+
+TEST(NetProcesses, CompactMessagesKeepTheGameControllersBudget) {
+  test::ScopedNamespace ns("netbudget");
+  const int team = 140 + static_cast<int>(getpid() % 50);
+  const int gc_port = free_udp_port();
+  auto options = spl_options(team);
+  options.insert(options.end(), {"--gc-address", "127.0.0.1", "--gc-port", std::to_string(gc_port)});
+  Robot robot(ns, team, 1, unique_domain(), options);
+  auto board = shm::BoardReader::wait_open(ns.board("team", team, 1), net::board_layout(), 10 * core::kNanosPerSecond);
+  ASSERT_TRUE(board);
+
+  // 40 messages left for the team of 5, 10 in reserve: at most 6 for this robot.
+  auto packet = gc_packet(18, static_cast<unsigned>(team));
+  packet[26] = std::byte{40};
+  packet[27] = std::byte{0};
+  net::UdpSocket gc("127.0.0.1", 0);
+  gc.send_to(packet, "127.0.0.1", gc_port);
+  ASSERT_TRUE(test::wait_until(
+      [&] {
+        const auto game = board->latest<net::GameControllerState>("game").read();
+        return game && game->value.valid && game->value.own_team().message_budget == 40;
+      },
+      5.0));
+
+  constexpr int kKeyframes = 30;
+  for (int i = 0; i < kKeyframes; ++i) {
+    robot.send(i);
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_TRUE(test::wait_until(
+      [&] {
+        const auto s = robot.status();
+        return s && s->published + s->withheld == kKeyframes;
+      },
+      5.0));
+  const auto s = *robot.status();
+  EXPECT_GE(s.published, 1u);
+  EXPECT_LE(s.published, 6u);
+  EXPECT_EQ(s.not_sent, s.withheld);
+  EXPECT_TRUE(robot.net_process.running());
+  robot.net_process.kill(SIGTERM);
+  EXPECT_EQ(robot.net_process.wait(), 0) << robot.net_process.err();
 }

@@ -83,12 +83,15 @@ struct RejectCounts {
 
 struct TeamStatus {
   static constexpr std::string_view kTypeName = "TeamStatus";
-  static constexpr std::uint32_t kSchemaVersion = 1;
+  static constexpr std::uint32_t kSchemaVersion = 2;
 
   std::array<Teammate, kMaxPlayers> teammates{};  // index: player - 1 (own slot stays empty)
   std::uint64_t received = 0;   // accepted from all teammates
   std::uint64_t published = 0;  // own messages sent
   std::uint64_t not_sent = 0;   // own messages the transport or the budget dropped
+  std::uint64_t withheld = 0;   // of those, the keyframes the SPL budget governor held back
+  std::uint64_t measurements_dropped = 0;  // own measurements that did not fit the compact message
+  std::uint32_t last_message_bytes = 0;    // payload of the last own message on the wire
   RejectCounts rejected;
   double latency_mean_ms = 0;   // over all accepted messages
   double latency_max_ms = 0;
@@ -100,6 +103,9 @@ struct TeamStatus {
     using S = TeamStatus;
     return std::tuple{shm::field("teammates", &S::teammates),   shm::field("received", &S::received),
                       shm::field("published", &S::published),   shm::field("not_sent", &S::not_sent),
+                      shm::field("withheld", &S::withheld),
+                      shm::field("measurements_dropped", &S::measurements_dropped),
+                      shm::field("last_message_bytes", &S::last_message_bytes),
                       shm::field("rejected", &S::rejected),
                       shm::field("latency_mean_ms", &S::latency_mean_ms),
                       shm::field("latency_max_ms", &S::latency_max_ms)};

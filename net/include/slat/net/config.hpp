@@ -26,6 +26,9 @@ struct NetConfig {
   int spl_port_base = 10000;
   std::string spl_address = "255.255.255.255";  // where compact messages go (broadcast)
   int spl_budget_reserve = 10;      // messages kept back from the GameController's budget
+  double spl_half_duration_s = 600; // the second half the budget must last for while in the first
+  double spl_burst = 3;             // keyframes that may go at once after a quiet spell
+  bool spl_require_gamecontroller = false;  // without one: true holds every message, false sends all
 };
 
 /// Reads <config_dir>/team.yaml; throws core::ConfigError naming file and line.

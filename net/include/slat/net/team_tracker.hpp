@@ -22,6 +22,14 @@ class TeamTracker {
   bool check_silence(std::int64_t now_ns);
   void count_published() { ++status_.published; }
   void count_not_sent() { ++status_.not_sent; }
+  void count_withheld() {
+    ++status_.not_sent;
+    ++status_.withheld;
+  }
+  void count_wire(std::size_t bytes, std::uint32_t measurements_dropped) {
+    status_.last_message_bytes = static_cast<std::uint32_t>(bytes);
+    status_.measurements_dropped += measurements_dropped;
+  }
 
   const TeamStatus& status() const { return status_; }
 

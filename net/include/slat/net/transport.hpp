@@ -48,6 +48,8 @@ class TeamTransport {
   virtual bool wait(std::int64_t timeout_ns) = 0;
   /// Bytes the last sent message took on the wire (payload).
   virtual std::size_t last_message_bytes() const = 0;
+  /// Measurements of the last sent message that did not fit its encoding.
+  virtual std::uint32_t last_measurements_dropped() const { return 0; }
 };
 
 }  // namespace slat::net
