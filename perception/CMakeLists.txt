@@ -10,6 +10,7 @@ add_subdirectory(frames)
 add_subdirectory(preprocessing)
 add_subdirectory(detection)
 add_subdirectory(team)
+add_subdirectory(localization)
 
 slat_executable(slat-perception
   SOURCES src/main.cpp

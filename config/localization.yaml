@@ -1,0 +1,90 @@
+# Localization and tracking (MR-SLAT, perception/localization) and the ball
+# tracker. Every key is optional; these are the defaults. mm, rad, s.
+
+odometry:                     # noise of the odometry motion model, per step
+  translation_ratio: 0.1      # sigma of x and y per mm walked
+  rotation_ratio: 0.1         # sigma of theta per rad turned
+  rotation_per_mm: 0.0002     # sigma of theta per mm walked
+  translation_per_second_mm: 5
+  rotation_per_second_rad: 0.005
+
+teammates:
+  walk_sigma_mm_per_sqrt_s: 60      # random walk between their messages
+  turn_sigma_rad_per_sqrt_s: 0.05
+  max_reported_sigma_mm: 1000       # a teammate enters (or is re-anchored) once its own pose is this good
+  reanchor_mahalanobis: 30          # its reported pose this far from ours: it was moved
+  lost_message_sigma_mm: 150        # per lost message
+
+moving_objects:               # opponents and unknown robots: constant velocity + stationary
+  accel_sigma_mm_s2: 400
+  stationary_sigma_mm_per_sqrt_s: 15
+  switch_rate_per_s: 0.5
+  initial_moving_probability: 0.3
+  initial_velocity_sigma_mm_s: 250
+  min_model_probability: 0.02
+
+tracks:                       # log-odds track management
+  log_odds_initial: 0.6
+  log_odds_hit: 0.8
+  log_odds_miss: 0.5
+  log_odds_max: 4.0
+  removal_time_s: 1.0         # below zero this long: marginalised out
+  max_position_sigma_mm: 1500 # lost: marginalised out
+  max_tracks: 10
+  view_half_angle_rad: 0.5    # the camera's view when the caller gives none
+  view_max_range_mm: 4500
+
+association:                  # data association and multiple hypothesis tracking
+  gate: 9.21                  # T, squared Mahalanobis (chi-square 2 dof, 99%)
+  line_gate: 9.21
+  corner_direction_tolerance_rad: 0.6
+  line_angle_tolerance_rad: 0.35
+  line_end_margin_mm: 300
+  min_range_mm: 150
+  min_line_length_mm: 300
+  line_point_noise:           # a detected line's end points
+    range_base_mm: 40
+    range_per_mm2: 0.000008
+    bearing_rad: 0.025
+  branch_likelihood_ratio: 0.25
+  max_branches_per_update: 2
+  max_hypotheses: 8
+  prune_log_weight: -10
+  merge_distance_mm: 150
+  merge_angle_rad: 0.1
+  unassociated_log_penalty: 4.0
+  lost_keyframes: 4
+  lost_min_measurements: 3
+  lost_association_ratio: 0.34
+  relocalize_sigma_mm: 800
+  relocalize_sigma_rad: 0.6
+
+history:                      # late teammate messages are re-applied at their stamp
+  duration_s: 1.5
+  snapshot_period_s: 0.1
+
+ball:
+  friction_deceleration_mm_s2: 350
+  accel_sigma_mm_s2: 800
+  initial_velocity_sigma_mm_s: 1000
+  gate: 13.8
+  reset_after_misses: 3
+  max_speed_mm_s: 8000
+  history_s: 1.5
+
+initial_poses:                # own team's field frame
+  sideline_x_mm: [-3500, -2500, -1500, -500]
+  sideline_sigma_x_mm: 600
+  sideline_sigma_y_mm: 200
+  sideline_sigma_rad: 0.2
+  kickoff:                    # [x_mm, y_mm, heading_deg] of players 1, 2, ...
+    - [-4300, 0, 0]
+    - [-3000, 1000, 0]
+    - [-3000, -1000, 0]
+    - [-1500, 600, 0]
+    - [-1000, -600, 0]
+  kickoff_sigma_mm: 150
+  kickoff_sigma_rad: 0.1
+  penalty_return_x_mm: -3200
+  penalty_return_sigma_mm: 300
+  penalty_return_sigma_rad: 0.2

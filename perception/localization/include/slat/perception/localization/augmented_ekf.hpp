@@ -1,0 +1,117 @@
+#pragma once
+// The extended Kalman filter over MR-SLAT's augmented state (eq. 2.1):
+//   X = [R_1 ... R_N, O_1 ... O_M],  R = (x, y, theta),  O = (x, y, vx, vy)
+// in the field frame, with the full covariance so that the correlations
+// between robots and objects are kept. Robot 0 is the own robot.
+//
+// Every measurement touches at most two blocks (observer and target), so the
+// updates work on the few columns of P involved (O(n) for P H^T, O(n^2) for
+// the rank-m downdate) instead of forming a dense Jacobian.
+#include "slat/core/pose2d.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <optional>
+
+namespace slat::perception::localization {
+
+/// A range and bearing in the observer's frame with its 2x2 covariance.
+struct PolarMeasurement {
+  Eigen::Vector2d z;  ///< range mm, bearing rad
+  Eigen::Matrix2d R;
+};
+
+/// The point a polar measurement names, in the observer's frame.
+Eigen::Vector2d polar_to_point(const Eigen::Vector2d& z);
+/// d(point)/d(range, bearing).
+Eigen::Matrix2d polar_to_point_jacobian(const Eigen::Vector2d& z);
+
+/// The result of one measurement's innovation (before or after applying it).
+struct Innovation {
+  double nis = 0.0;           ///< y^T S^-1 y
+  double log_det_ratio = 0.0; ///< log(det S / det R): the prediction's share of the spread
+  int dof = 0;
+  /// -0.5 (nis + log_det_ratio): the association's log-likelihood up to a
+  /// constant shared by all hypotheses that explain the same measurement.
+  double log_likelihood() const { return -0.5 * (nis + log_det_ratio); }
+};
+
+class AugmentedEkf {
+ public:
+  static constexpr int kRobotDim = 3;
+  static constexpr int kObjectDim = 4;
+
+  AugmentedEkf() = default;
+  /// A filter holding only the own robot.
+  AugmentedEkf(const core::RobotPose& own, const Eigen::Matrix3d& covariance);
+
+  int robot_count() const { return robots_; }
+  int object_count() const { return objects_; }
+  int dim() const { return static_cast<int>(x_.size()); }
+  int robot_index(int robot) const { return kRobotDim * robot; }
+  int object_index(int object) const { return kRobotDim * robots_ + kObjectDim * object; }
+
+  const Eigen::VectorXd& state() const { return x_; }
+  const Eigen::MatrixXd& covariance() const { return P_; }
+  Eigen::VectorXd& mutable_state() { return x_; }
+  Eigen::MatrixXd& mutable_covariance() { return P_; }
+
+  core::RobotPose robot_pose(int robot) const;
+  Eigen::Matrix3d robot_covariance(int robot) const;
+  Eigen::Vector4d object_state(int object) const { return x_.segment<4>(object_index(object)); }
+  Eigen::Matrix4d object_covariance(int object) const {
+    return P_.block<4, 4>(object_index(object), object_index(object));
+  }
+
+  /// Appends a robot (uncorrelated with the rest); returns its index.
+  int add_robot(const core::RobotPose& pose, const Eigen::Matrix3d& covariance);
+  /// Replaces a robot's block, dropping its correlations (a re-anchor).
+  void reset_robot(int robot, const core::RobotPose& pose, const Eigen::Matrix3d& covariance);
+  /// Appends a moving object seen by robot `observer` at polar z: its
+  /// position and covariance follow from the observer's, correlated with it.
+  int add_object(int observer, const PolarMeasurement& m, double velocity_variance);
+  /// Marginalises the object out: its rows and columns are dropped.
+  void remove_object(int object);
+
+  /// Odometry motion model (eq. 2.2-2.3): R' = R (+) o, with o's covariance
+  /// Q (in the robot frame of the step's start).
+  void predict_odometry(int robot, const core::OdometryDelta& delta, const Eigen::Matrix3d& Q);
+  /// Adds noise to a robot's block (unknown motion).
+  void add_robot_noise(int robot, const Eigen::Matrix3d& Q);
+  /// Two-model prediction of a moving object over dt: constant velocity
+  /// (probability p_cv, white acceleration accel_var) and stationary (velocity
+  /// zero, position jitter stationary_var per s), moment-matched into one
+  /// Gaussian (the mixture's mean and covariance, cross terms included).
+  void predict_object(int object, double dt, double p_cv, double accel_var, double stationary_var);
+
+  /// Range/bearing of target point (a robot's or object's position block at
+  /// target_index, or a fixed map point when target_index < 0) from robot
+  /// `observer`: eq. 2.4-2.5. Returns nullopt if the target is too close for
+  /// a bearing. apply=false only computes the innovation (gating).
+  std::optional<Innovation> range_bearing(int observer, int target_index, const Eigen::Vector2d& map_point,
+                                          const PolarMeasurement& m, bool apply);
+  /// Points measured by `observer` that lie on the field line through
+  /// line_point with unit normal: residual n . (p_field - line_point) = 0,
+  /// one scalar per point.
+  Innovation points_on_line(int observer, const PolarMeasurement* points, int count,
+                            const Eigen::Vector2d& line_point, const Eigen::Vector2d& normal, bool apply);
+
+  /// Forces P symmetric (after many sequential updates).
+  void symmetrize();
+
+ private:
+  /// The general sparse update: H is m x k over the state indices idx.
+  template <int M>
+  Innovation update(const std::array<int, 7>& idx, int k, const Eigen::Matrix<double, M, 7>& H,
+                    const Eigen::Matrix<double, M, 1>& y, const Eigen::Matrix<double, M, M>& R, bool apply);
+  void normalize_angles();
+
+  Eigen::VectorXd x_;
+  Eigen::MatrixXd P_;
+  int robots_ = 0;
+  int objects_ = 0;
+};
+
+}  // namespace slat::perception::localization

@@ -1,0 +1,79 @@
+#pragma once
+// The ball: an independent tracker (§3.2.4; the ball moves much faster than
+// the robots), state (x, y, vx, vy) in the field frame, constant velocity
+// with rolling friction (a constant deceleration until it stops). Fed by
+// the own ball measurements and the teammates', each placed on the field
+// with its observer's pose and covariance.
+//
+// Late measurements (teammates') are applied at their stamp: the tracker
+// keeps the state after each measurement of the last history_s seconds and
+// the measurements themselves; a late one restores the last state before
+// its stamp and re-applies it and every later measurement in stamp order.
+#include "slat/core/pose2d.hpp"
+#include "slat/core/time.hpp"
+#include "slat/perception/localization/augmented_ekf.hpp"
+#include "slat/perception/localization/params.hpp"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <deque>
+
+namespace slat::perception::localization {
+
+/// A ball position in the field frame with its covariance.
+struct BallMeasurement {
+  core::Nanoseconds stamp = 0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();
+};
+
+/// Places a polar measurement of robot `observer` (pose and its covariance)
+/// on the field, with the observer's uncertainty propagated into it.
+BallMeasurement ball_in_field(core::Nanoseconds stamp, const core::RobotPose& observer,
+                              const Eigen::Matrix3d& observer_covariance, const PolarMeasurement& m);
+
+class BallTracker {
+ public:
+  explicit BallTracker(const BallParams& params) : params_(params) {}
+
+  /// Moves the estimate to `now` (every frame); stamps only go forward.
+  void predict(core::Nanoseconds now);
+  /// Applies a measurement at its stamp (re-applying later ones if it is
+  /// late). False if it was dropped: older than the history.
+  bool update(const BallMeasurement& m);
+  /// Forgets the ball.
+  void reset();
+
+  bool valid() const { return current_.valid; }
+  core::Nanoseconds stamp() const { return now_; }
+  core::Nanoseconds last_seen() const { return current_.last_seen; }
+  const Eigen::Vector4d& state() const { return current_.x; }
+  const Eigen::Matrix4d& covariance() const { return current_.P; }
+  /// Squared Mahalanobis distance of the last accepted measurement.
+  double last_nis() const { return current_.last_nis; }
+
+ private:
+  struct Estimate {
+    core::Nanoseconds stamp = 0;
+    bool valid = false;
+    Eigen::Vector4d x = Eigen::Vector4d::Zero();
+    Eigen::Matrix4d P = Eigen::Matrix4d::Identity();
+    std::size_t misses = 0;
+    core::Nanoseconds last_seen = 0;
+    double last_nis = 0.0;
+  };
+
+  void predict_estimate(Estimate& e, core::Nanoseconds to) const;
+  void apply(Estimate& e, const BallMeasurement& m) const;
+  void start(Estimate& e, const BallMeasurement& m) const;
+  void forget_before(core::Nanoseconds stamp);
+
+  BallParams params_;
+  Estimate current_;
+  core::Nanoseconds now_ = 0;
+  std::deque<BallMeasurement> measurements_;  // stamp order
+  std::deque<Estimate> after_;                // after_[i]: the estimate after measurements_[i]
+};
+
+}  // namespace slat::perception::localization

@@ -1,0 +1,154 @@
+#pragma once
+// Parameters of localization and tracking (MR-SLAT, §2.1 of the thesis) and
+// of the ball tracker, read from config/localization.yaml. Every key is
+// optional (the defaults are the shipped values); a present key is checked
+// and unknown keys are an error. mm, rad, s.
+#include "slat/core/config.hpp"
+
+#include <array>
+#include <cstddef>
+#include <filesystem>
+#include <vector>
+
+namespace slat::perception::localization {
+
+/// Noise of the odometry motion model (eq. 2.2-2.3), per step, in the
+/// robot frame of the step's start:
+///   sigma_x,y = translation_ratio * |d| + translation_per_second_mm * sqrt(dt)
+///   sigma_theta = rotation_ratio * |dtheta| + rotation_per_mm * |d| + rotation_per_second_rad * sqrt(dt)
+struct OdometryNoise {
+  double translation_ratio = 0.1;
+  double rotation_ratio = 0.1;
+  double rotation_per_mm = 2e-4;
+  double translation_per_second_mm = 5.0;
+  double rotation_per_second_rad = 0.005;
+};
+
+/// Noise of a range/bearing measurement at range r when the detection does
+/// not carry one (the end points of a detected line):
+///   sigma_range = range_base_mm + range_per_mm2 * r^2, sigma_bearing = bearing_rad.
+struct PointNoise {
+  double range_base_mm = 40.0;
+  double range_per_mm2 = 8e-6;
+  double bearing_rad = 0.025;
+};
+
+struct TeammateParams {
+  /// Teammates move between their messages without us knowing how: a random
+  /// walk of this strength until their odometry arrives.
+  double walk_sigma_mm_per_sqrt_s = 60.0;
+  double turn_sigma_rad_per_sqrt_s = 0.05;
+  /// A teammate enters the filter (and is re-anchored) from the pose it
+  /// reports once that pose's standard deviation is below this.
+  double max_reported_sigma_mm = 1000.0;
+  /// Re-anchor a teammate when its reported pose is this far (squared
+  /// Mahalanobis, 3 dof) from our estimate of it: it was moved or we lost messages.
+  double reanchor_mahalanobis = 30.0;
+  /// Extra random walk per lost message (a sequence gap).
+  double lost_message_sigma_mm = 150.0;
+};
+
+/// Opponents and robots of unknown team: multiple models, constant velocity
+/// and stationary, mixed by their probabilities.
+struct MovingObjectParams {
+  double accel_sigma_mm_s2 = 400.0;             ///< constant velocity: white acceleration
+  double stationary_sigma_mm_per_sqrt_s = 15.0; ///< stationary: small position jitter
+  double switch_rate_per_s = 0.5;               ///< model transitions per second
+  double initial_moving_probability = 0.3;
+  double initial_velocity_sigma_mm_s = 250.0;
+  double min_model_probability = 0.02;
+};
+
+/// Log-odds track management.
+struct TrackParams {
+  double log_odds_initial = 0.6;
+  double log_odds_hit = 0.8;
+  double log_odds_miss = 0.5;
+  double log_odds_max = 4.0;
+  double removal_time_s = 1.0;        ///< below zero this long: marginalised out
+  double max_position_sigma_mm = 1500.0;  ///< lost track: marginalised out
+  std::size_t max_tracks = 10;
+  double view_half_angle_rad = 0.5;   ///< default view cone (a NAO camera is ~61 deg wide)
+  double view_max_range_mm = 4500.0;  ///< farther a robot need not be seen
+};
+
+/// Data association and multiple hypothesis tracking.
+struct AssociationParams {
+  double gate = 9.21;  ///< T: squared Mahalanobis distance (chi-square 2 dof, 99%)
+  double line_gate = 9.21;  ///< for a line's two end points
+  double corner_direction_tolerance_rad = 0.6;
+  double line_angle_tolerance_rad = 0.35;
+  double line_end_margin_mm = 300.0;
+  double min_range_mm = 150.0;
+  double min_line_length_mm = 300.0;  ///< shorter lines give only their closest point
+  PointNoise line_point_noise;
+  /// A measurement is ambiguous (the hypothesis branches) when the second
+  /// best association's likelihood is at least this share of the best's.
+  double branch_likelihood_ratio = 0.25;
+  std::size_t max_branches_per_update = 2;
+  std::size_t max_hypotheses = 8;
+  double prune_log_weight = -10.0;  ///< relative to the best hypothesis
+  double merge_distance_mm = 150.0;
+  double merge_angle_rad = 0.1;
+  double unassociated_log_penalty = 4.0;
+  /// The own pose is lost after this many keyframes in a row with at least
+  /// min_measurements field measurements of which less than the ratio associate.
+  std::size_t lost_keyframes = 4;
+  std::size_t lost_min_measurements = 3;
+  double lost_association_ratio = 0.34;
+  double relocalize_sigma_mm = 800.0;
+  double relocalize_sigma_rad = 0.6;
+};
+
+struct HistoryParams {
+  double duration_s = 1.5;         ///< teammates' messages older than this are dropped
+  double snapshot_period_s = 0.1;  ///< filter copies kept for re-applying late messages
+};
+
+struct BallParams {
+  double friction_deceleration_mm_s2 = 350.0;  ///< rolling friction
+  double accel_sigma_mm_s2 = 800.0;
+  double initial_velocity_sigma_mm_s = 1000.0;
+  double gate = 13.8;  ///< chi-square 2 dof, 99.9%
+  std::size_t reset_after_misses = 3;  ///< measurements outside the gate in a row: restart there
+  double max_speed_mm_s = 8000.0;
+  double history_s = 1.5;
+};
+
+/// Initial poses from the game state (own team's field frame).
+struct InitialPoseParams {
+  /// READY: robots walk in from the sidelines of their own half.
+  std::vector<double> sideline_x_mm{-3500.0, -2500.0, -1500.0, -500.0};
+  double sideline_sigma_x_mm = 600.0;
+  double sideline_sigma_y_mm = 200.0;
+  double sideline_sigma_rad = 0.2;
+  /// SET (manual placement): the kick-off position of player p at [p - 1], {x, y, heading_rad}.
+  std::vector<std::array<double, 3>> kickoff{{-4300.0, 0.0, 0.0},  {-3000.0, 1000.0, 0.0},
+                                             {-3000.0, -1000.0, 0.0}, {-1500.0, 600.0, 0.0},
+                                             {-1000.0, -600.0, 0.0},  {-2000.0, 0.0, 0.0},
+                                             {-2500.0, 2000.0, 0.0}};
+  double kickoff_sigma_mm = 150.0;
+  double kickoff_sigma_rad = 0.1;
+  /// A robot returning from a penalty stands on a sideline at this x, facing into the field.
+  double penalty_return_x_mm = -3200.0;
+  double penalty_return_sigma_mm = 300.0;
+  double penalty_return_sigma_rad = 0.2;
+};
+
+struct LocalizationParams {
+  OdometryNoise odometry;
+  TeammateParams teammates;
+  MovingObjectParams moving_objects;
+  TrackParams tracks;
+  AssociationParams association;
+  HistoryParams history;
+  BallParams ball;
+  InitialPoseParams initial_poses;
+
+  /// Reads the layout of config/localization.yaml; unknown keys are an error.
+  static LocalizationParams from_config(const core::ConfigNode& root);
+  /// config_dir/localization.yaml.
+  static LocalizationParams load(const std::filesystem::path& config_dir);
+};
+
+}  // namespace slat::perception::localization

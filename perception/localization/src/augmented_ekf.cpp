@@ -1,0 +1,286 @@
+#include "slat/perception/localization/augmented_ekf.hpp"
+
+#include "slat/core/angle.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <cmath>
+#include <limits>
+
+namespace slat::perception::localization {
+
+Eigen::Vector2d polar_to_point(const Eigen::Vector2d& z) {
+  return {z[0] * std::cos(z[1]), z[0] * std::sin(z[1])};
+}
+
+Eigen::Matrix2d polar_to_point_jacobian(const Eigen::Vector2d& z) {
+  const double c = std::cos(z[1]);
+  const double s = std::sin(z[1]);
+  Eigen::Matrix2d J;
+  J << c, -z[0] * s, s, z[0] * c;
+  return J;
+}
+
+namespace {
+
+Eigen::Matrix2d rotation(double theta) {
+  const double c = std::cos(theta);
+  const double s = std::sin(theta);
+  Eigen::Matrix2d R;
+  R << c, -s, s, c;
+  return R;
+}
+
+/// d(rotation(theta) * v)/d theta.
+Eigen::Vector2d rotation_derivative_times(double theta, const Eigen::Vector2d& v) {
+  const double c = std::cos(theta);
+  const double s = std::sin(theta);
+  return {-s * v.x() - c * v.y(), c * v.x() - s * v.y()};
+}
+
+/// Inserts `rows` zero rows and columns at index `at`.
+void insert_zero_block(Eigen::VectorXd& x, Eigen::MatrixXd& P, int at, int rows) {
+  const int n = static_cast<int>(x.size());
+  const int tail = n - at;
+  Eigen::VectorXd nx(n + rows);
+  nx << x.head(at), Eigen::VectorXd::Zero(rows), x.tail(tail);
+  Eigen::MatrixXd nP = Eigen::MatrixXd::Zero(n + rows, n + rows);
+  nP.topLeftCorner(at, at) = P.topLeftCorner(at, at);
+  nP.topRightCorner(at, tail) = P.topRightCorner(at, tail);
+  nP.bottomLeftCorner(tail, at) = P.bottomLeftCorner(tail, at);
+  nP.bottomRightCorner(tail, tail) = P.bottomRightCorner(tail, tail);
+  x = std::move(nx);
+  P = std::move(nP);
+}
+
+void erase_block(Eigen::VectorXd& x, Eigen::MatrixXd& P, int at, int rows) {
+  const int n = static_cast<int>(x.size());
+  const int tail = n - at - rows;
+  Eigen::VectorXd nx(n - rows);
+  nx << x.head(at), x.tail(tail);
+  Eigen::MatrixXd nP(n - rows, n - rows);
+  nP.topLeftCorner(at, at) = P.topLeftCorner(at, at);
+  nP.topRightCorner(at, tail) = P.topRightCorner(at, tail);
+  nP.bottomLeftCorner(tail, at) = P.bottomLeftCorner(tail, at);
+  nP.bottomRightCorner(tail, tail) = P.bottomRightCorner(tail, tail);
+  x = std::move(nx);
+  P = std::move(nP);
+}
+
+}  // namespace
+
+AugmentedEkf::AugmentedEkf(const core::RobotPose& own, const Eigen::Matrix3d& covariance) {
+  add_robot(own, covariance);
+}
+
+core::RobotPose AugmentedEkf::robot_pose(int robot) const {
+  const int i = robot_index(robot);
+  return {x_[i], x_[i + 1], x_[i + 2]};
+}
+
+Eigen::Matrix3d AugmentedEkf::robot_covariance(int robot) const {
+  const int i = robot_index(robot);
+  return P_.block<3, 3>(i, i);
+}
+
+int AugmentedEkf::add_robot(const core::RobotPose& pose, const Eigen::Matrix3d& covariance) {
+  const int at = kRobotDim * robots_;
+  insert_zero_block(x_, P_, at, kRobotDim);
+  x_.segment<3>(at) << pose.x(), pose.y(), pose.theta();
+  P_.block<3, 3>(at, at) = covariance;
+  return robots_++;
+}
+
+void AugmentedEkf::reset_robot(int robot, const core::RobotPose& pose, const Eigen::Matrix3d& covariance) {
+  const int i = robot_index(robot);
+  x_.segment<3>(i) << pose.x(), pose.y(), pose.theta();
+  P_.middleRows(i, 3).setZero();
+  P_.middleCols(i, 3).setZero();
+  P_.block<3, 3>(i, i) = covariance;
+}
+
+int AugmentedEkf::add_object(int observer, const PolarMeasurement& m, double velocity_variance) {
+  const int o = robot_index(observer);
+  const double theta = x_[o + 2];
+  const Eigen::Vector2d local = polar_to_point(m.z);
+  const Eigen::Matrix2d rot = rotation(theta);
+  const Eigen::Vector2d position = x_.segment<2>(o) + rot * local;
+  Eigen::Matrix<double, 2, 3> G_r;
+  G_r << 1.0, 0.0, 0.0, 0.0, 1.0, 0.0;
+  G_r.col(2) = rotation_derivative_times(theta, local);
+  const Eigen::Matrix2d G_z = rot * polar_to_point_jacobian(m.z);
+
+  const int n = dim();
+  const Eigen::MatrixXd cross = G_r * P_.middleRows(o, 3);  // 2 x n
+  const Eigen::Matrix2d block = G_r * P_.block<3, 3>(o, o) * G_r.transpose() + G_z * m.R * G_z.transpose();
+  insert_zero_block(x_, P_, n, kObjectDim);
+  x_.segment<4>(n) << position, 0.0, 0.0;
+  P_.block(n, 0, 2, n) = cross;
+  P_.block(0, n, n, 2) = cross.transpose();
+  P_.block<2, 2>(n, n) = block;
+  P_(n + 2, n + 2) = velocity_variance;
+  P_(n + 3, n + 3) = velocity_variance;
+  return objects_++;
+}
+
+void AugmentedEkf::remove_object(int object) {
+  erase_block(x_, P_, object_index(object), kObjectDim);
+  --objects_;
+}
+
+void AugmentedEkf::predict_odometry(int robot, const core::OdometryDelta& delta, const Eigen::Matrix3d& Q) {
+  const int i = robot_index(robot);
+  const double theta = x_[i + 2];
+  const double c = std::cos(theta);
+  const double s = std::sin(theta);
+  const double dx = delta.x();
+  const double dy = delta.y();
+  x_[i] += c * dx - s * dy;
+  x_[i + 1] += s * dx + c * dy;
+  x_[i + 2] = core::normalize_angle(theta + delta.theta());
+
+  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+  F(0, 2) = -s * dx - c * dy;
+  F(1, 2) = c * dx - s * dy;
+  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
+  G.topLeftCorner<2, 2>() = rotation(theta);
+  // P' = F P F^T on the robot's rows and columns only (F is the identity elsewhere).
+  P_.middleRows(i, 3) = (F * P_.middleRows(i, 3)).eval();
+  P_.middleCols(i, 3) = (P_.middleCols(i, 3) * F.transpose()).eval();
+  P_.block<3, 3>(i, i) += G * Q * G.transpose();
+}
+
+void AugmentedEkf::add_robot_noise(int robot, const Eigen::Matrix3d& Q) {
+  const int i = robot_index(robot);
+  P_.block<3, 3>(i, i) += Q;
+}
+
+void AugmentedEkf::predict_object(int object, double dt, double p_cv, double accel_var,
+                                  double stationary_var) {
+  const int i = object_index(object);
+  const double p_st = 1.0 - p_cv;
+  Eigen::Matrix4d F_cv = Eigen::Matrix4d::Identity();
+  F_cv(0, 2) = dt;
+  F_cv(1, 3) = dt;
+  // The stationary model leaves the position where it is; it keeps the
+  // velocity unchanged (not integrated) rather than zeroing it, so that the
+  // velocity survives the per-frame collapse of the mixture into one
+  // Gaussian while the constant-velocity model is unlikely.
+  const Eigen::Matrix4d F_st = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4d Q_cv = Eigen::Matrix4d::Zero();
+  const double dt2 = dt * dt;
+  for (int a = 0; a < 2; ++a) {
+    Q_cv(a, a) = accel_var * dt2 * dt2 / 4.0;
+    Q_cv(a, a + 2) = Q_cv(a + 2, a) = accel_var * dt2 * dt / 2.0;
+    Q_cv(a + 2, a + 2) = accel_var * dt2;
+  }
+  Eigen::Matrix4d Q_st = Eigen::Matrix4d::Zero();
+  Q_st(0, 0) = Q_st(1, 1) = stationary_var * dt;
+
+  const Eigen::Vector4d x = x_.segment<4>(i);
+  const Eigen::Matrix4d B = P_.block<4, 4>(i, i);
+  const Eigen::Vector4d d = (F_cv - F_st) * x;
+  const Eigen::Matrix4d F_mix = p_cv * F_cv + p_st * F_st;
+  const Eigen::Matrix4d block = p_cv * (F_cv * B * F_cv.transpose() + Q_cv) +
+                                p_st * (F_st * B * F_st.transpose() + Q_st) + p_cv * p_st * d * d.transpose();
+  x_.segment<4>(i) = F_mix * x;
+  P_.middleRows(i, 4) = (F_mix * P_.middleRows(i, 4)).eval();
+  P_.middleCols(i, 4) = (P_.middleCols(i, 4) * F_mix.transpose()).eval();
+  P_.block<4, 4>(i, i) = block;
+}
+
+template <int M>
+Innovation AugmentedEkf::update(const std::array<int, 7>& idx, int k, const Eigen::Matrix<double, M, 7>& H,
+                                const Eigen::Matrix<double, M, 1>& y, const Eigen::Matrix<double, M, M>& R,
+                                bool apply) {
+  const int n = dim();
+  Eigen::Matrix<double, Eigen::Dynamic, M> PHt = Eigen::Matrix<double, Eigen::Dynamic, M>::Zero(n, M);
+  for (int c = 0; c < k; ++c) PHt.noalias() += P_.col(idx[static_cast<std::size_t>(c)]) * H.col(c).transpose();
+  Eigen::Matrix<double, M, M> S = R;
+  for (int c = 0; c < k; ++c) S.noalias() += H.col(c) * PHt.row(idx[static_cast<std::size_t>(c)]);
+  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
+  Innovation out;
+  out.dof = M;
+  if (llt.info() != Eigen::Success) {
+    out.nis = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  const Eigen::Matrix<double, M, 1> Sinv_y = llt.solve(y);
+  out.nis = y.dot(Sinv_y);
+  out.log_det_ratio = std::log(S.determinant() / R.determinant());
+  if (apply) {
+    const Eigen::Matrix<double, Eigen::Dynamic, M> K = llt.solve(PHt.transpose()).transpose();
+    x_.noalias() += PHt * Sinv_y;
+    P_.noalias() -= K * PHt.transpose();
+    normalize_angles();
+  }
+  return out;
+}
+
+std::optional<Innovation> AugmentedEkf::range_bearing(int observer, int target_index,
+                                                      const Eigen::Vector2d& map_point,
+                                                      const PolarMeasurement& m, bool apply) {
+  const int o = robot_index(observer);
+  const Eigen::Vector2d target = target_index >= 0 ? Eigen::Vector2d(x_.segment<2>(target_index)) : map_point;
+  const double dx = target.x() - x_[o];
+  const double dy = target.y() - x_[o + 1];
+  const double q = dx * dx + dy * dy;
+  const double r = std::sqrt(q);
+  if (r < 1.0 || target_index == o) return std::nullopt;
+  Eigen::Vector2d y;
+  y << m.z[0] - r, core::angle_difference(m.z[1], std::atan2(dy, dx) - x_[o + 2]);
+  Eigen::Matrix<double, 2, 7> H = Eigen::Matrix<double, 2, 7>::Zero();
+  H.row(0).head<3>() << -dx / r, -dy / r, 0.0;
+  H.row(1).head<3>() << dy / q, -dx / q, -1.0;
+  std::array<int, 7> idx{o, o + 1, o + 2, 0, 0, 0, 0};
+  int k = 3;
+  if (target_index >= 0) {
+    H.row(0).segment<2>(3) << dx / r, dy / r;
+    H.row(1).segment<2>(3) << -dy / q, dx / q;
+    idx[3] = target_index;
+    idx[4] = target_index + 1;
+    k = 5;
+  }
+  return update<2>(idx, k, H, y, m.R, apply);
+}
+
+Innovation AugmentedEkf::points_on_line(int observer, const PolarMeasurement* points, int count,
+                                        const Eigen::Vector2d& line_point, const Eigen::Vector2d& normal,
+                                        bool apply) {
+  const int o = robot_index(observer);
+  const double theta = x_[o + 2];
+  const Eigen::Matrix2d rot = rotation(theta);
+  const std::array<int, 7> idx{o, o + 1, o + 2, 0, 0, 0, 0};
+  auto row = [&](const PolarMeasurement& m, double& residual, Eigen::Matrix<double, 1, 7>& H, double& var) {
+    const Eigen::Vector2d local = polar_to_point(m.z);
+    const Eigen::Vector2d p = x_.segment<2>(o) + rot * local;
+    residual = -normal.dot(p - line_point);
+    H.setZero();
+    H.head<3>() << normal.x(), normal.y(), normal.dot(rotation_derivative_times(theta, local));
+    const Eigen::RowVector2d g = normal.transpose() * rot * polar_to_point_jacobian(m.z);
+    var = g * m.R * g.transpose();
+  };
+  if (count == 1) {
+    Eigen::Matrix<double, 1, 1> y, R;
+    Eigen::Matrix<double, 1, 7> H;
+    row(points[0], y(0), H, R(0));
+    return update<1>(idx, 3, H, y, R, apply);
+  }
+  Eigen::Matrix<double, 2, 1> y;
+  Eigen::Matrix<double, 2, 2> R = Eigen::Matrix2d::Zero();
+  Eigen::Matrix<double, 2, 7> H;
+  for (int i = 0; i < 2; ++i) {
+    Eigen::Matrix<double, 1, 7> h;
+    row(points[i], y(i), h, R(i, i));
+    H.row(i) = h;
+  }
+  return update<2>(idx, 3, H, y, R, apply);
+}
+
+void AugmentedEkf::symmetrize() { P_ = (0.5 * (P_ + P_.transpose())).eval(); }
+
+void AugmentedEkf::normalize_angles() {
+  for (int r = 0; r < robots_; ++r) x_[robot_index(r) + 2] = core::normalize_angle(x_[robot_index(r) + 2]);
+}
+
+}  // namespace slat::perception::localization

@@ -1,0 +1,154 @@
+#include "slat/perception/localization/ball_tracker.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+
+namespace slat::perception::localization {
+
+BallMeasurement ball_in_field(core::Nanoseconds stamp, const core::RobotPose& observer,
+                              const Eigen::Matrix3d& observer_covariance, const PolarMeasurement& m) {
+  const Eigen::Vector2d local = polar_to_point(m.z);
+  const double c = std::cos(observer.theta());
+  const double s = std::sin(observer.theta());
+  Eigen::Matrix2d rot;
+  rot << c, -s, s, c;
+  Eigen::Matrix<double, 2, 3> G_r;
+  G_r << 1.0, 0.0, -s * local.x() - c * local.y(), 0.0, 1.0, c * local.x() - s * local.y();
+  const Eigen::Matrix2d G_z = rot * polar_to_point_jacobian(m.z);
+  BallMeasurement out;
+  out.stamp = stamp;
+  out.position = observer.translation() + rot * local;
+  out.covariance = G_r * observer_covariance * G_r.transpose() + G_z * m.R * G_z.transpose();
+  return out;
+}
+
+void BallTracker::predict_estimate(Estimate& e, core::Nanoseconds to) const {
+  if (!e.valid || to <= e.stamp) {
+    e.stamp = std::max(e.stamp, to);
+    return;
+  }
+  const double dt = core::to_seconds(to - e.stamp);
+  e.stamp = to;
+  const Eigen::Vector2d v = e.x.tail<2>();
+  const double speed = v.norm();
+  // Rolling friction: the speed falls by a * t until the ball stops.
+  double travel_time = dt;
+  double speed_factor = 1.0;
+  const double a = params_.friction_deceleration_mm_s2;
+  if (speed > 1e-6 && a > 0.0) {
+    const double t_stop = speed / a;
+    const double tau = std::min(dt, t_stop);
+    travel_time = (speed * tau - 0.5 * a * tau * tau) / speed;
+    speed_factor = (speed - a * tau) / speed;
+  }
+  Eigen::Matrix4d F = Eigen::Matrix4d::Identity();
+  F(0, 2) = F(1, 3) = travel_time;
+  F(2, 2) = F(3, 3) = speed_factor;
+  Eigen::Matrix4d Q = Eigen::Matrix4d::Zero();
+  const double q = params_.accel_sigma_mm_s2 * params_.accel_sigma_mm_s2;
+  for (int i = 0; i < 2; ++i) {
+    Q(i, i) = q * dt * dt * dt * dt / 4.0;
+    Q(i, i + 2) = Q(i + 2, i) = q * dt * dt * dt / 2.0;
+    Q(i + 2, i + 2) = q * dt * dt;
+  }
+  e.x = F * e.x;
+  e.P = F * e.P * F.transpose() + Q;
+}
+
+void BallTracker::start(Estimate& e, const BallMeasurement& m) const {
+  e.valid = true;
+  e.stamp = m.stamp;
+  e.x << m.position, 0.0, 0.0;
+  e.P.setZero();
+  e.P.topLeftCorner<2, 2>() = m.covariance;
+  const double v = params_.initial_velocity_sigma_mm_s;
+  e.P(2, 2) = e.P(3, 3) = v * v;
+  e.misses = 0;
+  e.last_seen = m.stamp;
+  e.last_nis = 0.0;
+}
+
+void BallTracker::apply(Estimate& e, const BallMeasurement& m) const {
+  if (!e.valid) {
+    start(e, m);
+    return;
+  }
+  predict_estimate(e, m.stamp);
+  const Eigen::Vector2d y = m.position - e.x.head<2>();
+  const Eigen::Matrix2d S = e.P.topLeftCorner<2, 2>() + m.covariance;
+  const Eigen::LLT<Eigen::Matrix2d> llt(S);
+  const double nis = y.dot(llt.solve(y));
+  if (llt.info() != Eigen::Success || nis > params_.gate) {
+    // Kicked, or a false detection: after a few in a row, the ball is there.
+    if (++e.misses >= params_.reset_after_misses) start(e, m);
+    return;
+  }
+  const Eigen::Matrix<double, 4, 2> PHt = e.P.leftCols<2>();
+  const Eigen::Matrix<double, 4, 2> K = llt.solve(PHt.transpose()).transpose();
+  e.x += K * y;
+  e.P -= K * PHt.transpose();
+  e.P = (0.5 * (e.P + e.P.transpose())).eval();
+  const double speed = e.x.tail<2>().norm();
+  if (speed > params_.max_speed_mm_s) e.x.tail<2>() *= params_.max_speed_mm_s / speed;
+  e.misses = 0;
+  e.last_seen = std::max(e.last_seen, m.stamp);
+  e.last_nis = nis;
+}
+
+void BallTracker::predict(core::Nanoseconds now) {
+  if (now <= now_) return;
+  now_ = now;
+  predict_estimate(current_, now);
+}
+
+bool BallTracker::update(const BallMeasurement& m) {
+  const core::Nanoseconds horizon = std::max(now_, m.stamp) - core::from_seconds(params_.history_s);
+  if (m.stamp < horizon) return false;
+  if (measurements_.empty() || m.stamp >= measurements_.back().stamp) {
+    // In order (the common case): from the current estimate, or from the
+    // last measurement's if the estimate has been predicted past m already.
+    Estimate e = m.stamp >= now_ ? current_ : (after_.empty() ? Estimate{} : after_.back());
+    apply(e, m);
+    measurements_.push_back(m);
+    after_.push_back(e);
+    now_ = std::max(now_, m.stamp);
+    predict_estimate(e, now_);
+    current_ = e;
+  } else {
+    // Late: restore the estimate before m, re-apply m and everything after.
+    const auto pos = std::upper_bound(measurements_.begin(), measurements_.end(), m.stamp,
+                                      [](core::Nanoseconds s, const BallMeasurement& b) { return s < b.stamp; });
+    const auto index = static_cast<std::size_t>(pos - measurements_.begin());
+    Estimate e = index == 0 ? Estimate{} : after_[index - 1];
+    measurements_.insert(pos, m);
+    after_.resize(index);
+    for (std::size_t i = index; i < measurements_.size(); ++i) {
+      apply(e, measurements_[i]);
+      after_.push_back(e);
+    }
+    predict_estimate(e, now_);
+    current_ = e;
+  }
+  forget_before(horizon);
+  return true;
+}
+
+void BallTracker::forget_before(core::Nanoseconds stamp) {
+  // Keep one measurement older than the horizon: its estimate is where a
+  // re-application starts from.
+  while (measurements_.size() > 1 && measurements_[1].stamp < stamp) {
+    measurements_.pop_front();
+    after_.pop_front();
+  }
+}
+
+void BallTracker::reset() {
+  current_ = Estimate{};
+  current_.stamp = now_;
+  measurements_.clear();
+  after_.clear();
+}
+
+}  // namespace slat::perception::localization

@@ -1,0 +1,133 @@
+// The ball tracker: constant velocity with rolling friction, own and
+// teammates' measurements, late ones applied at their stamp.
+#include "slat/perception/localization/ball_tracker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace slat::perception::localization {
+namespace {
+
+constexpr core::Nanoseconds kFrame = 33'333'333;
+
+/// A ball rolling from the centre, slowed by friction until it stops.
+struct RollingBall {
+  BallParams params;
+  Eigen::Vector2d position{0.0, 0.0};
+  Eigen::Vector2d velocity{1500.0, 500.0};
+  std::mt19937 rng{9};
+
+  void roll(double dt) {
+    const double speed = velocity.norm();
+    if (speed <= 0.0) return;
+    const double a = params.friction_deceleration_mm_s2;
+    const double tau = std::min(dt, speed / a);
+    position += velocity / speed * (speed * tau - 0.5 * a * tau * tau);
+    velocity *= std::max(speed - a * tau, 0.0) / speed;
+  }
+  BallMeasurement measure(core::Nanoseconds stamp, double sigma = 30.0) {
+    std::normal_distribution<double> n(0.0, sigma);
+    BallMeasurement m;
+    m.stamp = stamp;
+    m.position = position + Eigen::Vector2d(n(rng), n(rng));
+    m.covariance = Eigen::Matrix2d::Identity() * sigma * sigma;
+    return m;
+  }
+};
+
+TEST(BallTracker, FollowsARollingBallUntilItStops) {
+  RollingBall ball;
+  BallTracker tracker(ball.params);
+  EXPECT_FALSE(tracker.valid());
+  core::Nanoseconds t = 0;
+  for (int i = 0; i < 60; ++i) {  // 2 s, seen every frame
+    t += kFrame;
+    ball.roll(core::to_seconds(kFrame));
+    tracker.predict(t);
+    ASSERT_TRUE(tracker.update(ball.measure(t)));
+  }
+  ASSERT_TRUE(tracker.valid());
+  EXPECT_LT((tracker.state().head<2>() - ball.position).norm(), 60.0);
+  EXPECT_LT((tracker.state().tail<2>() - ball.velocity).norm(), 200.0);
+  // Unseen for 1.5 s: the prediction rolls on with the friction.
+  for (int i = 0; i < 45; ++i) {
+    t += kFrame;
+    ball.roll(core::to_seconds(kFrame));
+    tracker.predict(t);
+  }
+  EXPECT_LT((tracker.state().head<2>() - ball.position).norm(), 200.0);
+  // And stops where the ball stops.
+  for (int i = 0; i < 300; ++i) {
+    t += kFrame;
+    ball.roll(core::to_seconds(kFrame));
+    tracker.predict(t);
+  }
+  EXPECT_DOUBLE_EQ(ball.velocity.norm(), 0.0);
+  EXPECT_LT(tracker.state().tail<2>().norm(), 1.0);
+  EXPECT_LT((tracker.state().head<2>() - ball.position).norm(), 400.0);
+}
+
+TEST(BallTracker, AppliesLateMeasurementsAtTheirStamp) {
+  RollingBall ball;
+  BallTracker in_order(ball.params);
+  BallTracker late(ball.params);
+  std::vector<BallMeasurement> teammate;
+  core::Nanoseconds t = 0;
+  for (int i = 0; i < 60; ++i) {
+    t += kFrame;
+    ball.roll(core::to_seconds(kFrame));
+    in_order.predict(t);
+    late.predict(t);
+    if (i % 2 == 0) {
+      const auto own = ball.measure(t);
+      in_order.update(own);
+      late.update(own);
+    } else {
+      const auto m = ball.measure(t, 60.0);
+      in_order.update(m);
+      teammate.push_back(m);
+    }
+    if (i % 10 == 9) {  // the teammate's arrive in a batch, up to 0.3 s late
+      for (const auto& m : teammate) EXPECT_TRUE(late.update(m));
+      teammate.clear();
+    }
+  }
+  EXPECT_TRUE(in_order.state().isApprox(late.state(), 1e-9));
+  EXPECT_TRUE(in_order.covariance().isApprox(late.covariance(), 1e-9));
+  // Older than the history: dropped.
+  EXPECT_FALSE(late.update(ball.measure(t - core::from_seconds(3.0))));
+}
+
+TEST(BallTracker, RestartsWhereTheBallIsAfterAKick) {
+  RollingBall ball;
+  ball.velocity.setZero();
+  BallTracker tracker(ball.params);
+  core::Nanoseconds t = 0;
+  for (int i = 0; i < 30; ++i) {
+    t += kFrame;
+    tracker.predict(t);
+    tracker.update(ball.measure(t));
+  }
+  ball.position = {2000.0, -1000.0};  // moved far away (a kick, a referee)
+  for (int i = 0; i < 10; ++i) {
+    t += kFrame;
+    tracker.predict(t);
+    tracker.update(ball.measure(t));
+  }
+  EXPECT_LT((tracker.state().head<2>() - ball.position).norm(), 100.0);
+}
+
+TEST(BallTracker, PlacesAMeasurementWithItsObserversUncertainty) {
+  const core::RobotPose observer(1000.0, 0.0, core::kPi / 2);
+  PolarMeasurement m;
+  m.z << 2000.0, 0.0;
+  m.R = Eigen::Vector2d(100.0, 1e-4).asDiagonal();
+  const auto sure = ball_in_field(0, observer, Eigen::Matrix3d::Identity() * 1e-9, m);
+  EXPECT_TRUE(sure.position.isApprox(Eigen::Vector2d(1000.0, 2000.0), 1e-9));
+  const auto unsure = ball_in_field(0, observer, Eigen::Vector3d(1e4, 1e4, 0.01).asDiagonal(), m);
+  EXPECT_GT(unsure.covariance(0, 0), sure.covariance(0, 0) + 1e4);  // heading error swings it sideways
+}
+
+}  // namespace
+}  // namespace slat::perception::localization

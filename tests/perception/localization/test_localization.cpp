@@ -1,0 +1,417 @@
+// MR-SLAT localization and tracking on synthetic runs built from the field
+// model (synthetic.hpp): consistency, convergence, the mirror hypothesis,
+// tracks, teammates' messages (duplicates, order, lateness).
+#include "synthetic.hpp"
+
+#include "slat/perception/localization/localizer.hpp"
+#include "slat/perception/team/team_message.hpp"
+#include "slat/perception/world_model.hpp"
+#include "slat/shm/schema.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace slat::perception::localization {
+namespace {
+
+using testing::kFrame;
+using testing::SeenRobot;
+using testing::SyntheticWorld;
+
+constexpr std::uint8_t kOwnJersey = 1;
+constexpr std::uint8_t kOpponentJersey = 2;
+
+Eigen::Matrix3d diag(double sx, double sy, double st) { return Eigen::Vector3d(sx * sx, sy * sy, st * st).asDiagonal(); }
+
+/// A walking robot: the truth, what it perceives, and its filter.
+struct Walk {
+  SyntheticWorld world;
+  LocalizationParams params;
+  Localizer localizer;
+  core::RobotPose truth;
+  core::Nanoseconds stamp = kFrame;
+  std::size_t frame = 0;
+  bool head_scans = true;
+
+  Walk(unsigned seed, const core::RobotPose& start, const LocalizationParams& p = {}, int player = 1)
+      : world(seed, p), params(p), localizer(p, world.field(), player, kOwnJersey), truth(start) {}
+
+  ViewCone view() const {
+    ViewCone v = localizer.default_view();
+    // The head turns left and right every 4 s, as a searching NAO's does.
+    if (head_scans) v.centre_bearing_rad = 0.9 * std::sin(2.0 * core::kPi * static_cast<double>(frame) / 120.0);
+    return v;
+  }
+
+  /// One frame: move by `motion` (robot frame), predict, and on every
+  /// `keyframe_every`-th frame update with what the camera sees.
+  void step(const core::OdometryDelta& motion, std::size_t keyframe_every = 3,
+            const std::vector<SeenRobot>& robots = {}, std::optional<core::Point2<core::FieldFrame>> ball = {}) {
+    truth = truth * motion;
+    stamp += kFrame;
+    ++frame;
+    localizer.predict(stamp, world.odometry(motion, core::to_seconds(kFrame)));
+    if (frame % keyframe_every == 0) {
+      const ViewCone v = view();
+      localizer.update_keyframe(stamp, world.see(truth, v, robots, ball), v);
+    }
+  }
+
+  double position_error() const { return core::distance(truth.position(), localizer.best().ekf.robot_pose(0).position()); }
+  double heading_error() const {
+    return std::abs(core::angle_difference(truth.theta(), localizer.best().ekf.robot_pose(0).theta()));
+  }
+};
+
+/// Walks a rounded rectangle through both halves.
+core::OdometryDelta walk_motion(std::size_t frame) {
+  const double speed = 200.0 / 30.0;                              // mm per frame
+  const double turn = (frame / 150) % 2 == 1 ? 0.4 / 30.0 : 0.0;  // turns every other 5 s
+  return {speed, 0.0, turn};
+}
+
+/// A teammate's message as slat-perception and slat-net build it.
+net::TeamMeasurement teammate_message(SyntheticWorld& world, int player, std::uint32_t sequence,
+                                      core::Nanoseconds stamp, const core::RobotPose& pose,
+                                      const core::OdometryDelta& odometry, const std::vector<SeenRobot>& robots,
+                                      const ViewCone& view) {
+  const Detections d = world.see(pose, view, robots);
+  net::TeamMeasurement m = team_message(d, stamp, odometry, 0.5);
+  m.team = 1;
+  m.player = player;
+  m.sequence = sequence;
+  m.pose_x_mm = pose.x() + world.gauss(30.0);
+  m.pose_y_mm = pose.y() + world.gauss(30.0);
+  m.pose_theta_rad = pose.theta() + world.gauss(0.02);
+  m.pose_covariance = {900.0, 0, 0, 0, 900.0, 0, 0, 0, 4e-4};
+  return m;
+}
+
+// --- representations and parameters ---------------------------------------
+
+TEST(WorldModel, IsABoardRepresentation) {
+  static_assert(shm::Representation<WorldModel>);
+  static_assert(shm::Representation<TrackEstimate>);
+  const auto info = shm::describe<WorldModel>();
+  EXPECT_EQ(info.name, "WorldModel");
+  EXPECT_EQ(info.size, sizeof(WorldModel));
+}
+
+TEST(LocalizationParams, LoadsTheShippedConfig) {
+  const auto p = LocalizationParams::load(std::string(SLAT_SOURCE_DIR) + "/config");
+  EXPECT_EQ(p.association.max_hypotheses, 8u);
+  EXPECT_GT(p.association.gate, 0.0);
+  EXPECT_EQ(p.initial_poses.kickoff.size(), 5u);
+}
+
+TEST(LocalizationParams, BadValuesNameFileLineAndKey) {
+  try {
+    LocalizationParams::from_config(core::ConfigNode::parse("association:\n  gate: -1\n", "loc.yaml"));
+    FAIL() << "accepted a negative gate";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("loc.yaml:2: association.gate"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(LocalizationParams::from_config(core::ConfigNode::parse("tracks:\n  max_track: 3\n", "loc.yaml")),
+               core::ConfigError);
+  EXPECT_THROW(LocalizationParams::from_config(
+                   core::ConfigNode::parse("initial_poses:\n  kickoff: [[1, 2]]\n", "loc.yaml")),
+               core::ConfigError);
+}
+
+TEST(InitialPoses, ComeFromTheGameState) {
+  const auto field = core::FieldModel::from_dimensions({});
+  const InitialPoseParams p;
+  const auto ready = initial_poses(StartSituation::ready_sidelines, 2, p, field);
+  ASSERT_EQ(ready.size(), 2 * p.sideline_x_mm.size());
+  for (const auto& g : ready) {
+    EXPECT_LE(g.pose.x(), 0.0);  // own half
+    EXPECT_DOUBLE_EQ(std::abs(g.pose.y()), 3000.0);
+    EXPECT_NEAR(g.pose.theta(), g.pose.y() > 0 ? -core::kPi / 2 : core::kPi / 2, 1e-12);  // facing in
+  }
+  const auto kickoff = initial_poses(StartSituation::kickoff_positions, 1, p, field);
+  ASSERT_EQ(kickoff.size(), 1u);
+  EXPECT_DOUBLE_EQ(kickoff[0].pose.x(), p.kickoff[0][0]);
+  EXPECT_EQ(initial_poses(StartSituation::penalty_return, 3, p, field).size(), 2u);
+  EXPECT_THROW(initial_poses(StartSituation::kickoff_positions, 9, p, field), std::invalid_argument);
+  EXPECT_TRUE(mirrored(mirrored(core::RobotPose(1, 2, 0.3))).is_approx(core::RobotPose(1, 2, 0.3)));
+}
+
+// --- the filter -------------------------------------------------------------
+
+TEST(Localizer, NeesWithinChiSquareBoundsOnASyntheticRun) {
+  const core::RobotPose start(-2500.0, -1000.0, 0.2);
+  Walk run(11, start);
+  // The prior is drawn from the covariance it claims.
+  const Eigen::Matrix3d P0 = diag(100.0, 100.0, 0.05);
+  const core::RobotPose guess(start.x() + run.world.gauss(100.0), start.y() + run.world.gauss(100.0),
+                              start.theta() + run.world.gauss(0.05));
+  run.localizer.reset({{guess, P0}}, run.stamp);
+  // Chi-square, 3 dof, two-sided 99%.
+  constexpr double kLow = 0.0717;
+  constexpr double kHigh = 12.838;
+  std::size_t steps = 0;
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < 1800; ++i) {  // 60 s
+    run.step(walk_motion(i));
+    if (i % 3 != 2) continue;
+    const auto& ekf = run.localizer.best().ekf;
+    const double e = testing::nees(run.truth, ekf.robot_pose(0), ekf.robot_covariance(0));
+    ++steps;
+    inside += (e >= kLow && e <= kHigh) ? 1 : 0;
+  }
+  const double share = static_cast<double>(inside) / static_cast<double>(steps);
+  RecordProperty("nees_inside_share", std::to_string(share));
+  EXPECT_GE(share, 0.9) << inside << " of " << steps << " keyframes";
+  EXPECT_LT(run.position_error(), 150.0);
+  const auto stats = run.localizer.statistics();
+  EXPECT_EQ(stats.keyframes, steps);
+  EXPECT_GT(stats.measurements, 3 * steps);
+  EXPECT_NEAR(stats.nis_per_dof_mean, 1.0, 0.5);
+}
+
+TEST(Localizer, ConvergesFromAWrongInitialPose) {
+  const core::RobotPose start(-2000.0, 800.0, -0.4);
+  Walk run(5, start);
+  const core::RobotPose wrong(start.x() + 700.0, start.y() - 500.0, start.theta() + 0.4);
+  run.localizer.reset({{wrong, diag(800.0, 800.0, 0.5)}}, run.stamp);
+  for (std::size_t i = 0; i < 450; ++i) run.step(walk_motion(i));  // 15 s
+  EXPECT_LT(run.position_error(), 150.0);
+  EXPECT_LT(run.heading_error(), core::deg_to_rad(5.0));
+}
+
+TEST(Localizer, RelocalizesWhenItsPoseIsLost) {
+  // The robot is carried 2 m away while the filter believes it stands still
+  // with a tight covariance: nothing it sees associates any more.
+  const core::RobotPose start(-1800.0, -600.0, 0.5);
+  Walk run(21, start);
+  run.localizer.reset({{start, diag(50.0, 50.0, 0.03)}}, run.stamp);
+  for (std::size_t i = 0; i < 60; ++i) run.step(walk_motion(i));
+  run.truth = core::RobotPose(run.truth.x() + 900.0, run.truth.y() + 700.0, run.truth.theta() - 0.4);
+  for (std::size_t i = 60; i < 600; ++i) run.step(walk_motion(i));
+  EXPECT_GE(run.localizer.statistics().relocalizations, 1u);
+  EXPECT_LT(run.position_error(), 200.0);
+  EXPECT_LT(run.heading_error(), core::deg_to_rad(6.0));
+}
+
+TEST(Localizer, KeepsTheMirrorAsAHypothesisUntilATeammateBreaksTheSymmetry) {
+  const core::RobotPose start(-2200.0, 900.0, -0.3);
+  Walk run(7, start);
+  // Only the mirror pose given: the filter keeps both (the field is symmetric).
+  run.localizer.reset({{mirrored(start), diag(100.0, 100.0, 0.05)}}, run.stamp, true);
+  for (std::size_t i = 0; i < 150; ++i) run.step(walk_motion(i));
+  ASSERT_GE(run.localizer.hypotheses().size(), 2u) << "landmarks alone cannot tell the mirror";
+  auto near = [&](const core::RobotPose& p, const core::RobotPose& q) { return core::distance(p.position(), q.position()) < 300.0; };
+  bool true_kept = false;
+  bool mirror_kept = false;
+  for (const auto& h : run.localizer.hypotheses()) {
+    true_kept = true_kept || near(h.ekf.robot_pose(0), run.truth);
+    mirror_kept = mirror_kept || near(h.ekf.robot_pose(0), mirrored(run.truth));
+  }
+  EXPECT_TRUE(true_kept);
+  EXPECT_TRUE(mirror_kept);
+
+  // A teammate that knows where it is sees this robot.
+  const core::RobotPose mate(-500.0, 1500.0, core::kPi);
+  std::uint32_t seq = 1;
+  for (std::size_t i = 150; i < 300; ++i) {
+    run.step(walk_motion(i));
+    if (i % 12 == 0) {
+      const ViewCone wide{0.0, 1.2, 5000.0};
+      const auto m = teammate_message(run.world, 2, seq++, run.stamp, mate, {}, {{run.truth.position(), kOwnJersey}}, wide);
+      EXPECT_EQ(run.localizer.add_teammate_message(m), MessageResult::applied);
+    }
+  }
+  EXPECT_LT(run.position_error(), 150.0);
+  EXPECT_LT(run.heading_error(), core::deg_to_rad(5.0));
+  const WorldModel w = run.localizer.world_model();
+  EXPECT_GT(w.hypotheses[0].weight, 0.9f);
+  EXPECT_EQ(w.teammates[1].valid, 1);
+  EXPECT_LT(core::distance(w.teammates[1].pose.position(), mate.position()), 200.0);
+}
+
+// --- tracks -----------------------------------------------------------------
+
+TEST(Tracks, ARobotWalkingThroughTheViewGetsOneTrackThatIsDeletedAfterItLeaves) {
+  Walk run(3, core::RobotPose(0.0, 0.0, 0.0));
+  run.head_scans = false;
+  run.localizer.reset({{run.truth, diag(30.0, 30.0, 0.02)}}, run.stamp);
+  core::Point2<core::FieldFrame> opponent(2000.0, -2000.0);
+  std::set<std::uint32_t> ids_while_visible;
+  for (std::size_t i = 0; i < 30 * 25; ++i) {  // 25 s: walks 6 m across, then stays away
+    if (opponent.y < 4000.0) opponent.y += 400.0 / 30.0;
+    run.step({}, 2, {{opponent, kOpponentJersey}});
+    const auto w = run.localizer.world_model();
+    if (std::abs(opponent.y) < 900.0 && i % 2 == 1) {
+      ASSERT_EQ(w.track_count, 1u) << "frame " << i;
+      ids_while_visible.insert(w.tracks[0].id);
+      EXPECT_LT(core::distance(w.tracks[0].position, opponent), 250.0);
+    }
+    if (std::abs(opponent.y) < 500.0 && i % 2 == 1) {
+      EXPECT_NEAR(w.tracks[0].vy, 400.0, 200.0);
+    }
+  }
+  EXPECT_EQ(ids_while_visible.size(), 1u);
+  EXPECT_EQ(run.localizer.world_model().track_count, 0u);
+  EXPECT_EQ(run.localizer.statistics().tracks_created, 1u);
+  EXPECT_GE(run.localizer.statistics().tracks_removed, 1u);
+}
+
+TEST(Tracks, AFalseDetectionSeenOnceIsRemoved) {
+  Walk run(4, core::RobotPose(0.0, 0.0, 0.0));
+  run.head_scans = false;
+  run.localizer.reset({{run.truth, diag(30.0, 30.0, 0.02)}}, run.stamp);
+  run.step({}, 1, {{{2500.0, 300.0}, kOpponentJersey}});
+  ASSERT_EQ(run.localizer.world_model().track_count, 1u);
+  for (std::size_t i = 0; i < 90; ++i) run.step({}, 1);  // 3 s in view, never seen again
+  EXPECT_EQ(run.localizer.world_model().track_count, 0u);
+}
+
+TEST(Tracks, TwoCrossingRobotsKeepTheirIdentities) {
+  std::size_t kept = 0;
+  constexpr std::size_t kCrossings = 10;
+  for (std::size_t c = 0; c < kCrossings; ++c) {
+    Walk run(100 + static_cast<unsigned>(c), core::RobotPose(0.0, 0.0, 0.0));
+    run.head_scans = false;
+    run.localizer.reset({{run.truth, diag(30.0, 30.0, 0.02)}}, run.stamp);
+    // A and B walk at 300 mm/s towards each other's start and cross halfway.
+    const double angle = 0.3 + 0.08 * static_cast<double>(c);
+    const Eigen::Vector2d centre(2200.0, 0.0);
+    const Eigen::Vector2d dir_a(std::sin(angle), std::cos(angle));
+    const Eigen::Vector2d dir_b(std::sin(angle), -std::cos(angle));
+    Eigen::Vector2d a = centre - 1200.0 * dir_a;
+    Eigen::Vector2d b = centre - 1200.0 * dir_b;
+    const Eigen::Vector2d va = 300.0 * dir_a;
+    const Eigen::Vector2d vb = 300.0 * dir_b;
+    std::uint32_t id_a = 0;
+    std::uint32_t id_b = 0;
+    for (std::size_t i = 0; i < 240; ++i) {  // 8 s
+      a += va / 30.0;
+      b += vb / 30.0;
+      run.step({}, 2, {{core::Point2<core::FieldFrame>(a), kOpponentJersey}, {core::Point2<core::FieldFrame>(b), kOpponentJersey}});
+      if (i == 30) {
+        const auto w = run.localizer.world_model();
+        ASSERT_EQ(w.track_count, 2u);
+        const bool first_is_a = core::distance(w.tracks[0].position, core::Point2<core::FieldFrame>(a)) <
+                                core::distance(w.tracks[1].position, core::Point2<core::FieldFrame>(a));
+        id_a = w.tracks[first_is_a ? 0 : 1].id;
+        id_b = w.tracks[first_is_a ? 1 : 0].id;
+      }
+    }
+    const auto w = run.localizer.world_model();
+    bool ok = w.track_count == 2;
+    for (std::uint32_t t = 0; t < w.track_count; ++t) {
+      const auto& tr = w.tracks[t];
+      const auto truth = core::Point2<core::FieldFrame>(tr.id == id_a ? a : b);
+      ok = ok && (tr.id == id_a || tr.id == id_b) && core::distance(tr.position, truth) < 300.0;
+    }
+    kept += ok ? 1 : 0;
+  }
+  EXPECT_GE(kept, 9u) << kept << " of " << kCrossings << " crossings kept both identities";
+}
+
+// --- teammates' messages -----------------------------------------------------
+
+struct TeamRun {
+  Walk run{31, core::RobotPose(-1500.0, 0.0, 0.0)};
+  core::RobotPose mate{-500.0, 1500.0, -2.0};
+  TeamRun() {
+    run.head_scans = false;
+    run.localizer.reset({{run.truth, diag(50.0, 50.0, 0.03)}}, run.stamp);
+    for (std::size_t i = 0; i < 3; ++i) run.step({}, 1);
+  }
+  net::TeamMeasurement message(std::uint32_t seq, core::Nanoseconds stamp) {
+    return teammate_message(run.world, 3, seq, stamp, mate, {}, {{run.truth.position(), kOwnJersey}}, {0.0, 1.2, 5000.0});
+  }
+};
+
+bool same_estimate(const WorldModel& a, const WorldModel& b, double tolerance = 1e-6) {
+  if (!a.own.pose.is_approx(b.own.pose, tolerance, tolerance)) return false;
+  for (std::size_t i = 0; i < 9; ++i) {
+    if (std::abs(a.own.covariance[i] - b.own.covariance[i]) > tolerance * (1.0 + std::abs(a.own.covariance[i]))) return false;
+  }
+  return a.teammates[2].valid == b.teammates[2].valid &&
+         a.teammates[2].pose.is_approx(b.teammates[2].pose, tolerance, tolerance);
+}
+
+TEST(TeammateMessages, DuplicatedAndOutOfOrderOnesAreIgnored) {
+  TeamRun t;
+  auto& loc = t.run.localizer;
+  const auto m5 = t.message(5, t.run.stamp);
+  EXPECT_EQ(loc.add_teammate_message(m5), MessageResult::applied);
+  const WorldModel after_first = loc.world_model();
+  EXPECT_EQ(loc.add_teammate_message(m5), MessageResult::duplicate);
+  EXPECT_EQ(loc.add_teammate_message(t.message(4, t.run.stamp - kFrame)), MessageResult::duplicate);
+  EXPECT_EQ(loc.add_teammate_message(t.message(6, t.run.stamp - kFrame)), MessageResult::duplicate)
+      << "a newer sequence with an older stamp is out of order";
+  EXPECT_TRUE(same_estimate(after_first, loc.world_model()));
+  EXPECT_EQ(loc.statistics().dropped_duplicates, 3u);
+  EXPECT_EQ(loc.statistics().teammate_messages, 1u);
+  // A teammate whose messages were lost still works.
+  t.run.step({}, 1);
+  EXPECT_EQ(loc.add_teammate_message(t.message(20, t.run.stamp)), MessageResult::applied);
+  EXPECT_EQ(loc.add_teammate_message(t.message(3, t.run.stamp - 1)), MessageResult::duplicate);
+  // Own messages and impossible players are not teammates.
+  auto own = t.message(30, t.run.stamp);
+  own.player = 1;
+  EXPECT_EQ(loc.add_teammate_message(own), MessageResult::ignored);
+}
+
+TEST(TeammateMessages, LateOnesAreAppliedAtTheirStamp) {
+  // Two identical robots (same seed, same inputs); one hears the teammate
+  // at once, the other 0.3 s later, after more frames and keyframes. Applied
+  // at its stamp, the late message leaves both with the same estimate.
+  TeamRun on_time;
+  TeamRun late;
+  std::vector<net::TeamMeasurement> messages;
+  std::uint32_t seq = 1;
+  for (std::size_t i = 0; i < 60; ++i) {
+    const core::OdometryDelta motion(5.0, 0.0, 0.01);
+    on_time.run.step(motion, 3);
+    late.run.step(motion, 3);
+    if (i % 12 == 4) {
+      const auto m = on_time.message(seq++, on_time.run.stamp);
+      EXPECT_EQ(on_time.run.localizer.add_teammate_message(m), MessageResult::applied);
+      messages.push_back(m);
+    }
+    // Nine frames (0.3 s) later the other one hears it.
+    if (i % 12 == 1 && !messages.empty() && i > 4) {
+      EXPECT_EQ(late.run.localizer.add_teammate_message(messages.front()), MessageResult::applied_late);
+      messages.erase(messages.begin());
+    }
+  }
+  for (const auto& m : messages) late.run.localizer.add_teammate_message(m);
+  for (std::size_t i = 0; i < 12; ++i) {
+    on_time.run.step({}, 3);
+    late.run.step({}, 3);
+  }
+  EXPECT_GE(late.run.localizer.statistics().late_messages, 3u);
+  EXPECT_TRUE(same_estimate(on_time.run.localizer.world_model(), late.run.localizer.world_model(), 1e-6));
+}
+
+TEST(TeammateMessages, LateOnesBetweenFramesSplitTheOdometryStep) {
+  TeamRun t;
+  for (std::size_t i = 0; i < 9; ++i) t.run.step({10.0, 0.0, 0.0}, 3);
+  const auto before = t.run.localizer.world_model();
+  // Stamped between two frames 0.15 s ago.
+  const auto m = t.message(1, t.run.stamp - 4 * kFrame - kFrame / 2);
+  EXPECT_EQ(t.run.localizer.add_teammate_message(m), MessageResult::applied_late);
+  const auto after = t.run.localizer.world_model();
+  EXPECT_EQ(after.teammates[2].valid, 1);
+  EXPECT_FALSE(same_estimate(before, after));
+  // Far older than the history: dropped.
+  EXPECT_EQ(t.run.localizer.add_teammate_message(t.message(2, t.run.stamp - core::from_seconds(5.0))),
+            MessageResult::duplicate);  // older stamp than the last one
+  EXPECT_EQ(t.run.localizer.statistics().late_messages, 1u);
+}
+
+TEST(TeammateMessages, TooOldOnesAreDropped) {
+  TeamRun t;
+  for (std::size_t i = 0; i < 90; ++i) t.run.step({}, 3);
+  EXPECT_EQ(t.run.localizer.add_teammate_message(t.message(1, t.run.stamp - core::from_seconds(2.5))),
+            MessageResult::too_old);
+  EXPECT_EQ(t.run.localizer.statistics().dropped_too_old, 1u);
+}
+
+}  // namespace
+}  // namespace slat::perception::localization
