@@ -112,8 +112,10 @@ constexpr LogScale kBearingSigmaRad{1e-4, kPi, 6};
 std::int32_t correlation_code(double cov, double sigma_a, double sigma_b, unsigned bits) {
   if (sigma_a <= 0 || sigma_b <= 0) return 0;
   const double levels = static_cast<double>((1 << (bits - 1)) - 1);
-  const double rho = std::clamp(cov / (sigma_a * sigma_b), -1.0, 1.0);
-  return static_cast<std::int32_t>(std::trunc(rho * levels));
+  const double scaled = std::clamp(cov / (sigma_a * sigma_b), -1.0, 1.0) * levels;
+  // A decoded correlation (code / levels, times the sigmas and divided again)
+  // may come back a hair below its code: it must encode to the same code.
+  return static_cast<std::int32_t>(std::clamp(std::trunc(scaled + std::copysign(1e-6, scaled)), -levels, levels));
 }
 
 double correlation_value(std::int32_t code, unsigned bits) {

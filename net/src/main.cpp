@@ -71,12 +71,12 @@ class GameControllerLink {
   /// Reads every waiting packet into `state`; true if anything changed.
   bool poll(int team, core::Nanoseconds now, net::GameControllerState& state) {
     bool changed = false;
-    std::array<std::byte, 512> buffer{};
+    // One byte more than a packet of version 18: a longer datagram reads as too long.
+    std::array<std::byte, net::kGcDataSize + 1> buffer{};
     sockaddr_in from{};
     while (const auto n = socket_.receive(buffer, &from)) {
       const std::size_t size = std::min(*n, buffer.size());
-      const auto result = net::parse_game_control(std::span(buffer.data(), *n > buffer.size() ? *n : size), team,
-                                                  state);
+      const auto result = net::parse_game_control(std::span(buffer.data(), size), team, state);
       net::count_parse(result, state);
       if (result == net::GcParse::ok) {
         state.receive_ns = now;

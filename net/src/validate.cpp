@@ -1,6 +1,7 @@
 #include "slat/net/validate.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <span>
 
@@ -11,6 +12,15 @@ namespace {
 bool within(double v, double limit) { return std::isfinite(v) && std::abs(v) <= limit; }
 bool variance_ok(double v) { return std::isfinite(v) && v >= 0 && v <= kMaxVariance; }
 constexpr double kAngleLimit = 2 * std::numbers::pi;
+
+/// a - b without overflow: a stamp from the wire may be any 64-bit number.
+std::int64_t saturating_difference(std::int64_t a, std::int64_t b) {
+  std::int64_t d = 0;
+  if (__builtin_sub_overflow(a, b, &d)) {
+    return a > b ? std::numeric_limits<std::int64_t>::max() : std::numeric_limits<std::int64_t>::min();
+  }
+  return d;
+}
 
 bool measurement_valid(const RangeBearing& r) {
   return r.kind <= kMaxMeasurementKind && std::isfinite(r.range_mm) && r.range_mm >= 0 &&
@@ -61,8 +71,9 @@ std::optional<RejectReason> check_message(const TeamMeasurement& m, const Identi
   if (m.player == self.player) return RejectReason::own_echo;
   if (m.player < 1 || m.player > self.players || m.player > kMaxPlayers) return RejectReason::unknown_player;
   if (!values_valid(m)) return RejectReason::invalid_value;
-  if (m.stamp_ns - now_ns > limits.max_future_ns) return RejectReason::from_future;
-  if (now_ns - m.stamp_ns > limits.max_age_ns) return RejectReason::too_old;
+  const std::int64_t ahead_ns = saturating_difference(m.stamp_ns, now_ns);
+  if (ahead_ns > limits.max_future_ns) return RejectReason::from_future;
+  if (ahead_ns < -limits.max_age_ns) return RejectReason::too_old;
   return std::nullopt;
 }
 

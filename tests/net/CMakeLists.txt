@@ -7,3 +7,35 @@ slat_test(test_net_processes
   LABELS process
   TIMEOUT 300)
 add_dependencies(test_net_processes slat-net)
+
+# libFuzzer targets for the three decoders (tests/net/fuzz, a project of its
+# own built with clang from the fixture net_fuzz_build), each run briefly.
+find_program(SLAT_CLANGXX NAMES clang++-14 clang++)
+if(SLAT_CLANGXX)
+  set(fuzz_bin ${CMAKE_BINARY_DIR}/net-fuzz)
+  set(fuzz_launcher "")
+  if(CMAKE_CXX_COMPILER_LAUNCHER)
+    set(fuzz_launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER})
+  endif()
+  add_test(NAME net_fuzz_build
+    COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/fuzz ${fuzz_bin}
+            --build-generator ${CMAKE_GENERATOR} --build-noclean
+            --build-options -DCMAKE_CXX_COMPILER=${SLAT_CLANGXX} -DCMAKE_BUILD_TYPE=Debug
+                            -DSLAT_NET_GENERATED=${CMAKE_BINARY_DIR}/net/generated ${fuzz_launcher})
+  set_tests_properties(net_fuzz_build PROPERTIES FIXTURES_SETUP net_fuzz LABELS fuzz TIMEOUT 600)
+  # -runs bounds each run to a few seconds (the CDR decoder is the slow one);
+  # -seed makes it repeatable.
+  foreach(target_runs fuzz_compact:100000 fuzz_gamecontroller:100000 fuzz_team_message:20000)
+    string(REPLACE ":" ";" target_runs ${target_runs})
+    list(GET target_runs 0 target)
+    list(GET target_runs 1 runs)
+    add_test(NAME net_${target}
+      COMMAND ${fuzz_bin}/${target} -runs=${runs} -seed=1 -max_total_time=20 -max_len=1500
+              ${fuzz_bin}/seeds/${target}
+      WORKING_DIRECTORY ${fuzz_bin})  # where a crash-* input lands
+    set_tests_properties(net_${target} PROPERTIES FIXTURES_REQUIRED net_fuzz LABELS fuzz TIMEOUT 120
+      ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0;UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+  endforeach()
+else()
+  message(STATUS "tests/net: no clang++, the libFuzzer targets are not built")
+endif()

@@ -167,7 +167,7 @@ TEST(CompactEncoding, QuantisationBoundsHoldForRandomMessages) {
     }
     // the correlation rounds toward zero, by less than one step of 1/63
     const double rho_back = back.pose_covariance[1] / std::sqrt(back.pose_covariance[0] * back.pose_covariance[4]);
-    EXPECT_LE(std::abs(rho_back), std::abs(rho) + 1e-9);
+    EXPECT_LE(std::abs(rho_back), std::abs(rho) + 1e-7);
     EXPECT_LT(std::abs(rho - rho_back), 1.0 / 63 + 1e-9);
     EXPECT_NEAR(back.ball[0].range_mm, m.ball[0].range_mm, 2.0 + 1e-9);
     EXPECT_LE(angle_error(back.ball[0].bearing_rad, m.ball[0].bearing_rad), kPi / 1024 + 1e-9);

@@ -92,6 +92,27 @@ TEST(GameController, RejectsOtherVersionSizeHeaderTeam) {
   EXPECT_EQ(s.valid, 0);  // nothing of a refused packet reached the state
 }
 
+TEST(GameController, RejectsForeignAndOversizedPackets) {
+  GameControllerState s;
+  auto oversized = game_packet();
+  oversized.resize(1400, std::byte{0x55});
+  EXPECT_EQ(parse_game_control(oversized, 34, s), GcParse::bad_size);
+  GcReturn r;
+  r.team = 34;
+  const auto ret = encode_return(r);  // a robot's return packet on the data port
+  EXPECT_EQ(parse_game_control(ret, 34, s), GcParse::bad_header);
+  const std::vector<std::byte> team_message{std::byte{0xA7}, std::byte{0x51}, std::byte{0}, std::byte{0}};
+  EXPECT_EQ(parse_game_control(team_message, 34, s), GcParse::bad_header);
+  EXPECT_EQ(parse_game_control({}, 34, s), GcParse::bad_header);
+  auto version_only = game_packet();
+  version_only.resize(5);
+  EXPECT_EQ(parse_game_control(version_only, 34, s), GcParse::bad_size);
+  EXPECT_FALSE(decode_return(game_packet(), r));
+  auto short_return = std::vector<std::byte>(ret.begin(), ret.end() - 1);
+  EXPECT_FALSE(decode_return(short_return, r));
+  EXPECT_EQ(s.valid, 0);
+}
+
 TEST(GameController, ReturnPacketBytes) {
   GcReturn r;
   r.player = 3;

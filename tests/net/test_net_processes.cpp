@@ -317,6 +317,12 @@ TEST(NetProcesses, GameControllerStateAndReturnPacket) {
   auto short_packet = gc_packet(18, team);
   short_packet.resize(50);
   gc.send_to(short_packet, "127.0.0.1", gc_port);
+  auto oversized = gc_packet(18, team);
+  oversized.resize(2000, std::byte{0x55});
+  gc.send_to(oversized, "127.0.0.1", gc_port);
+  net::GcReturn foreign;  // another robot's return packet on the data port
+  foreign.team = static_cast<std::uint8_t>(team);
+  gc.send_to(net::encode_return(foreign), "127.0.0.1", gc_port);
   gc.send_to(gc_packet(18, team), "127.0.0.1", gc_port);
 
   std::optional<net::GcReturn> answer;
@@ -342,7 +348,8 @@ TEST(NetProcesses, GameControllerStateAndReturnPacket) {
   EXPECT_EQ(game->value.packets, 1u);
   EXPECT_EQ(game->value.rejected_version, 1u);
   EXPECT_EQ(game->value.rejected_team, 1u);
-  EXPECT_EQ(game->value.rejected_size, 1u);
+  EXPECT_EQ(game->value.rejected_size, 2u);
+  EXPECT_EQ(game->value.rejected_header, 1u);
   slat_net.kill(SIGTERM);
   EXPECT_EQ(slat_net.wait(), 0) << slat_net.err();
 }
@@ -386,6 +393,69 @@ TEST(NetProcesses, CompactMessagesKeepTheGameControllersBudget) {
   EXPECT_LE(s.published, 6u);
   EXPECT_EQ(s.not_sent, s.withheld);
   EXPECT_TRUE(robot.net_process.running());
+  robot.net_process.kill(SIGTERM);
+  EXPECT_EQ(robot.net_process.wait(), 0) << robot.net_process.err();
+}
+
+TEST(NetProcesses, BadCompactPacketsAreCountedAndRejected) {
+  test::ScopedNamespace ns("netsplbad");
+  const int team = 190 + static_cast<int>(getpid() % 50);
+  const auto options = spl_options(team);
+  const int port = std::stoi(options.back()) + team;
+  Robot robot(ns, team, 1, unique_domain(), options);
+  ASSERT_TRUE(test::wait_until([&] { return robot.status().has_value(); }, 10.0));
+  net::UdpSocket injector("127.0.0.1", 0);
+  auto send = [&](std::span<const std::byte> bytes) {
+    injector.send_to(bytes, "127.0.0.1", port);
+    std::this_thread::sleep_for(5ms);
+  };
+  auto teammate = [&](std::uint32_t seq) {
+    auto m = measurement(2, 5);
+    m.team = team;
+    m.player = 2;
+    m.sequence = seq;
+    return *net::encode_compact(m);
+  };
+  const auto good = teammate(1);
+  send(good.data());
+  ASSERT_TRUE(test::wait_until([&] { return robot.status()->of(2).active; }, 5.0));
+
+  const auto truncated = std::vector<std::byte>(good.data().begin(), good.data().end() - 1);
+  send(truncated);
+  std::vector<std::byte> oversized(1400, std::byte{0});
+  std::copy(good.data().begin(), good.data().end(), oversized.begin());
+  send(oversized);
+  auto game = gc_packet(18, static_cast<unsigned>(team));  // a GameController packet on the team port
+  send(game);
+  std::vector<std::byte> noise(64, std::byte{0x5a});
+  send(noise);
+  auto foreign = measurement(2, 5);
+  foreign.team = team + 1;
+  foreign.player = 2;
+  send(net::encode_compact(foreign)->data());
+  auto far = measurement(2, 5);
+  far.team = team;
+  far.player = 2;
+  far.sequence = 2;
+  far.ball[0].range_mm = 15000;
+  auto bad_range = *net::encode_compact(far);
+  // The range field of the ball (the last 47 bits before the padding) at
+  // its maximum: 16380 mm, beyond what validation allows.
+  const std::size_t range_at = net::kCompactFixedBits + 8;
+  for (std::size_t bit = range_at; bit < range_at + 12; ++bit) {
+    bad_range.bytes[bit / 8] |= std::byte{static_cast<unsigned char>(1u << (bit % 8))};
+  }
+  send(bad_range.data());
+  send(teammate(3).data());
+  ASSERT_TRUE(test::wait_until([&] { return robot.status()->of(2).message.sequence == 3; }, 5.0));
+
+  const auto s = *robot.status();
+  EXPECT_TRUE(robot.net_process.running());
+  EXPECT_EQ(s.rejected.malformed, 4u);
+  EXPECT_EQ(s.rejected.foreign_team, 1u);
+  EXPECT_EQ(s.rejected.invalid_value, 1u);
+  EXPECT_EQ(s.of(2).received, 2u);
+  EXPECT_DOUBLE_EQ(s.of(2).message.ball[0].range_mm, 1500.0);  // nothing bad reached the board
   robot.net_process.kill(SIGTERM);
   EXPECT_EQ(robot.net_process.wait(), 0) << robot.net_process.err();
 }

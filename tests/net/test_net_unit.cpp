@@ -3,6 +3,9 @@
 #include <cmath>
 #include <limits>
 
+#include <fastcdr/exceptions/Exception.h>
+
+#include "TeamMessagePubSubTypes.h"
 #include "slat/net/convert.hpp"
 #include "slat/net/team_tracker.hpp"
 #include "slat/net/validate.hpp"
@@ -76,6 +79,77 @@ TEST(TeamMessageWire, OverlongListIsRefused) {
   msg.landmarks().resize(TeamMeasurement::kMaxLandmarks + 1);
   TeamMeasurement back;
   EXPECT_FALSE(from_idl(msg, back));
+}
+
+namespace {
+
+/// What slat-net's reader does with a payload: Fast DDS deserializes it (a
+/// sample that fails or throws is dropped there), then from_idl.
+enum class Payload { dropped_by_dds, refused, decoded };
+
+Payload read_payload(const std::vector<unsigned char>& bytes, TeamMeasurement& out) {
+  idl::TeamMessagePubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::copy(bytes.begin(), bytes.end(), payload.data);
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  idl::TeamMessage msg;
+  try {
+    if (!type.deserialize(&payload, &msg)) return Payload::dropped_by_dds;
+  } catch (const eprosima::fastcdr::exception::Exception&) {
+    return Payload::dropped_by_dds;
+  }
+  return from_idl(msg, out) ? Payload::decoded : Payload::refused;
+}
+
+std::vector<unsigned char> cdr(const idl::TeamMessage& msg, std::size_t capacity = 4096) {
+  idl::TeamMessagePubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(capacity));
+  EXPECT_TRUE(type.serialize(const_cast<idl::TeamMessage*>(&msg), &payload));
+  return {payload.data, payload.data + payload.length};
+}
+
+}  // namespace
+
+TEST(TeamMessageWire, MalformedForeignAndOversizedPayloadsNeverReachTheBoard) {
+  TeamMeasurement out;
+  const auto good = cdr(to_idl(full_message()));
+  ASSERT_EQ(read_payload(good, out), Payload::decoded);
+  EXPECT_EQ(check_message(out, kSelf, kLimits, kNow), std::nullopt);
+  // Every truncation is dropped or refused, or (cut inside the last list)
+  // decodes to a valid shorter message.
+  for (std::size_t n = 0; n < good.size(); ++n) {
+    const auto r = read_payload({good.begin(), good.begin() + static_cast<std::ptrdiff_t>(n)}, out);
+    if (r == Payload::decoded) {
+      EXPECT_TRUE(values_valid(out)) << n;
+    }
+  }
+  // Longer lists than the bounds: the wire allows them, from_idl does not.
+  auto overlong = to_idl(full_message());
+  overlong.robots().resize(TeamMeasurement::kMaxRobots + 3);
+  EXPECT_NE(read_payload(cdr(overlong), out), Payload::decoded);
+  // A sequence length claiming far more elements than the payload holds.
+  auto huge = good;
+  const std::size_t landmarks_length_at = 4 /*encapsulation*/ + 1 + 1 + 2 /*pad*/ + 4 + 8 + 12 + 12 + 24 + 1 + 3 + 4;
+  ASSERT_LT(landmarks_length_at + 4, huge.size());
+  EXPECT_EQ(huge[landmarks_length_at], 16);  // little-endian length of the landmark list
+  huge[landmarks_length_at + 3] = 0x7f;
+  EXPECT_NE(read_payload(huge, out), Payload::decoded);
+  // Foreign bytes: a GameController packet, a compact message, noise.
+  std::vector<unsigned char> gc(118, 0);
+  std::copy_n("RGme\x12", 5, gc.begin());
+  EXPECT_NE(read_payload(gc, out), Payload::decoded);
+  std::vector<unsigned char> noise(1400, 0xA7);
+  EXPECT_NE(read_payload(noise, out), Payload::decoded);
+}
+
+TEST(Validate, ExtremeStampsAreRefusedWithoutOverflow) {
+  auto m = full_message();
+  m.stamp_ns = std::numeric_limits<std::int64_t>::min();
+  EXPECT_EQ(check_message(m, kSelf, kLimits, kNow), RejectReason::too_old);
+  m.stamp_ns = std::numeric_limits<std::int64_t>::max();
+  EXPECT_EQ(check_message(m, kSelf, kLimits, kNow), RejectReason::from_future);
+  EXPECT_EQ(check_message(full_message(), kSelf, kLimits, std::numeric_limits<std::int64_t>::min()),
+            RejectReason::from_future);
 }
 
 TEST(Validate, AcceptsAGoodMessage) { EXPECT_EQ(check_message(full_message(), kSelf, kLimits, kNow), std::nullopt); }
