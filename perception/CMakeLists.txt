@@ -11,8 +11,9 @@ add_subdirectory(preprocessing)
 add_subdirectory(detection)
 add_subdirectory(team)
 add_subdirectory(localization)
+add_subdirectory(keyframe)
 
 slat_executable(slat-perception
   SOURCES src/main.cpp
   DEPS slat::perception_camera slat::perception_frames slat::perception_preprocessing
-       slat::perception_detection slat::perception_team slat::runtime slat::motion)
+       slat::perception_detection slat::perception_team slat::perception_keyframe slat::runtime slat::motion)

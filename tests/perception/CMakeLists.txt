@@ -1,4 +1,4 @@
-foreach(stage camera preprocessing detection team localization process)
+foreach(stage camera preprocessing detection team keyframe localization process)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()

@@ -1,0 +1,35 @@
+# The keyframe gate of slat-perception (perception/keyframe/, thesis ch. 3.3-4).
+# Units: mm, mm/s, rad. Defaults are the thesis's values where it gives them.
+method: entropy          # entropy (the thesis's gate), or a baseline: histogram, orb, fixed_rate
+
+entropy:
+  threshold: 0.6         # tau (e_t > tau: keyframe), or "adaptive" for tau_a of eq. 5.1
+  adaptive:              # tau_a: without / with moving-object candidates in the frame
+    without_moving: 0.6
+    with_moving: 0.8
+  predicted_range_mm: 900  # PR: how far a candidate may move in the horizon dt = PR / v_max
+  max_speed_mm_s: 300      # v_max of a walking robot (thesis §4.2.1)
+  epsilon: 0.05            # candidates with p(u) <= epsilon merge into the background (§4.2.2)
+  c: 0.02                  # 1/mm in S = exp(-c E) (eq. 4.8), E the ICP mean absolute error
+  min_line_points: 3       # fewer line points count as none
+  icp:
+    max_iterations: 20
+    max_correspondence_mm: 500
+    converged_mm: 0.5
+    downsample_cell_mm: 50  # the current frame: one line point per 50 mm cell
+  still:                    # below both since the keyframe: lambda = 0
+    translation_mm: 1
+    rotation_rad: 0.001
+
+histogram:
+  threshold_bits: 0.05   # |H(frame) - H(keyframe)| of the grey histograms
+
+orb:
+  features: 500
+  min_tracked_share: 0.9  # ORB-SLAM: a keyframe when fewer of its features are tracked
+  max_frames: 30          # or after this many frames
+  max_hamming_distance: 64
+  ratio: 0.8
+
+fixed_rate:
+  every: 4

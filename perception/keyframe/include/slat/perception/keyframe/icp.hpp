@@ -1,0 +1,41 @@
+#pragma once
+// 2D ICP on a nanoflann k-d tree: registers the current frame's line points
+// onto the keyframe's (thesis §4.3). Field lines are sampled where scan
+// lines cross them, and the samples fall elsewhere in every frame; a
+// point-to-point metric would see that as error and lock onto wrong
+// pairings (its fixed points on regularly sampled lines are millimetres
+// off). So where the keyframe's points around a neighbour form a line, the
+// error of a point is its distance to that line (point-to-line ICP, as
+// point-to-plane in 3D); elsewhere it is the distance to the neighbour.
+#include <Eigen/Geometry>
+
+#include <span>
+#include <vector>
+
+namespace slat::perception::keyframe {
+
+struct IcpParams {
+  int max_iterations = 20;
+  double max_correspondence_mm = 500;  // pairs further apart do not pull on the transform
+  double converged_mm = 0.5;           // stop when the transform moves the points less than this
+  double line_neighbourhood_mm = 100;  // beyond this from its neighbour a point is off the line
+  double downsample_cell_mm = 50;      // the current frame's points: one per grid cell of this size (0: all)
+};
+
+struct IcpResult {
+  Eigen::Isometry2d target_from_source = Eigen::Isometry2d::Identity();
+  double mean_absolute_error_mm = 0;  // E: mean distance of all source points to the keyframe's lines
+  int iterations = 0;
+  int source_points = 0;  // after downsampling
+  int target_points = 0;
+};
+
+/// One point per occupied cell (the first one seen), order kept.
+std::vector<Eigen::Vector2d> downsample(std::span<const Eigen::Vector2d> points, double cell_mm);
+
+/// Registers source onto target from the initial guess. Both must hold at
+/// least one point.
+IcpResult register_icp(std::span<const Eigen::Vector2d> source, std::span<const Eigen::Vector2d> target,
+                       const Eigen::Isometry2d& initial_guess, const IcpParams& params);
+
+}  // namespace slat::perception::keyframe

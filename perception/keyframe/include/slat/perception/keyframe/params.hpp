@@ -1,0 +1,74 @@
+#pragma once
+// The gate's parameters (config/keyframe.yaml), with the thesis's values as
+// defaults where it gives them.
+#include <filesystem>
+#include <string_view>
+
+#include "slat/core/config.hpp"
+#include "slat/perception/keyframe/moving_objects.hpp"
+#include "slat/perception/keyframe/stationary_objects.hpp"
+
+namespace slat::perception::keyframe {
+
+/// Which gate decides: the thesis's entropy utility or one of its baselines.
+enum class GateMethod : std::uint8_t { entropy = 0, histogram = 1, orb = 2, fixed_rate = 3 };
+std::string_view method_name(GateMethod method);
+
+struct ThresholdParams {
+  bool adaptive = false;  // tau_a of eq. 5.1 instead of a fixed tau
+  double tau = 0.6;
+  double adaptive_without_moving = 0.6;  // tau_a when the frame has no moving-object candidates
+  double adaptive_with_moving = 0.8;     // and otherwise
+};
+
+/// Below both, the robot counts as not having moved since the keyframe
+/// (lambda = 0: the view of the stationary objects cannot have changed).
+struct StillParams {
+  double translation_mm = 1;
+  double rotation_rad = 1e-3;
+};
+
+struct EntropyGateParams {
+  MovingObjectParams moving;
+  StationaryObjectParams stationary;
+  ThresholdParams threshold;
+  StillParams still;
+};
+
+/// Baseline: grey-level histogram entropy (thesis §4, Figures 4.1-4.2); a
+/// keyframe when the frame's entropy differs from the keyframe's by more
+/// than the threshold.
+struct HistogramGateParams {
+  double threshold_bits = 0.05;
+};
+
+/// Baseline: ORB features matched against the keyframe's; a keyframe when
+/// the share of the keyframe's features still tracked drops below
+/// min_tracked_share or after max_frames frames (the ORB-SLAM rule).
+struct OrbGateParams {
+  int features = 500;
+  double min_tracked_share = 0.9;
+  int max_frames = 30;
+  int max_hamming_distance = 64;  // a match further than this is no match
+  double ratio = 0.8;             // Lowe's ratio test against the second-best match
+};
+
+/// Baseline: every n-th frame.
+struct FixedRateGateParams {
+  int every = 4;
+};
+
+struct GateParams {
+  GateMethod method = GateMethod::entropy;
+  EntropyGateParams entropy;
+  HistogramGateParams histogram;
+  OrbGateParams orb;
+  FixedRateGateParams fixed_rate;
+};
+
+/// Reads config_dir/keyframe.yaml (absent keys keep the defaults; unknown
+/// keys and out-of-range values are errors naming file, line and key).
+GateParams load_gate_params(const std::filesystem::path& config_dir);
+GateParams parse_gate_params(const core::ConfigNode& root);
+
+}  // namespace slat::perception::keyframe

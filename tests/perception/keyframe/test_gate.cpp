@@ -1,0 +1,185 @@
+// The gate as a whole (eq. 3.1), its weighting, thresholds, config and baselines.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "slat/perception/keyframe/baselines.hpp"
+#include "slat/perception/keyframe/gate.hpp"
+
+using namespace slat;
+using namespace slat::perception;
+using namespace slat::perception::keyframe;
+
+namespace {
+
+std::vector<RobotPoint> a_line(double x) {
+  std::vector<RobotPoint> points;
+  for (double y = -1000; y <= 1000; y += 20) points.emplace_back(x, y);
+  for (double xx = x - 800; xx < x; xx += 20) points.emplace_back(xx, 200);
+  return points;
+}
+
+GateFrame frame_of(const std::vector<RobotPoint>& moving, const std::vector<RobotPoint>& lines,
+                   OdometryPose odometry = {}) {
+  GateFrame f;
+  f.moving = moving;
+  f.lines = lines;
+  f.odometry = odometry;
+  return f;
+}
+
+}  // namespace
+
+TEST(Gate, WeightingFollowsTheThesis) {
+  const StillParams still;
+  EXPECT_EQ(weighting({}, true, still), 0.0);
+  EXPECT_EQ(weighting({}, false, still), 0.0);
+  EXPECT_EQ(weighting({0.5, 0, 0.0005}, true, still), 0.0);  // below 1 mm and 1e-3 rad
+  EXPECT_EQ(weighting({10, 0, 0}, false, still), 1.0);
+  EXPECT_EQ(weighting({0, 0, 0.01}, true, still), 0.5);
+}
+
+TEST(Gate, AdaptiveThresholdIsEquationFiveOne) {
+  ThresholdParams p;
+  p.tau = 0.7;
+  EXPECT_EQ(threshold_for(p, true), 0.7);
+  p.adaptive = true;
+  EXPECT_EQ(threshold_for(p, false), 0.6);
+  EXPECT_EQ(threshold_for(p, true), 0.8);
+}
+
+TEST(Gate, EquationThreeOneCombinesTheTerms) {
+  const auto lines = a_line(2000);
+  const std::vector<RobotPoint> robot{{1500, 300}};
+  const GateContent keyframe{{}, lines, OdometryPose{}};
+  // The robot turned a little: lambda 0.5 with a moving candidate.
+  const auto turned_lines = a_line(2100);
+  const auto current = frame_of(robot, turned_lines, OdometryPose(0, 0, 0.01));
+  const auto s = entropy_score(keyframe, current, {});
+  EXPECT_EQ(s.lambda, 0.5);
+  EXPECT_NEAR(s.h_mo, 1.0, 1e-12);  // a new robot
+  EXPECT_NEAR(s.utility, 0.5 * s.h_mo + 0.5 * s.h_so, 1e-12);
+  EXPECT_EQ(s.threshold, 0.6);
+  EXPECT_EQ(s.keyframe, s.utility > 0.6);
+}
+
+TEST(Gate, FirstFrameIsAKeyframeAndAStillViewIsNot) {
+  auto gate = make_gate({});
+  const auto lines = a_line(2000);
+  const std::vector<RobotPoint> robot{{1500, 300}};
+  EXPECT_TRUE(gate->decide(frame_of(robot, lines)).keyframe);
+  for (int i = 0; i < 10; ++i) {
+    const auto s = gate->decide(frame_of(robot, lines));
+    EXPECT_FALSE(s.keyframe);
+    EXPECT_EQ(s.utility, 0.0);
+    EXPECT_EQ(s.frames_since_keyframe, i + 1);
+  }
+  // A second robot walks into the view of the still robot.
+  const std::vector<RobotPoint> two{{1500, 300}, {2500, -900}};
+  const auto s = gate->decide(frame_of(two, lines));
+  EXPECT_TRUE(s.keyframe);
+  EXPECT_NEAR(s.h_mo, 1.0, 1e-12);
+  EXPECT_EQ(s.lambda, 0.0);  // the robot has not moved
+  // ...and is now the reference.
+  EXPECT_FALSE(gate->decide(frame_of(two, lines)).keyframe);
+}
+
+TEST(Gate, WalkingPastNewLinesMakesAKeyframe) {
+  auto gate = make_gate({});
+  const auto lines = a_line(2000), lines_closer = a_line(1900);
+  EXPECT_TRUE(gate->decide(frame_of({}, lines)).keyframe);
+  // The same lines seen after 100 mm forward: registered, no keyframe.
+  EXPECT_FALSE(gate->decide(frame_of({}, lines_closer, OdometryPose(100, 0, 0))).keyframe);
+  // Another composition of lines: ICP cannot explain it.
+  std::vector<RobotPoint> other;
+  for (double x = 500; x <= 2500; x += 20) other.emplace_back(x, -600);
+  const auto s = gate->decide(frame_of({}, other, OdometryPose(200, 0, 0)));
+  EXPECT_EQ(s.lambda, 1.0);
+  EXPECT_TRUE(s.keyframe) << "H_SO " << s.h_so;
+}
+
+TEST(GateParams, LoadsTheShippedConfig) {
+  const auto p = load_gate_params(std::filesystem::path(SLAT_SOURCE_DIR) / "config");
+  EXPECT_EQ(p.method, GateMethod::entropy);
+  EXPECT_EQ(p.entropy.moving.max_speed_mm_s, 300);
+  EXPECT_EQ(p.entropy.moving.predicted_range_mm, 900);
+  EXPECT_FALSE(p.entropy.threshold.adaptive);
+}
+
+TEST(GateParams, ReadsAdaptiveAndRefusesBadValues) {
+  auto p = parse_gate_params(core::ConfigNode::parse("entropy:\n  threshold: adaptive\n", "k.yaml"));
+  EXPECT_TRUE(p.entropy.threshold.adaptive);
+  p = parse_gate_params(core::ConfigNode::parse("method: orb\norb:\n  max_frames: 12\n", "k.yaml"));
+  EXPECT_EQ(p.method, GateMethod::orb);
+  EXPECT_EQ(p.orb.max_frames, 12);
+  const auto error_of = [](const std::string& yaml) {
+    try {
+      parse_gate_params(core::ConfigNode::parse(yaml, "k.yaml"));
+    } catch (const core::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of("entropy:\n  threshold: 1.5\n").find("k.yaml:2: entropy.threshold"), std::string::npos)
+      << error_of("entropy:\n  threshold: 1.5\n");
+  EXPECT_NE(error_of("entropy:\n  pr: 900\n").find("unknown key"), std::string::npos);
+  EXPECT_NE(error_of("method: sift\n").find("method"), std::string::npos);
+  EXPECT_NE(error_of("entropy:\n  epsilon: -1\n").find("epsilon"), std::string::npos);
+}
+
+TEST(Baselines, FixedRatePassesEveryNthFrame) {
+  GateParams p;
+  p.method = GateMethod::fixed_rate;
+  p.fixed_rate.every = 3;
+  auto gate = make_gate(p);
+  std::string pattern;
+  for (int i = 0; i < 10; ++i) pattern += gate->decide({}).keyframe ? 'K' : '.';
+  EXPECT_EQ(pattern, "K..K..K..K");
+}
+
+TEST(Baselines, HistogramSeesBrightnessNotPlace) {
+  cv::Mat grey(240, 320, CV_8UC1, cv::Scalar(90));
+  cv::rectangle(grey, {100, 100, 60, 60}, cv::Scalar(220), cv::FILLED);
+  cv::Mat moved(240, 320, CV_8UC1, cv::Scalar(90));
+  cv::rectangle(moved, {200, 40, 60, 60}, cv::Scalar(220), cv::FILLED);
+  cv::Mat bigger(240, 320, CV_8UC1, cv::Scalar(90));
+  cv::rectangle(bigger, {50, 50, 200, 150}, cv::Scalar(220), cv::FILLED);
+  GateParams p;
+  p.method = GateMethod::histogram;
+  auto gate = make_gate(p);
+  ASSERT_TRUE(gate->needs_image());
+  GateFrame f;
+  f.grey = grey;
+  EXPECT_TRUE(gate->decide(f).keyframe);
+  f.grey = moved;  // the same histogram: the thesis's Figure 4.2 failure
+  EXPECT_FALSE(gate->decide(f).keyframe);
+  f.grey = bigger;
+  EXPECT_TRUE(gate->decide(f).keyframe);
+}
+
+TEST(Baselines, OrbTracksTheSameImageAndLosesAnother) {
+  cv::Mat textured(480, 640, CV_8UC1);
+  cv::randu(textured, 0, 255);
+  cv::GaussianBlur(textured, textured, {5, 5}, 1.5);
+  cv::Mat other(480, 640, CV_8UC1);
+  cv::randu(other, 0, 255);
+  cv::GaussianBlur(other, other, {5, 5}, 1.5);
+  GateParams p;
+  p.method = GateMethod::orb;
+  p.orb.max_frames = 5;
+  auto gate = make_gate(p);
+  GateFrame f;
+  f.grey = textured;
+  EXPECT_TRUE(gate->decide(f).keyframe);
+  const auto same = gate->decide(f);
+  EXPECT_FALSE(same.keyframe);
+  EXPECT_LT(same.utility, 0.05);
+  f.grey = other;
+  const auto lost = gate->decide(f);
+  EXPECT_TRUE(lost.keyframe);
+  EXPECT_GT(lost.utility, 0.5);
+  for (int i = 1; i < 5; ++i) EXPECT_FALSE(gate->decide(f).keyframe);
+  EXPECT_TRUE(gate->decide(f).keyframe) << "after max_frames";
+  GateFrame no_image;
+  EXPECT_THROW(gate->decide(no_image), std::invalid_argument);
+}

@@ -1,0 +1,115 @@
+// The stationary-object term (thesis §4.3): ICP on known transforms, eq. 4.8-4.9.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "slat/perception/keyframe/icp.hpp"
+#include "slat/perception/keyframe/stationary_objects.hpp"
+
+using namespace slat;
+using namespace slat::perception;
+using namespace slat::perception::keyframe;
+
+namespace {
+
+/// Points every 20 mm along a T-corner and a penalty-box-like L ahead of the robot.
+std::vector<Eigen::Vector2d> field_lines() {
+  std::vector<Eigen::Vector2d> points;
+  for (double y = -1500; y <= 1500; y += 20) points.emplace_back(2000, y);    // a long line across
+  for (double x = 1000; x < 2000; x += 20) points.emplace_back(x, 300);      // the T's stem
+  for (double x = 800; x <= 1400; x += 20) points.emplace_back(x, -900);     // an L
+  for (double y = -900; y <= -400; y += 20) points.emplace_back(1400, y);
+  return points;
+}
+
+std::vector<RobotPoint> as_robot_points(const std::vector<Eigen::Vector2d>& points) {
+  std::vector<RobotPoint> out;
+  for (const auto& p : points) out.emplace_back(p);
+  return out;
+}
+
+Eigen::Isometry2d transform(double x, double y, double theta) {
+  return core::OdometryDelta(x, y, theta).to_isometry();
+}
+
+}  // namespace
+
+TEST(Icp, RecoversAKnownTransform) {
+  const auto target = field_lines();
+  const Eigen::Isometry2d truth = transform(40, -30, 0.04);  // an odometry error ICP must remove
+  std::vector<Eigen::Vector2d> source;
+  for (const auto& p : target) source.push_back(truth.inverse() * p);
+  IcpParams params;
+  params.max_iterations = 50;
+  params.converged_mm = 0.01;
+  const auto result = register_icp(source, target, Eigen::Isometry2d::Identity(), params);
+  EXPECT_LT((result.target_from_source.translation() - truth.translation()).norm(), 1.0);
+  EXPECT_LT((result.target_from_source.linear() - truth.linear()).norm(), 1e-3);
+  EXPECT_LT(result.mean_absolute_error_mm, 1.0);
+}
+
+TEST(Icp, ErrorGrowsWithWhatDoesNotRegister) {
+  const auto target = field_lines();
+  auto source = target;
+  for (double x = 500; x <= 1500; x += 20) source.emplace_back(x, 1200);  // a line the keyframe lacks
+  const auto result = register_icp(source, target, Eigen::Isometry2d::Identity(), {});
+  EXPECT_GT(result.mean_absolute_error_mm, 50.0);
+}
+
+TEST(Icp, DownsamplesToOnePointPerCell) {
+  const std::vector<Eigen::Vector2d> points{{0, 0}, {10, 10}, {49, 49}, {50, 0}, {-1, 0}};
+  EXPECT_EQ(downsample(points, 50).size(), 3u);
+  EXPECT_EQ(downsample(points, 0).size(), points.size());
+}
+
+TEST(StationaryObjects, SameLinesGiveNoEntropy) {
+  const auto lines = as_robot_points(field_lines());
+  const auto term = stationary_object_term(lines, lines, {}, {});
+  ASSERT_TRUE(term.icp_error_mm.has_value());
+  EXPECT_LT(*term.icp_error_mm, 1e-6);
+  EXPECT_NEAR(term.similarity, 1.0, 1e-6);
+  EXPECT_NEAR(term.entropy, 0.0, 1e-4);
+}
+
+TEST(StationaryObjects, OdometryIsTheInitialGuess) {
+  // The robot walked 300 mm forward and turned 0.3 rad: its view of the same
+  // lines registers with the odometry as the start.
+  const auto world = field_lines();
+  const core::OdometryDelta walked(300, 50, 0.3);  // current robot in the keyframe's frame
+  std::vector<Eigen::Vector2d> seen_now;
+  for (const auto& p : world) seen_now.push_back(walked.to_isometry().inverse() * p);
+  const auto term = stationary_object_term(as_robot_points(world), as_robot_points(seen_now), walked, {});
+  ASSERT_TRUE(term.icp_error_mm.has_value());
+  EXPECT_LT(*term.icp_error_mm, 1.0);
+  EXPECT_LT(term.entropy, 0.1);
+}
+
+TEST(StationaryObjects, FollowsEquationsFourEightAndNine) {
+  const auto target = as_robot_points(field_lines());
+  auto current = target;
+  for (double x = 500; x <= 1500; x += 20) current.emplace_back(x, 1200);
+  StationaryObjectParams params;
+  params.c = 0.02;
+  const auto term = stationary_object_term(target, current, {}, params);
+  ASSERT_TRUE(term.icp_error_mm.has_value());
+  const double s = std::exp(-0.02 * *term.icp_error_mm);
+  const double p = 0.5 * (1 - s);
+  EXPECT_NEAR(term.similarity, s, 1e-12);
+  EXPECT_NEAR(term.p_current, p, 1e-12);
+  EXPECT_NEAR(term.entropy, -p * std::log2(p) - (1 - p) * std::log2(1 - p), 1e-12);
+}
+
+TEST(StationaryObjects, MissingLinePointsOnOneSideMeanTheFramesDiffer) {
+  const auto lines = as_robot_points(field_lines());
+  const std::vector<RobotPoint> two{{1000, 0}, {1000, 100}};  // fewer than 3: none
+  auto term = stationary_object_term(lines, two, {}, {});
+  EXPECT_EQ(term.similarity, 0.0);
+  EXPECT_NEAR(term.entropy, 1.0, 1e-12);  // p = 0.5
+  EXPECT_FALSE(term.icp_error_mm.has_value());
+  term = stationary_object_term({}, lines, {}, {});
+  EXPECT_EQ(term.similarity, 0.0);
+  term = stationary_object_term(two, {}, {}, {});
+  EXPECT_EQ(term.similarity, 1.0);
+  EXPECT_EQ(term.entropy, 0.0);
+  EXPECT_FALSE(term.icp_error_mm.has_value());
+}
