@@ -8,7 +8,7 @@ max_age_s: 2.0           # older stamps are rejected
 max_future_s: 0.2        # stamps further ahead are rejected
 dds:
   profiles: dds/profiles.xml
-  participant_profile: slat_multicast   # slat_unicast, slat_discovery_client
+  participant_profile: slat_multicast   # slat_multicast_udp, slat_unicast, slat_discovery_client
   writer_profile: slat_team_writer
   reader_profile: slat_team_reader
 gamecontroller:

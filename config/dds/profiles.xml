@@ -9,10 +9,28 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>slat_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
     <!-- One host (a simulated team): discovery by the default multicast. -->
     <participant profile_name="slat_multicast">
       <rtps>
         <name>slat-net</name>
+      </rtps>
+    </participant>
+
+    <!-- Multicast discovery, and UDP only: no shared memory between
+         participants on one machine (robots in network namespaces, where
+         shared memory would pass by the network). -->
+    <participant profile_name="slat_multicast_udp">
+      <rtps>
+        <name>slat-net</name>
+        <userTransports><transport_id>slat_udp</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
 

@@ -137,6 +137,7 @@ struct Overrides {
   int gc_return_port = -1;
   std::string gc_address = "0.0.0.0";
   std::string transport;  // empty: team.yaml's
+  std::string dds_profile;
   std::string spl_address;
   int spl_port_base = -1;
 };
@@ -148,6 +149,7 @@ net::NetConfig load_config(const runtime::Context& ctx, const Overrides& o) {
   if (o.gc_return_port >= 0) config.gc_return_port = o.gc_return_port;
   if (!o.transport.empty()) config.transport = o.transport == "spl" ? net::TransportKind::spl : net::TransportKind::dds;
   if (!o.spl_address.empty()) config.spl_address = o.spl_address;
+  if (!o.dds_profile.empty()) config.participant_profile = o.dds_profile;
   if (o.spl_port_base >= 0) config.spl_port_base = o.spl_port_base;
   return config;
 }
@@ -188,6 +190,7 @@ int main(int argc, char** argv) {
   cli.add_option("--gc-address", overrides.gc_address, "address to receive GameController packets on");
   cli.add_option("--transport", overrides.transport, "dds or spl (overrides team.yaml)")
       ->check(CLI::IsMember({"dds", "spl"}));
+  cli.add_option("--dds-profile", overrides.dds_profile, "DDS participant profile (overrides team.yaml)");
   cli.add_option("--spl-address", overrides.spl_address, "where compact messages go (overrides team.yaml)");
   cli.add_option("--spl-port-base", overrides.spl_port_base, "compact messages on this port + team")
       ->check(CLI::Range(1024, 65000));

@@ -8,6 +8,14 @@ slat_test(test_net_processes
   TIMEOUT 300)
 add_dependencies(test_net_processes slat-net)
 
+# Robots in network namespaces with 30 % loss (needs root; skips otherwise).
+slat_test(test_net_netns
+  SOURCES test_net_netns.cpp
+  DEPS slat::net
+  LABELS process
+  TIMEOUT 120)
+add_dependencies(test_net_netns slat-net)
+
 # libFuzzer targets for the three decoders (tests/net/fuzz, a project of its
 # own built with clang from the fixture net_fuzz_build), each run briefly.
 find_program(SLAT_CLANGXX NAMES clang++-14 clang++)
