@@ -155,12 +155,16 @@ bool clamp_leg(LegJoints& j, Side side) {
          before.ankle_roll == j.ankle_roll && before.hip_yaw_pitch == j.hip_yaw_pitch;
 }
 
-bool reaches(Side side, const LegJoints& j, const Isometry3d& target, const LegDimensions& d) {
+/// How far the solution's sole is from the target: position, and tilt (its
+/// yaw is what the shared HipYawPitch allows).
+void add_errors(Side side, const LegJoints& j, const Isometry3d& target, const LegDimensions& d,
+                LegsSolution& out) {
   const Isometry3d got = sole_in_torso(side, j, d);
-  const double position_error = (got.translation() - target.translation()).norm();
-  const double rotation_error =
-      Eigen::AngleAxisd(got.linear().transpose() * target.linear()).angle();
-  return position_error < 0.01 && rotation_error < 1e-4;
+  out.position_error_mm =
+      std::max(out.position_error_mm, (got.translation() - target.translation()).norm());
+  out.tilt_error_rad = std::max(
+      out.tilt_error_rad,
+      std::acos(std::clamp(got.linear().col(2).dot(target.linear().col(2)), -1.0, 1.0)));
 }
 
 /// The usual solution (knee bent, thigh below the hip) if it is within the
@@ -191,8 +195,10 @@ LegsSolution solve_legs(const Isometry3d& left_sole, const Isometry3d& right_sol
   bool left_free = true, right_free = true;
   out.left = solve_within_limits(Side::left, left_sole, shared, d, left_free);
   out.right = solve_within_limits(Side::right, right_sole, shared, d, right_free);
-  out.exact = left_free && right_free && reaches(Side::left, out.left, left_sole, d) &&
-              reaches(Side::right, out.right, right_sole, d);
+  out.clamped = !left_free || !right_free;
+  add_errors(Side::left, out.left, left_sole, d, out);
+  add_errors(Side::right, out.right, right_sole, d, out);
+  out.exact = !out.clamped && out.position_error_mm < 0.1 && out.tilt_error_rad < 5e-3;
   return out;
 }
 

@@ -1,3 +1,3 @@
 slat_test(test_motion_kinematics
-  SOURCES test_leg_kinematics.cpp
+  SOURCES test_leg_kinematics.cpp test_lipm_walk.cpp
   DEPS slat::motion)

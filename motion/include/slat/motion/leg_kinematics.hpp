@@ -61,7 +61,14 @@ struct LegsSolution {
   LegJoints right;
   /// False when a target was out of reach or a joint had to be clamped to its
   /// limit (the joints are then the nearest the legs can do, within limits).
+  /// True means both soles are within 0.1 mm and 0.3 deg of their targets
+  /// (exact for coupled targets; with unequal yaws the shared joint tilts
+  /// them a little); their yaws
+  /// only as far as the shared HipYawPitch allows.
   bool exact = true;
+  bool clamped = false;          // a joint was held at its limit
+  double position_error_mm = 0;  // the worse sole's, after clamping
+  double tilt_error_rad = 0;
 };
 
 /// Joints for both soles' target poses in the torso frame. The shared
