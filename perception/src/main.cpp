@@ -4,8 +4,10 @@
 //
 // reads:  camera board (or V4L2, or an image folder), motion board (history)
 // writes: perception board (frame, camera_matrix, boundary, lines, moving,
-//         detections, timing)
+//         keyframe, detections, timing, outgoing)
 #include <spdlog/spdlog.h>
+
+#include <opencv2/core.hpp>
 
 #include <chrono>
 
@@ -16,6 +18,7 @@
 #include "slat/perception/detection/detection.hpp"
 #include "slat/perception/detection/params.hpp"
 #include "slat/perception/frames/frame_source.hpp"
+#include "slat/perception/keyframe/gate.hpp"
 #include "slat/perception/preprocessing/color_table.hpp"
 #include "slat/perception/preprocessing/preprocessing.hpp"
 #include "slat/perception/team/team_message.hpp"
@@ -60,6 +63,11 @@ class BodySource {
     if (!history_.read(history_copy_)) return std::nullopt;
     return perception::body_at(history_copy_, stamp);
   }
+  /// The robot's own velocity at the stamp of the last at() (robot frame, mm/s).
+  Eigen::Vector2d velocity_at(core::Nanoseconds stamp) const {
+    if (!motion_) return Eigen::Vector2d::Zero();
+    return perception::self_velocity_at(history_copy_, stamp);
+  }
 
  private:
   motion::MotionSample fixed_;
@@ -90,6 +98,8 @@ class Pipeline {
         body_(ctx, o),
         preprocessor_(perception::preprocessing::ColorTable::load(ctx.config_dir())),
         detection_params_(perception::detection::DetectionParams::load(ctx.config_dir())),
+        gate_params_(perception::keyframe::load_gate_params(ctx.config_dir())),
+        gate_(perception::keyframe::make_gate(gate_params_)),
         detections_(std::make_unique<perception::Detections>()) {
     ctx.attach(board_);
     frame_out_ = board_.latest<perception::FrameInfo>("frame");
@@ -97,6 +107,7 @@ class Pipeline {
     boundary_out_ = board_.latest<perception::FieldBoundary>("boundary");
     lines_out_ = board_.latest<perception::LineCandidates>("lines");
     moving_out_ = board_.latest<perception::MovingObjectCandidates>("moving");
+    keyframe_out_ = board_.latest<perception::KeyframeStatus>("keyframe");
     detections_out_ = board_.latest<perception::Detections>("detections");
     outgoing_out_ = board_.latest<net::TeamMeasurement>(net::kOutgoingEntry);
     timing_out_ = board_.latest<perception::StageTiming>("timing");
@@ -147,14 +158,19 @@ class Pipeline {
       return;
     }
     timing.preprocessing_ms = ms_since(preprocessing_start);
-    // Until the keyframe gate lands, every frame passes it and goes on to
-    // object detection.
-    info.keyframe = 1;
-    info.keyframes = ++keyframes_;
-    const auto detection_start = std::chrono::steady_clock::now();
-    perception::detection::detect(preprocessed_.lines, preprocessed_.objects, model,
-                                  {image.pixels(), image.width, image.height}, detection_params_, *detections_);
-    timing.detection_ms = ms_since(detection_start);
+
+    const auto gate_start = std::chrono::steady_clock::now();
+    const auto score = gate(image, *body);
+    timing.gate_ms = ms_since(gate_start);
+    info.keyframe = score.keyframe ? 1 : 0;
+    if (score.keyframe) ++keyframes_;
+    info.keyframes = keyframes_;
+    if (score.keyframe) {  // only keyframes go on to object detection and the team
+      const auto detection_start = std::chrono::steady_clock::now();
+      perception::detection::detect(preprocessed_.lines, preprocessed_.objects, model,
+                                    {image.pixels(), image.width, image.height}, detection_params_, *detections_);
+      timing.detection_ms = ms_since(detection_start);
+    }
     if (!frame.still_valid()) {
       ++unusable_;  // the ring slot was reused while we worked on it: drop the results
       return;
@@ -165,21 +181,73 @@ class Pipeline {
     boundary_out_.write(preprocessed_.boundary, image.stamp_ns);
     lines_out_.write(preprocessed_.lines, image.stamp_ns);
     moving_out_.write(preprocessed_.objects, image.stamp_ns);
-    if (info.keyframe) {
+    keyframe_out_.write(status_of(score, image.frame_number), image.stamp_ns);
+    if (score.keyframe) {
+      last_keyframe_number_ = image.frame_number;
       detections_out_.write(*detections_, image.stamp_ns);
-      write_team_message(*body, image.stamp_ns);
+      write_team_message(*body, image.stamp_ns, score.utility);
     }
     timing_out_.write(timing, image.stamp_ns);
     frame_out_.write(info, image.stamp_ns);  // last: readers take it as "this frame is complete"
   }
 
-  /// The keyframe's message for the teammates, with the odometry since the last one.
-  void write_team_message(const motion::MotionSample& body, core::Nanoseconds stamp) {
+  /// The keyframe gate on this frame's candidates (and, for the image
+  /// baselines, its grey image).
+  perception::keyframe::GateScore gate(const shm::CameraImage& image, const motion::MotionSample& body) {
+    gate_moving_ = perception::keyframe::ground_points(preprocessed_.objects);
+    gate_lines_ = perception::keyframe::ground_points(preprocessed_.lines);
+    perception::keyframe::GateFrame frame{gate_moving_, gate_lines_, body.odometry,
+                                          body_.velocity_at(image.stamp_ns), {}};
+    if (gate_->needs_image()) {
+      // YUYV as two 8-bit channels: Y is the first of each pair.
+      const cv::Mat yuyv(image.height, image.width, CV_8UC2, const_cast<std::uint8_t*>(image.pixels().data()));
+      cv::extractChannel(yuyv, grey_, 0);
+      frame.grey = grey_;
+    }
+    return gate_->decide(frame);
+  }
+
+  perception::KeyframeStatus status_of(const perception::keyframe::GateScore& s, std::uint64_t frame_number) const {
+    perception::KeyframeStatus out;
+    out.frame_number = frame_number;
+    out.keyframe_number = last_keyframe_number_;
+    out.method = static_cast<std::uint8_t>(s.method);
+    out.keyframe = s.keyframe ? 1 : 0;
+    out.e = static_cast<float>(s.utility);
+    out.threshold = static_cast<float>(s.threshold);
+    out.h_mo = static_cast<float>(s.h_mo);
+    out.h_so = static_cast<float>(s.h_so);
+    out.lambda = static_cast<float>(s.lambda);
+    out.background = static_cast<float>(s.moving.background);
+    out.outcomes = static_cast<std::uint8_t>(s.moving.outcomes);
+    const auto candidates = std::min(s.moving.candidate_probability.size(), out.probability.size());
+    out.candidate_count = static_cast<std::uint8_t>(candidates);
+    for (std::size_t i = 0; i < candidates; ++i) {
+      out.probability[i] = static_cast<float>(s.moving.candidate_probability[i]);
+      out.merged[i] = s.moving.merged[i] ? 1 : 0;
+    }
+    for (const auto& m : s.moving.matches) {
+      if (out.match_count == out.matches.size()) break;
+      out.matches[out.match_count++] = {static_cast<std::uint8_t>(m.current), static_cast<std::uint8_t>(m.keyframe),
+                                        static_cast<float>(m.similarity)};
+    }
+    out.icp_valid = s.stationary.icp_error_mm ? 1 : 0;
+    out.icp_error_mm = static_cast<float>(s.stationary.icp_error_mm.value_or(0.0));
+    out.similarity_so = static_cast<float>(s.stationary.similarity);
+    out.icp_iterations = static_cast<std::uint16_t>(s.stationary.icp_iterations);
+    out.line_points = static_cast<std::uint16_t>(gate_lines_.size());
+    out.odometry_since_keyframe = s.odometry_since_keyframe;
+    out.frames_since_keyframe = static_cast<std::uint32_t>(s.frames_since_keyframe);
+    return out;
+  }
+
+  /// The keyframe's message for the teammates, with the odometry since the
+  /// last one and the keyframe's utility e_t.
+  void write_team_message(const motion::MotionSample& body, core::Nanoseconds stamp, double utility) {
     std::optional<core::OdometryDelta> moved;
     if (last_message_odometry_) moved = last_message_odometry_->inverse() * body.odometry;
     last_message_odometry_ = body.odometry;
-    // e_t is 0 until the keyframe gate computes it (every frame passes now).
-    outgoing_out_.write(perception::team_message(*detections_, stamp, moved, 0.0), stamp);
+    outgoing_out_.write(perception::team_message(*detections_, stamp, moved, utility), stamp);
   }
 
   core::CameraConfig cameras_;
@@ -190,6 +258,11 @@ class Pipeline {
   perception::preprocessing::Preprocessor preprocessor_;
   perception::preprocessing::PreprocessingOutput preprocessed_;
   perception::detection::DetectionParams detection_params_;
+  perception::keyframe::GateParams gate_params_;
+  std::unique_ptr<perception::keyframe::FrameGate> gate_;
+  std::vector<perception::RobotPoint> gate_moving_, gate_lines_;
+  cv::Mat grey_;
+  std::uint64_t last_keyframe_number_ = 0;
   std::unique_ptr<perception::Detections> detections_;  // 10 KB: not on the stack
   std::optional<perception::Frame> pending_;
   shm::EntryWriter<perception::FrameInfo> frame_out_;
@@ -197,6 +270,7 @@ class Pipeline {
   shm::EntryWriter<perception::FieldBoundary> boundary_out_;
   shm::EntryWriter<perception::LineCandidates> lines_out_;
   shm::EntryWriter<perception::MovingObjectCandidates> moving_out_;
+  shm::EntryWriter<perception::KeyframeStatus> keyframe_out_;
   shm::EntryWriter<perception::Detections> detections_out_;
   shm::EntryWriter<net::TeamMeasurement> outgoing_out_;
   std::optional<core::Pose2D<core::OdometryFrame, core::RobotFrame>> last_message_odometry_;

@@ -4,3 +4,10 @@ slat_test(test_tools
   DEPS slat::shm nlohmann_json::nlohmann_json
   LABELS process)
 add_dependencies(test_tools slat-inspect)
+
+# slat-keyframe score, run as a real program on JSON files this test writes.
+slat_test(test_keyframe_tool
+  SOURCES test_keyframe_tool.cpp
+  DEPS nlohmann_json::nlohmann_json
+  LABELS process)
+add_dependencies(test_keyframe_tool slat-keyframe)

@@ -48,4 +48,14 @@ core::CameraModel camera_at(const core::CameraConfig& cameras, core::CameraId ca
   return {intrinsics, core::camera_extrinsics(cameras, camera, torso, body.head_yaw, body.head_pitch)};
 }
 
+Eigen::Vector2d self_velocity_at(const motion::MotionHistory& history, core::Nanoseconds stamp_ns,
+                                 core::Nanoseconds window_ns) {
+  const auto now = body_at(history, stamp_ns);
+  const auto before = body_at(history, stamp_ns - window_ns);
+  if (!now || !before || now->stamp_ns <= before->stamp_ns) return Eigen::Vector2d::Zero();
+  const core::OdometryDelta moved = before->odometry.inverse() * now->odometry;  // in the robot frame then
+  const double seconds = static_cast<double>(now->stamp_ns - before->stamp_ns) / static_cast<double>(core::kNanosPerSecond);
+  return moved.rotation().inverse() * moved.translation() / seconds;  // in the robot frame now
+}
+
 }  // namespace slat::perception

@@ -4,6 +4,7 @@
 //   frame          - FrameInfo: which frame, from which camera, and the gate's decision
 //   camera_matrix  - CameraMatrix at the frame's time
 //   boundary, lines, moving - image preprocessing (the keyframe gate's inputs)
+//   keyframe       - KeyframeStatus: the gate's e_t, its terms and its decision
 //   detections     - object detection (keyframes only)
 //   timing         - StageTiming: the cost of each stage on this frame
 //   outgoing       - net::TeamMeasurement: a new version per keyframe, for slat-net
@@ -30,7 +31,7 @@ struct FrameInfo {
   std::uint16_t width = 0;
   std::uint16_t height = 0;
   std::uint8_t camera_valid = 0;   // 0: no motion data for the frame's time
-  std::uint8_t keyframe = 0;       // the gate passed it (every frame until the gate lands)
+  std::uint8_t keyframe = 0;       // the keyframe gate passed it (on to detection and the team)
   std::uint64_t keyframes = 0;     // so far
   std::uint64_t dropped = 0;       // frames the source had that were overtaken or bad
   static constexpr auto fields() {
@@ -66,6 +67,81 @@ struct StageTiming {
   }
 };
 
+/// One pairing of the gate's moving-object matching.
+struct KeyframeMatch {
+  static constexpr std::string_view kTypeName = "KeyframeMatch";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+  std::uint8_t current = 0;   // index into this frame's moving candidates (with a ground point)
+  std::uint8_t keyframe = 0;  // and into the keyframe's
+  float similarity = 0;
+  static constexpr auto fields() {
+    using S = KeyframeMatch;
+    return std::tuple{shm::field("current", &S::current), shm::field("keyframe", &S::keyframe),
+                      shm::field("similarity", &S::similarity)};
+  }
+};
+
+/// The keyframe gate on one frame (thesis eq. 3.1, 4.2-4.9): every
+/// intermediate value, so the decision can be checked from outside.
+struct KeyframeStatus {
+  static constexpr std::string_view kTypeName = "KeyframeStatus";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+  static constexpr std::size_t kMaxCandidates = MovingObjectCandidates::kMax;
+  std::uint64_t frame_number = 0;       // the frame scored
+  std::uint64_t keyframe_number = 0;    // the reference it was scored against
+  std::uint8_t method = 0;              // keyframe::GateMethod: 0 entropy, 1 histogram, 2 orb, 3 fixed_rate
+  std::uint8_t keyframe = 0;            // the decision
+  float e = 0;                          // e_t (a baseline's own measure for the baselines)
+  float threshold = 0;
+  float h_mo = 0, h_so = 0, lambda = 0;
+  // H_MO: the distribution over X' = {background} + kept candidates.
+  float background = 1;
+  std::uint8_t candidate_count = 0;     // current candidates with a ground point
+  std::uint8_t outcomes = 1;            // |X'|
+  std::array<float, kMaxCandidates> probability{};  // per candidate; 0 where merged
+  std::array<std::uint8_t, kMaxCandidates> merged{};
+  std::uint8_t match_count = 0;
+  std::array<KeyframeMatch, kMaxCandidates> matches{};
+  // H_SO.
+  std::uint8_t icp_valid = 0;           // 0: a side had no line points (icp_error_mm meaningless)
+  float icp_error_mm = 0;
+  float similarity_so = 1;
+  std::uint16_t icp_iterations = 0;
+  std::uint16_t line_points = 0;        // this frame's
+  // The robot's motion the gate used.
+  float self_vx_mm_s = 0, self_vy_mm_s = 0;
+  core::OdometryDelta odometry_since_keyframe;
+  std::uint32_t frames_since_keyframe = 0;
+  static constexpr auto fields() {
+    using S = KeyframeStatus;
+    return std::tuple{shm::field("frame_number", &S::frame_number),
+                      shm::field("keyframe_number", &S::keyframe_number),
+                      shm::field("method", &S::method),
+                      shm::field("keyframe", &S::keyframe),
+                      shm::field("e", &S::e),
+                      shm::field("threshold", &S::threshold),
+                      shm::field("h_mo", &S::h_mo),
+                      shm::field("h_so", &S::h_so),
+                      shm::field("lambda", &S::lambda),
+                      shm::field("background", &S::background),
+                      shm::field("candidate_count", &S::candidate_count),
+                      shm::field("outcomes", &S::outcomes),
+                      shm::field("probability", &S::probability),
+                      shm::field("merged", &S::merged),
+                      shm::field("match_count", &S::match_count),
+                      shm::field("matches", &S::matches),
+                      shm::field("icp_valid", &S::icp_valid),
+                      shm::field("icp_error_mm", &S::icp_error_mm),
+                      shm::field("similarity_so", &S::similarity_so),
+                      shm::field("icp_iterations", &S::icp_iterations),
+                      shm::field("line_points", &S::line_points),
+                      shm::field("self_vx_mm_s", &S::self_vx_mm_s),
+                      shm::field("self_vy_mm_s", &S::self_vy_mm_s),
+                      shm::field("odometry_since_keyframe", &S::odometry_since_keyframe),
+                      shm::field("frames_since_keyframe", &S::frames_since_keyframe)};
+  }
+};
+
 inline shm::BoardLayout board_layout() {
   shm::BoardLayout layout{std::string(kBoard)};
   layout.latest<FrameInfo>("frame")
@@ -73,6 +149,7 @@ inline shm::BoardLayout board_layout() {
       .latest<FieldBoundary>("boundary")
       .latest<LineCandidates>("lines")
       .latest<MovingObjectCandidates>("moving")
+      .latest<KeyframeStatus>("keyframe")
       .latest<Detections>("detections")
       .latest<StageTiming>("timing")
       .latest<net::TeamMeasurement>(std::string(net::kOutgoingEntry));

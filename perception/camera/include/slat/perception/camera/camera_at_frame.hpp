@@ -20,6 +20,12 @@ std::optional<motion::MotionSample> body_at(const motion::MotionHistory& history
                                             core::Nanoseconds stamp_ns,
                                             core::Nanoseconds max_gap_ns = 100 * core::kNanosPerMilli);
 
+/// The robot's own velocity at stamp_ns (robot frame at that time, mm/s),
+/// from the odometry over the window before it; zero where the history does
+/// not reach back that far (the gate's v_s, thesis eq. 4.4).
+Eigen::Vector2d self_velocity_at(const motion::MotionHistory& history, core::Nanoseconds stamp_ns,
+                                 core::Nanoseconds window_ns = 200 * core::kNanosPerMilli);
+
 /// The camera model of one camera for a body state.
 core::CameraModel camera_at(const core::CameraConfig& cameras, core::CameraId camera,
                             const motion::MotionSample& body, const core::CameraIntrinsics& intrinsics);
