@@ -11,6 +11,7 @@ dds:
   participant_profile: slat_multicast   # slat_multicast_udp, slat_unicast, slat_discovery_client
   writer_profile: slat_team_writer
   reader_profile: slat_team_reader
+  security_dir: ""       # DDS-Security files (scripts/make-team-certs DIR TEAM); "": off
 gamecontroller:
   port: 3838
   return_port: 3939

@@ -17,6 +17,7 @@ void parse_dds(const core::ConfigNode& dds, NetConfig& c) {
   c.participant_profile = dds.get<std::string>("participant_profile", c.participant_profile);
   c.writer_profile = dds.get<std::string>("writer_profile", c.writer_profile);
   c.reader_profile = dds.get<std::string>("reader_profile", c.reader_profile);
+  c.dds_security_dir = dds.get<std::string>("security_dir", c.dds_security_dir.string());
 }
 
 void parse_gamecontroller(const core::ConfigNode& gc, NetConfig& c) {

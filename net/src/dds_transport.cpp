@@ -49,6 +49,30 @@ class ReaderListener : public dds::DataReaderListener {
   IncomingQueue& queue_;
 };
 
+/// The builtin DDS-Security plugins with the team's files: PKI-DH
+/// authentication against the team CA, access control by the CA-signed
+/// governance and permissions, AES-GCM-GMAC encryption.
+void add_security(const std::filesystem::path& dir, int player, dds::DomainParticipantQos& qos) {
+  const auto file = [&](const std::string& name) {
+    const auto path = std::filesystem::absolute(dir / name);
+    if (!std::filesystem::exists(path)) {
+      throw std::runtime_error("DDS-Security: " + path.string() + " not found (scripts/make-team-certs makes it)");
+    }
+    return "file://" + path.string();
+  };
+  const std::string robot = "robot" + std::to_string(player);
+  auto& p = qos.properties().properties();
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file("ca.pem"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(robot + ".pem"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(robot + ".key"));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file("ca.pem"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file("governance.p7s"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file("permissions.p7s"));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 void load_profiles(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw std::runtime_error("DDS profiles not found: " + file.string());
   if (dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file.string()) !=
@@ -69,9 +93,16 @@ struct DdsTransport::Impl {
 
   void create(const DdsSettings& s) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
-    participant = factory->create_participant_with_profile(static_cast<dds::DomainId_t>(s.domain_id),
-                                                           s.participant_profile);
-    if (!participant) throw std::runtime_error("Fast DDS: no participant for profile " + s.participant_profile);
+    dds::DomainParticipantQos qos;
+    if (factory->get_participant_qos_from_profile(s.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS: no participant profile " + s.participant_profile);
+    }
+    if (!s.security_dir.empty()) add_security(s.security_dir, s.player, qos);
+    participant = factory->create_participant(static_cast<dds::DomainId_t>(s.domain_id), qos);
+    if (!participant) {
+      throw std::runtime_error("Fast DDS: no participant for profile " + s.participant_profile +
+                               (s.security_dir.empty() ? "" : " with the security files of " + s.security_dir.string()));
+    }
     type.register_type(participant);
     auto* topic = participant->create_topic(kTeamTopic, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     dds::PublisherQos pub_qos;

@@ -138,6 +138,7 @@ struct Overrides {
   std::string gc_address = "0.0.0.0";
   std::string transport;  // empty: team.yaml's
   std::string dds_profile;
+  std::string dds_security;
   std::string spl_address;
   int spl_port_base = -1;
 };
@@ -150,6 +151,7 @@ net::NetConfig load_config(const runtime::Context& ctx, const Overrides& o) {
   if (!o.transport.empty()) config.transport = o.transport == "spl" ? net::TransportKind::spl : net::TransportKind::dds;
   if (!o.spl_address.empty()) config.spl_address = o.spl_address;
   if (!o.dds_profile.empty()) config.participant_profile = o.dds_profile;
+  if (!o.dds_security.empty()) config.dds_security_dir = o.dds_security;
   if (o.spl_port_base >= 0) config.spl_port_base = o.spl_port_base;
   return config;
 }
@@ -171,6 +173,8 @@ std::unique_ptr<net::TeamTransport> make_transport(const runtime::Context& ctx, 
   s.domain_id = config.domain_id;
   s.team = ctx.options().team;
   s.ns = ctx.options().ns;
+  s.player = ctx.options().player;
+  if (!config.dds_security_dir.empty()) s.security_dir = core::config_path(ctx.config_dir(), config.dds_security_dir);
   return std::make_unique<net::DdsTransport>(s);
 }
 
@@ -191,6 +195,8 @@ int main(int argc, char** argv) {
   cli.add_option("--transport", overrides.transport, "dds or spl (overrides team.yaml)")
       ->check(CLI::IsMember({"dds", "spl"}));
   cli.add_option("--dds-profile", overrides.dds_profile, "DDS participant profile (overrides team.yaml)");
+  cli.add_option("--dds-security", overrides.dds_security,
+                 "folder of the team's DDS-Security files (scripts/make-team-certs; overrides team.yaml)");
   cli.add_option("--spl-address", overrides.spl_address, "where compact messages go (overrides team.yaml)");
   cli.add_option("--spl-port-base", overrides.spl_port_base, "compact messages on this port + team")
       ->check(CLI::Range(1024, 65000));

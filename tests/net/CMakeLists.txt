@@ -8,6 +8,14 @@ slat_test(test_net_processes
   TIMEOUT 300)
 add_dependencies(test_net_processes slat-net)
 
+# DDS-Security: the team's certificates (scripts/make-team-certs) keep outsiders out.
+slat_test(test_net_security
+  SOURCES test_net_security.cpp
+  DEPS slat::net
+  LABELS process
+  TIMEOUT 120)
+add_dependencies(test_net_security slat-net)
+
 # Robots in network namespaces with 30 % loss (needs root; skips otherwise).
 slat_test(test_net_netns
   SOURCES test_net_netns.cpp

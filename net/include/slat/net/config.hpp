@@ -20,6 +20,7 @@ struct NetConfig {
   std::string participant_profile = "slat_multicast";
   std::string writer_profile = "slat_team_writer";
   std::string reader_profile = "slat_team_reader";
+  std::filesystem::path dds_security_dir;  // empty: no DDS-Security; relative to the config dir
   int gc_port = 3838;
   int gc_return_port = 3939;
   double gc_return_period_s = 1.0;

@@ -21,6 +21,10 @@ struct DdsSettings {
   /// simulated teams on one host) never hear each other.
   std::string ns = "slat";
   std::string participant_name = "slat-net";
+  /// DDS-Security (scripts/make-team-certs): empty for none; else the folder
+  /// with ca.pem, robot<player>.pem/.key, governance.p7s and permissions.p7s.
+  std::filesystem::path security_dir;
+  int player = 1;
 };
 
 inline constexpr const char* kTeamTopic = "slat_team";
