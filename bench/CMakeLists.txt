@@ -38,3 +38,9 @@ if(TARGET slat::perception_preprocessing)
   target_compile_definitions(bench_detection PRIVATE SLAT_BENCH_WITH_PREPROCESSING)
 endif()
 slat_warnings(bench_detection)
+
+# bench_localization: MR-SLAT prediction and keyframe update (perception/localization)
+# on the localization tests' synthetic world, with its growth in tracks and hypotheses.
+add_executable(bench_localization bench_localization.cpp)
+target_link_libraries(bench_localization PRIVATE slat::perception_localization slat::perception_team benchmark::benchmark)
+slat_warnings(bench_localization)

@@ -19,7 +19,7 @@ moving_objects:               # opponents and unknown robots: constant velocity 
   accel_sigma_mm_s2: 400
   stationary_sigma_mm_per_sqrt_s: 15
   switch_rate_per_s: 0.5
-  initial_moving_probability: 0.3
+  initial_moving_probability: 0.5
   initial_velocity_sigma_mm_s: 250
   min_model_probability: 0.02
 
@@ -31,6 +31,7 @@ tracks:                       # log-odds track management
   removal_time_s: 1.0         # below zero this long: marginalised out
   max_position_sigma_mm: 1500 # lost: marginalised out
   max_tracks: 10
+  new_track_min_distance_mm: 500  # no new track this close to an existing one
   view_half_angle_rad: 0.5    # the camera's view when the caller gives none
   view_max_range_mm: 4500
 

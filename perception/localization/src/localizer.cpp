@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+#include <utility>
 
 namespace slat::perception::localization {
 
@@ -109,6 +111,7 @@ Localizer::Localizer(const LocalizationParams& params, const core::FieldModel& f
     throw std::invalid_argument("Localizer: player must be in [1,7], got " + std::to_string(own_player));
   }
   gate_1dof_ = one_dof_gate(params_.association.gate);
+  carpet_ = field.carpet_area();
   auto kind_of = [](core::CornerType t) {
     switch (t) {
       case core::CornerType::L: return LandmarkKind::l_corner;
@@ -375,7 +378,9 @@ void Localizer::manage_tracks(Hypothesis& h, double dt) {
     t.below_zero_s = t.log_odds < 0.0 ? t.below_zero_s + dt : 0.0;
     const Eigen::Matrix4d P = h.ekf.object_covariance(static_cast<int>(j));
     const double sigma = std::sqrt(std::max(P(0, 0), P(1, 1)));
-    if (t.below_zero_s >= tp.removal_time_s || sigma > tp.max_position_sigma_mm) {
+    // No robot stands beyond the carpet: a track predicted there has left.
+    const core::Point2<core::FieldFrame> at(h.ekf.object_state(static_cast<int>(j)).head<2>());
+    if (t.below_zero_s >= tp.removal_time_s || sigma > tp.max_position_sigma_mm || !carpet_.contains(at)) {
       h.ekf.remove_object(static_cast<int>(j));
       h.tracks.erase(h.tracks.begin() + static_cast<std::ptrdiff_t>(j));
       if (!replaying_ && &h == &hypotheses_.front()) ++stats_.tracks_removed;
@@ -569,6 +574,11 @@ void Localizer::associate(Hypothesis& h, const std::vector<Observation>& obs, st
                           core::Nanoseconds stamp, std::vector<Hypothesis>& branches, std::size_t& branch_budget) {
   for (std::size_t k = start; k < obs.size(); ++k) {
     const Observation& o = obs[k];
+    if (o.kind == Observation::Kind::robot) {
+      // Robots come last: they are assigned jointly (one detection per target).
+      associate_robots(h, obs, k, stamp, branches, branch_budget, std::nullopt);
+      return;
+    }
     if (o.observer >= h.ekf.robot_count()) continue;
     const auto cands = candidates(h, o);
     if (cands.empty()) {
@@ -586,6 +596,65 @@ void Localizer::associate(Hypothesis& h, const std::vector<Observation>& obs, st
       branches.push_back(std::move(child));
     }
     apply(h, o, cands[0], stamp);
+  }
+}
+
+void Localizer::associate_robots(Hypothesis& h, const std::vector<Observation>& obs, std::size_t first,
+                                 core::Nanoseconds stamp, std::vector<Hypothesis>& branches,
+                                 std::size_t& branch_budget, std::optional<std::pair<std::size_t, std::size_t>> forced) {
+  // Greedy global nearest neighbour: the most likely (detection, target)
+  // pairs first, each detection and target used once; a forced pair (a
+  // branch's alternative) goes before all others.
+  const std::size_t n = obs.size() - first;
+  std::vector<std::vector<Candidate>> cands(n);
+  struct Pair {
+    double log_likelihood;
+    std::size_t obs;
+    std::size_t cand;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (obs[first + i].observer >= h.ekf.robot_count()) continue;
+    cands[i] = candidates(h, obs[first + i]);
+    for (std::size_t c = 0; c < cands[i].size(); ++c) pairs.push_back({cands[i][c].innovation.log_likelihood(), i, c});
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.log_likelihood > b.log_likelihood; });
+  if (forced) {
+    pairs.insert(pairs.begin(), {0.0, forced->first, forced->second});
+  }
+  std::vector<int> assigned(n, -1);
+  std::vector<std::pair<Candidate::Target, int>> used;
+  std::vector<std::size_t> order;
+  for (const Pair& p : pairs) {
+    const Candidate& c = cands[p.obs][p.cand];
+    const std::pair<Candidate::Target, int> target{c.target, c.index};
+    if (assigned[p.obs] >= 0 || std::find(used.begin(), used.end(), target) != used.end()) continue;
+    assigned[p.obs] = static_cast<int>(p.cand);
+    used.push_back(target);
+    order.push_back(p.obs);
+  }
+  // Ambiguous: another target nearly as likely for an assigned detection.
+  bool branched = false;
+  for (const std::size_t i : order) {
+    if (branched || branch_budget == 0) break;  // one branch point per update of the robots
+    if (forced && i == forced->first) continue;
+    const auto& best = cands[i][static_cast<std::size_t>(assigned[i])];
+    for (std::size_t c = 0; c < cands[i].size() && !branched; ++c) {
+      if (static_cast<int>(c) == assigned[i] ||
+          cands[i][c].innovation.log_likelihood() - best.innovation.log_likelihood() <
+              std::log(params_.association.branch_likelihood_ratio)) {
+        continue;
+      }
+      --branch_budget;
+      branched = true;
+      Hypothesis child = h;
+      associate_robots(child, obs, first, stamp, branches, branch_budget, std::pair{i, c});
+      branches.push_back(std::move(child));
+    }
+  }
+  for (const std::size_t i : order) apply(h, obs[first + i], cands[i][static_cast<std::size_t>(assigned[i])], stamp);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (assigned[i] < 0 && obs[first + i].observer < h.ekf.robot_count()) unassociated(h, obs[first + i], stamp);
   }
 }
 
@@ -679,19 +748,24 @@ void Localizer::apply(Hypothesis& h, const Observation& o, const Candidate& c, c
     case Candidate::Target::track: {
       Track& t = h.tracks[static_cast<std::size_t>(c.index)];
       const auto& mo = params_.moving_objects;
-      // Model probabilities: how well each model predicted the position
-      // since the last hit (constant velocity vs standing still).
+      // Model probabilities: how well each model, run from the posterior at
+      // the last hit, predicts this position (constant velocity vs standing).
       const BallMeasurement z = on_field(ekf, o.observer, o.points[0]);
-      const Eigen::Matrix2d S = ekf.object_covariance(c.index).topLeftCorner<2, 2>() + z.covariance;
-      const double ll_cv = gaussian_log_likelihood(z.position - (t.hit_position + t.hit_velocity * t.since_hit_s), S);
-      const double ll_st = gaussian_log_likelihood(z.position - t.hit_position, S);
+      const auto models = AugmentedEkf::object_models(t.since_hit_s, mo.accel_sigma_mm_s2 * mo.accel_sigma_mm_s2,
+                                                      mo.stationary_sigma_mm_per_sqrt_s * mo.stationary_sigma_mm_per_sqrt_s);
+      auto model_log_likelihood = [&](const Eigen::Matrix4d& F, const Eigen::Matrix4d& Q) {
+        const Eigen::Vector4d x = F * t.hit_state;
+        const Eigen::Matrix4d P = F * t.hit_covariance * F.transpose() + Q;
+        return gaussian_log_likelihood(z.position - x.head<2>(), P.topLeftCorner<2, 2>() + z.covariance);
+      };
+      const double ll_cv = model_log_likelihood(models.F_cv, models.Q_cv);
+      const double ll_st = model_log_likelihood(models.F_st, models.Q_st);
       const double p = t.moving_probability;
       const double post = 1.0 / (1.0 + (1.0 - p) / p * std::exp(std::clamp(ll_st - ll_cv, -50.0, 50.0)));
       t.moving_probability = std::clamp(post, mo.min_model_probability, 1.0 - mo.min_model_probability);
       inn = *ekf.range_bearing(o.observer, ekf.object_index(c.index), Eigen::Vector2d::Zero(), o.points[0], true);
-      const Eigen::Vector4d x = ekf.object_state(c.index);
-      t.hit_position = x.head<2>();
-      t.hit_velocity = x.tail<2>();
+      t.hit_state = ekf.object_state(c.index);
+      t.hit_covariance = ekf.object_covariance(c.index);
       t.since_hit_s = 0.0;
       t.log_odds = std::min(t.log_odds + params_.tracks.log_odds_hit, params_.tracks.log_odds_max);
       t.seen = true;
@@ -716,6 +790,12 @@ void Localizer::unassociated(Hypothesis& h, const Observation& o, core::Nanoseco
   if (o.kind == Observation::Kind::robot && o.team != own_jersey_) {
     // A new candidate: it starts a track (the same id in every hypothesis).
     if (h.tracks.size() >= params_.tracks.max_tracks) return;
+    // Not next to a track: that is the track, predicted badly (it recovers
+    // in the next updates); a second track there would steal its detections.
+    const Eigen::Vector2d at = on_field(h.ekf, o.observer, o.points[0]).position;
+    for (std::size_t j = 0; j < h.tracks.size(); ++j) {
+      if ((h.ekf.object_state(static_cast<int>(j)).head<2>() - at).norm() < params_.tracks.new_track_min_distance_mm) return;
+    }
     std::uint32_t& id = new_track_ids_[o.index];
     if (id == 0) {
       id = next_track_id_++;
@@ -728,7 +808,8 @@ void Localizer::unassociated(Hypothesis& h, const Observation& o, core::Nanoseco
     t.team = o.team == kNotOwnTeam ? 0 : o.team;
     t.log_odds = params_.tracks.log_odds_initial;
     t.moving_probability = mo.initial_moving_probability;
-    t.hit_position = h.ekf.object_state(j).head<2>();
+    t.hit_state = h.ekf.object_state(j);
+    t.hit_covariance = h.ekf.object_covariance(j);
     t.first_seen = t.last_seen = stamp;
     t.seen = true;
     h.tracks.push_back(t);

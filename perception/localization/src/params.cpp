@@ -62,6 +62,7 @@ void read_tracks(const ConfigNode& n, TrackParams& p) {
   positive(n, "removal_time_s", p.removal_time_s);
   positive(n, "max_position_sigma_mm", p.max_position_sigma_mm);
   positive(n, "max_tracks", p.max_tracks);
+  non_negative(n, "new_track_min_distance_mm", p.new_track_min_distance_mm);
   p.view_half_angle_rad = n.get<double>("view_half_angle_rad", p.view_half_angle_rad,
                                         core::in_open(0.0, core::kPi));
   positive(n, "view_max_range_mm", p.view_max_range_mm);

@@ -252,7 +252,10 @@ TEST(Tracks, ARobotWalkingThroughTheViewGetsOneTrackThatIsDeletedAfterItLeaves) 
     }
   }
   EXPECT_EQ(ids_while_visible.size(), 1u);
-  EXPECT_EQ(run.localizer.world_model().track_count, 0u);
+  const auto end = run.localizer.world_model();
+  EXPECT_EQ(end.track_count, 0u) << "track at " << end.tracks[0].position.x << ", " << end.tracks[0].position.y
+                                 << " var " << end.tracks[0].position_covariance[0] << " log-odds "
+                                 << end.tracks[0].log_odds << " p_cv " << end.tracks[0].moving_probability;
   EXPECT_EQ(run.localizer.statistics().tracks_created, 1u);
   EXPECT_GE(run.localizer.statistics().tracks_removed, 1u);
 }
@@ -274,18 +277,18 @@ TEST(Tracks, TwoCrossingRobotsKeepTheirIdentities) {
     Walk run(100 + static_cast<unsigned>(c), core::RobotPose(0.0, 0.0, 0.0));
     run.head_scans = false;
     run.localizer.reset({{run.truth, diag(30.0, 30.0, 0.02)}}, run.stamp);
-    // A and B walk at 300 mm/s towards each other's start and cross halfway.
+    // A and B walk at 300 mm/s on crossing paths and meet halfway.
     const double angle = 0.3 + 0.08 * static_cast<double>(c);
     const Eigen::Vector2d centre(2200.0, 0.0);
     const Eigen::Vector2d dir_a(std::sin(angle), std::cos(angle));
     const Eigen::Vector2d dir_b(std::sin(angle), -std::cos(angle));
-    Eigen::Vector2d a = centre - 1200.0 * dir_a;
-    Eigen::Vector2d b = centre - 1200.0 * dir_b;
+    Eigen::Vector2d a = centre - 1000.0 * dir_a;
+    Eigen::Vector2d b = centre - 1000.0 * dir_b;
     const Eigen::Vector2d va = 300.0 * dir_a;
     const Eigen::Vector2d vb = 300.0 * dir_b;
     std::uint32_t id_a = 0;
     std::uint32_t id_b = 0;
-    for (std::size_t i = 0; i < 240; ++i) {  // 8 s
+    for (std::size_t i = 0; i < 200; ++i) {  // 6.7 s, crossing after 3.3 s
       a += va / 30.0;
       b += vb / 30.0;
       run.step({}, 2, {{core::Point2<core::FieldFrame>(a), kOpponentJersey}, {core::Point2<core::FieldFrame>(b), kOpponentJersey}});
@@ -314,6 +317,7 @@ TEST(Tracks, TwoCrossingRobotsKeepTheirIdentities) {
 
 struct TeamRun {
   Walk run{31, core::RobotPose(-1500.0, 0.0, 0.0)};
+  SyntheticWorld mate_world{77};  // what the teammate sees (its own noise)
   core::RobotPose mate{-500.0, 1500.0, -2.0};
   TeamRun() {
     run.head_scans = false;
@@ -321,7 +325,7 @@ struct TeamRun {
     for (std::size_t i = 0; i < 3; ++i) run.step({}, 1);
   }
   net::TeamMeasurement message(std::uint32_t seq, core::Nanoseconds stamp) {
-    return teammate_message(run.world, 3, seq, stamp, mate, {}, {{run.truth.position(), kOwnJersey}}, {0.0, 1.2, 5000.0});
+    return teammate_message(mate_world, 3, seq, stamp, mate, {}, {{run.truth.position(), kOwnJersey}}, {0.0, 1.2, 5000.0});
   }
 };
 

@@ -82,9 +82,15 @@ class AugmentedEkf {
   void add_robot_noise(int robot, const Eigen::Matrix3d& Q);
   /// Two-model prediction of a moving object over dt: constant velocity
   /// (probability p_cv, white acceleration accel_var) and stationary (velocity
-  /// zero, position jitter stationary_var per s), moment-matched into one
-  /// Gaussian (the mixture's mean and covariance, cross terms included).
+  /// integrated, position jitter stationary_var per s), collapsed into one
+  /// Gaussian: the more probable model's mean, the mixture's covariance about it.
   void predict_object(int object, double dt, double p_cv, double accel_var, double stationary_var);
+
+  /// The two object models over dt: transition matrices and noises.
+  struct ObjectModels {
+    Eigen::Matrix4d F_cv, Q_cv, F_st, Q_st;
+  };
+  static ObjectModels object_models(double dt, double accel_var, double stationary_var);
 
   /// Range/bearing of target point (a robot's or object's position block at
   /// target_index, or a fixed map point when target_index < 0) from robot

@@ -33,6 +33,8 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <optional>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -55,8 +57,8 @@ struct Track {
   double moving_probability = 0.5;  // of the constant-velocity model
   // Where each model puts the object: the posterior at the last hit and the
   // time since, for the model probabilities' likelihoods.
-  Eigen::Vector2d hit_position = Eigen::Vector2d::Zero();
-  Eigen::Vector2d hit_velocity = Eigen::Vector2d::Zero();
+  Eigen::Vector4d hit_state = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d hit_covariance = Eigen::Matrix4d::Identity();
   double since_hit_s = 0.0;
   core::Nanoseconds first_seen = 0;
   core::Nanoseconds last_seen = 0;
@@ -177,6 +179,9 @@ class Localizer {
                   const ViewCone* own_view);
   void associate(Hypothesis& h, const std::vector<Observation>& obs, std::size_t start, core::Nanoseconds stamp,
                  std::vector<Hypothesis>& branches, std::size_t& branch_budget);
+  void associate_robots(Hypothesis& h, const std::vector<Observation>& obs, std::size_t first, core::Nanoseconds stamp,
+                        std::vector<Hypothesis>& branches, std::size_t& branch_budget,
+                        std::optional<std::pair<std::size_t, std::size_t>> forced);
   std::vector<Candidate> candidates(Hypothesis& h, const Observation& o) const;
   void apply(Hypothesis& h, const Observation& o, const Candidate& c, core::Nanoseconds stamp);
   void unassociated(Hypothesis& h, const Observation& o, core::Nanoseconds stamp);
@@ -196,6 +201,7 @@ class Localizer {
   const core::FieldModel* field_;
   std::array<std::vector<PointFeature>, 6> point_features_;  // by LandmarkKind
   std::vector<LineFeature> line_features_;
+  core::FieldRect carpet_{};
   double gate_1dof_ = 6.63;  // the same tail probability as association.gate (2 dof)
   int own_player_;
   std::uint8_t own_jersey_;

@@ -54,7 +54,7 @@ struct MovingObjectParams {
   double accel_sigma_mm_s2 = 400.0;             ///< constant velocity: white acceleration
   double stationary_sigma_mm_per_sqrt_s = 15.0; ///< stationary: small position jitter
   double switch_rate_per_s = 0.5;               ///< model transitions per second
-  double initial_moving_probability = 0.3;
+  double initial_moving_probability = 0.5;
   double initial_velocity_sigma_mm_s = 250.0;
   double min_model_probability = 0.02;
 };
@@ -68,6 +68,7 @@ struct TrackParams {
   double removal_time_s = 1.0;        ///< below zero this long: marginalised out
   double max_position_sigma_mm = 1500.0;  ///< lost track: marginalised out
   std::size_t max_tracks = 10;
+  double new_track_min_distance_mm = 500.0;  ///< no new track this close to an existing one
   double view_half_angle_rad = 0.5;   ///< default view cone (a NAO camera is ~61 deg wide)
   double view_max_range_mm = 4500.0;  ///< farther a robot need not be seen
 };
