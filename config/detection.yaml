@@ -65,7 +65,9 @@ robots:
   max_height_ratio: 1.5
   min_width_mm: 100
   max_width_mm: 650
-  min_white_share: 0.15
+  shell_y_min: 140          # the shell: Y at least this, chroma <= color.white_chroma_max,
+  min_shell_share: 0.3      #   this share of the box (in the image; shaded faces included)
+  min_white_share: 0.15     # without an image: the candidate's white share instead
   max_black_share: 0.35
   min_score: 0.5
   min_green_below: 0.3      # carpet share just below the box (feet on the field)

@@ -209,35 +209,60 @@ bool carpet_beside(const MovingObjectCandidate& c, const YuyvView& image, const 
   return !seen || carpet;
 }
 
+/// The share of the box (feet included) that is bright and neutral like a
+/// NAO's shell, measured in the image: the candidate's white share counts
+/// the colour table's white, which keeps shaded shell faces out (to keep
+/// sunlit carpet out). Without an image, the candidate's white share.
+double shell_share(const MovingObjectCandidate& c, const YuyvView& image, const DetectionParams& params) {
+  if (!image.valid()) return static_cast<double>(c.white_share);
+  const auto& rp = params.robots;
+  return internal::share(image, box_of(c), 2, [&](const YuyvView::Yuv& p) {
+    return internal::is_white(p, params.color, rp.shell_y_min);
+  });
+}
+
+/// The robot a candidate shows, or nullopt with why (for tools and tests).
 std::optional<DetectedRobot> robot_from(MovingObjectCandidate c, const core::CameraModel& camera,
-                                        const YuyvView& image, const DetectionParams& params) {
+                                        const YuyvView& image, const DetectionParams& params,
+                                        std::string_view* why = nullptr) {
+  const auto reject = [&](std::string_view reason) -> std::optional<DetectedRobot> {
+    if (why) *why = reason;
+    return std::nullopt;
+  };
   const auto& rp = params.robots;
   const auto foot_v = foot_row(c, image, params);
-  if (!foot_v) return std::nullopt;
+  if (!foot_v) return reject("no carpet below the region (feet not in view)");
   c.v1 = static_cast<std::uint16_t>(*foot_v);
-  // The foot point from the image: the box's centre column at the foot row.
-  const auto ground = camera.pixel_to_ground(0.5 * (c.u0 + c.u1), *foot_v + 0.5);
-  if (!ground || c.v1 + 2 >= camera.height()) return std::nullopt;
+  // The foot point from the image: the candidate's foot column (the middle
+  // of its lowest part: in a region of two robots, the nearer one's feet),
+  // at the foot row.
+  const double foot_u = c.foot.u >= c.u0 && c.foot.u <= c.u1 ? static_cast<double>(c.foot.u) : 0.5 * (c.u0 + c.u1);
+  const auto ground = camera.pixel_to_ground(foot_u, *foot_v + 0.5);
+  if (!ground || c.v1 + 2 >= camera.height()) return reject("foot row not on the ground or at the image bottom");
   c.ground = *ground;
   const Eigen::Vector2d foot = c.ground.vec();
-  if (foot.norm() > rp.max_range_mm || foot.norm() < 1.0) return std::nullopt;
+  if (foot.norm() > rp.max_range_mm || foot.norm() < 1.0) return reject("foot point out of range");
   const double fx = camera.intrinsics().fx;
   const double dist = camera_distance(camera, {foot.x(), foot.y(), 0.0});
   // Height in the image against a standing robot's at that distance.
   const auto head = camera.project(core::Point3<core::RobotFrame>(foot.x(), foot.y(), rp.height_mm));
   const auto sole = camera.ground_to_pixel(c.ground);
-  if (!head || !sole) return std::nullopt;
+  if (!head || !sole) return reject("robot height does not project");
   const double expected_h = std::abs(sole->y() - head->y());
   const double ratio = box_height(c) / std::max(1.0, expected_h);
   // A region cut off at the image's top, or at the field boundary (the
   // preprocessing looks below it only, and a near robot's head rises above
   // it), can be shorter than a robot, never taller.
   const bool cut_at_top = c.v0 <= 1 || c.cuts_boundary != 0;
-  if (ratio > rp.max_height_ratio || (!cut_at_top && ratio < rp.min_height_ratio)) return std::nullopt;
+  if (ratio > rp.max_height_ratio) return reject("taller than a robot");
+  if (!cut_at_top && ratio < rp.min_height_ratio) return reject("shorter than a robot");
   const double width_mm = box_width(c) * dist / fx;
-  if (width_mm < rp.min_width_mm || width_mm > rp.max_width_mm) return std::nullopt;
-  if (!stands_on_field(c, image, params) || !carpet_beside(c, image, params)) return std::nullopt;
-  if (static_cast<double>(c.white_share) < rp.min_white_share || static_cast<double>(c.black_share) > rp.max_black_share) return std::nullopt;
+  if (width_mm < rp.min_width_mm) return reject("narrower than a robot");
+  if (width_mm > rp.max_width_mm) return reject("wider than a robot");
+  if (!stands_on_field(c, image, params)) return reject("no carpet just below the feet");
+  if (!carpet_beside(c, image, params)) return reject("no carpet beside the feet");
+  if (shell_share(c, image, params) < rp.min_shell_share) return reject("too little of a robot's shell");
+  if (static_cast<double>(c.black_share) > rp.max_black_share) return reject("too much black");
 
   DetectedRobot r;
   r.team = jersey_team(c, image, rp);
@@ -250,7 +275,7 @@ std::optional<DetectedRobot> robot_from(MovingObjectCandidate c, const core::Cam
   r.v1 = c.v1;
   const double shape = std::clamp(1.0 - std::abs(std::log(cut_at_top ? 1.0 : ratio)), 0.0, 1.0);
   r.score = static_cast<float>(0.5 + 0.3 * shape + (r.team != 0 ? 0.2 : 0.0));
-  if (static_cast<double>(r.score) < rp.min_score) return std::nullopt;
+  if (static_cast<double>(r.score) < rp.min_score) return reject("score too low");
   r.measurement = measure(r.position, params.robot_noise, fx);
   return r;
 }
@@ -316,6 +341,12 @@ void detect_objects(const MovingObjectCandidates& candidates, const core::Camera
     const auto r = robot_from(candidates.candidates[i], camera, image, params);
     if (r && !duplicate(*r, out)) out.robots[out.robot_count++] = *r;
   }
+}
+
+std::string_view robot_rejection(const MovingObjectCandidate& candidate, const core::CameraModel& camera,
+                                 const YuyvView& image, const DetectionParams& params) {
+  std::string_view why;
+  return robot_from(candidate, camera, image, params, &why) ? std::string_view{} : why;
 }
 
 void detect(const LineCandidates& lines, const MovingObjectCandidates& objects, const core::CameraModel& camera,

@@ -91,6 +91,8 @@ void read_robots(const ConfigNode& n, RobotParams& p) {
   read(n, "max_height_ratio", p.max_height_ratio);
   read(n, "min_width_mm", p.min_width_mm);
   read(n, "max_width_mm", p.max_width_mm);
+  read(n, "shell_y_min", p.shell_y_min);
+  read(n, "min_shell_share", p.min_shell_share);
   read(n, "min_white_share", p.min_white_share);
   read(n, "max_black_share", p.max_black_share);
   read_any(n, "min_score", p.min_score);

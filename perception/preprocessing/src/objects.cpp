@@ -1,21 +1,53 @@
 #include "slat/perception/preprocessing/preprocessing.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace slat::perception::preprocessing {
 
 namespace {
 
+/// What a cell holds: the ball's black patches are kept apart from other
+/// objects so that a ball at a robot's feet does not become its feet.
+enum CellKind : std::uint8_t { kNone = 0, kObject = 1, kBlack = 2, kWhite = 3 };
+constexpr std::uint8_t kVisited = 4;
+
 struct CellGrid {
   int cols = 0, rows = 0;
   int cell_pairs = 0, cell_rows = 0;
-  std::vector<std::uint8_t> object;  // 1: object cell
+  std::vector<std::uint8_t> object;  // CellKind, then kVisited added by the flood fill
   std::vector<std::uint16_t> white, black, other, samples;
   std::size_t index(int c, int r) const {
     return static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c);
   }
 };
+
+/// The ball's white patches make white cells, or object cells with little
+/// black where they blend with the carpet at its rim: such cells next to
+/// black ones are the ball's too.
+void claim_ball_edges(CellGrid& g) {
+  std::vector<std::size_t> claimed;
+  for (int r = 0; r < g.rows; ++r) {
+    for (int c = 0; c < g.cols; ++c) {
+      const std::size_t i = g.index(c, r);
+      const bool whitish = g.object[i] == kWhite || (g.object[i] == kObject && g.white[i] >= g.other[i]);
+      if (!whitish) continue;
+      bool next_to_black = false;
+      for (int dr = -1; dr <= 1 && !next_to_black; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          const int nc = c + dc, nr = r + dr;
+          if (nc >= 0 && nr >= 0 && nc < g.cols && nr < g.rows && g.object[g.index(nc, nr)] == kBlack) {
+            next_to_black = true;
+            break;
+          }
+        }
+      }
+      if (next_to_black) claimed.push_back(i);
+    }
+  }
+  for (const std::size_t i : claimed) g.object[i] = kBlack;
+}
 
 /// Counts classes on every second row of each cell below the boundary and
 /// marks the cells that are neither field nor line.
@@ -62,33 +94,54 @@ CellGrid classify_cells(const ClassImage& img, const FieldBoundary& boundary, co
       const float field_share = static_cast<float>(field) / static_cast<float>(total);
       const float object_share =
           static_cast<float>(g.black[i] + g.other[i]) / static_cast<float>(total);
-      g.object[i] = field_share <= p.max_field_share && object_share >= p.min_object_share ? 1 : 0;
+      if (field_share <= p.max_field_share && object_share >= p.min_object_share) {
+        const float black_share = static_cast<float>(g.black[i]) / static_cast<float>(total);
+        g.object[i] = black_share >= p.min_black_cell_share ? kBlack : kObject;
+      } else if (field_share <= p.max_field_share) {
+        g.object[i] = kWhite;
+      }
     }
   }
+  claim_ball_edges(g);
   return g;
 }
 
 struct Component {
   int c0, r0, c1, r1;  // cells, inclusive
+  std::uint8_t kind = kObject;
   int cells = 0;
   int white = 0, black = 0, samples = 0;
-  int bottom_c0 = 0, bottom_c1 = 0;  // the cells of the lowest row
+  int bottom_r = 0;                  // the lowest row (= r1)
+  int bottom_c0 = 0, bottom_c1 = 0;  // its cells
 };
 
-std::vector<Component> connected_components(CellGrid& g) {
+/// Components of object cells (8-connected), each of one kind. Components
+/// of non-black object cells also take in white cells up to white_reach
+/// cells away from their object cells: a robot's white shell parts (shins,
+/// soles, lit faces) belong to it, while a field line it stands on joins it
+/// only that far.
+std::vector<Component> connected_components(CellGrid& g, int white_reach) {
+  struct Step {
+    int cell;
+    int white_steps;  // consecutive white cells up to this one
+  };
   std::vector<Component> out;
-  std::vector<int> stack;
+  std::vector<Step> stack;
   for (int r0 = 0; r0 < g.rows; ++r0) {
     for (int c0 = 0; c0 < g.cols; ++c0) {
-      if (g.object[g.index(c0, r0)] != 1) continue;
+      const std::uint8_t kind = g.object[g.index(c0, r0)];
+      if (kind != kObject && kind != kBlack) continue;
       Component comp{c0, r0, c0, r0};
+      comp.kind = kind;
+      comp.bottom_r = r0;
       comp.bottom_c0 = c0;
       comp.bottom_c1 = c0;
-      stack.assign(1, static_cast<int>(g.index(c0, r0)));
-      g.object[g.index(c0, r0)] = 2;
+      stack.assign(1, Step{static_cast<int>(g.index(c0, r0)), 0});
+      g.object[g.index(c0, r0)] = kind | kVisited;
       while (!stack.empty()) {
-        const int i = stack.back();
+        const Step step = stack.back();
         stack.pop_back();
+        const int i = step.cell;
         const int c = i % g.cols;
         const int r = i / g.cols;
         const auto ui = static_cast<std::size_t>(i);
@@ -99,10 +152,11 @@ std::vector<Component> connected_components(CellGrid& g) {
         comp.c0 = std::min(comp.c0, c);
         comp.c1 = std::max(comp.c1, c);
         comp.r0 = std::min(comp.r0, r);
-        if (r > comp.r1) {
-          comp.r1 = r;
+        comp.r1 = std::max(comp.r1, r);
+        if (r > comp.bottom_r) {
+          comp.bottom_r = r;
           comp.bottom_c0 = comp.bottom_c1 = c;
-        } else if (r == comp.r1) {
+        } else if (r == comp.bottom_r) {
           comp.bottom_c0 = std::min(comp.bottom_c0, c);
           comp.bottom_c1 = std::max(comp.bottom_c1, c);
         }
@@ -113,9 +167,12 @@ std::vector<Component> connected_components(CellGrid& g) {
             const int nr = r + dr;
             if (nc < 0 || nr < 0 || nc >= g.cols || nr >= g.rows) continue;
             const std::size_t j = g.index(nc, nr);
-            if (g.object[j] == 1) {
-              g.object[j] = 2;
-              stack.push_back(static_cast<int>(j));
+            if (g.object[j] == kind) {
+              g.object[j] = kind | kVisited;
+              stack.push_back({static_cast<int>(j), 0});
+            } else if (g.object[j] == kWhite && kind == kObject && step.white_steps < white_reach) {
+              g.object[j] = kWhite | kVisited;
+              stack.push_back({static_cast<int>(j), step.white_steps + 1});
             }
           }
         }
@@ -129,17 +186,24 @@ std::vector<Component> connected_components(CellGrid& g) {
 /// Fragments of one robot are stacked (feet, legs, jersey, head): they share
 /// columns and leave at most a small vertical gap. Side-by-side blobs (balls
 /// next to each other, a robot next to a post) stay apart.
-bool near(const Component& a, const Component& b, int gap) {
+bool stacked(const Component& a, const Component& b, int gap) {
   const int overlap = std::min(a.c1, b.c1) - std::max(a.c0, b.c0) + 1;
   const int narrower = std::min(a.c1 - a.c0, b.c1 - b.c0) + 1;
   return 2 * overlap >= narrower && a.r0 <= b.r1 + gap + 1 && b.r0 <= a.r1 + gap + 1;
 }
 
+/// A robot's two feet (all that shows of it below the field boundary when
+/// it stands at the edge) are side by side with the same bottom row.
+bool feet_pair(const Component& a, const Component& b, int gap) {
+  return std::abs(a.bottom_r - b.bottom_r) <= 1 && a.c0 <= b.c1 + gap + 1 && b.c0 <= a.c1 + gap + 1;
+}
+
 void absorb(Component& a, const Component& b) {
-  if (b.r1 > a.r1) {
+  if (b.bottom_r > a.bottom_r) {
+    a.bottom_r = b.bottom_r;
     a.bottom_c0 = b.bottom_c0;
     a.bottom_c1 = b.bottom_c1;
-  } else if (b.r1 == a.r1) {
+  } else if (b.bottom_r == a.bottom_r) {
     a.bottom_c0 = std::min(a.bottom_c0, b.bottom_c0);
     a.bottom_c1 = std::max(a.bottom_c1, b.bottom_c1);
   }
@@ -153,14 +217,35 @@ void absorb(Component& a, const Component& b) {
   a.samples += b.samples;
 }
 
-/// Merges fragments whose boxes come within gap cells, until none do.
-void merge_fragments(std::vector<Component>& comps, int gap) {
+/// The ground width (mm) of cell columns c0..c1 at the bottom of cell row r1.
+double ground_width_mm(const CellGrid& g, const core::CameraModel& camera, int c0, int c1, int r1) {
+  const float v = static_cast<float>((r1 + 1) * g.cell_rows) - 0.5f;
+  const auto a = camera.pixel_to_ground(static_cast<float>(2 * c0 * g.cell_pairs), v);
+  const auto b = camera.pixel_to_ground(static_cast<float>(2 * (c1 + 1) * g.cell_pairs), v);
+  if (!a || !b) return 1e9;
+  return (*b - *a).norm();
+}
+
+/// Merges fragments of one object until none are left: stacked ones whose
+/// boxes come within gap cells, and side-by-side ones with a common bottom
+/// row that together are no wider than a robot. The ball's black cells and
+/// other objects never merge.
+void merge_fragments(std::vector<Component>& comps, const CellGrid& g, const core::CameraModel& camera,
+                     const ObjectParams& p) {
+  const int gap = p.merge_gap_cells;
+  const auto belong = [&](const Component& a, const Component& b) {
+    if (a.kind != b.kind) return false;
+    if (stacked(a, b, gap)) return true;
+    return feet_pair(a, b, gap) &&
+           ground_width_mm(g, camera, std::min(a.c0, b.c0), std::max(a.c1, b.c1), std::max(a.bottom_r, b.bottom_r)) <=
+               static_cast<double>(p.max_feet_width_mm);
+  };
   bool merged = true;
   while (merged) {
     merged = false;
     for (std::size_t i = 0; i < comps.size() && !merged; ++i) {
       for (std::size_t j = i + 1; j < comps.size(); ++j) {
-        if (near(comps[i], comps[j], gap)) {
+        if (belong(comps[i], comps[j])) {
           absorb(comps[i], comps[j]);
           comps.erase(comps.begin() + static_cast<std::ptrdiff_t>(j));
           merged = true;
@@ -171,19 +256,22 @@ void merge_fragments(std::vector<Component>& comps, int gap) {
   }
 }
 
-/// The lowest non-field row under the component's bottom cells. White cells
-/// make no component (lines are white), so a robot's white shins hang below
-/// its grey knees: follow non-field pixels down, at most the component's
-/// height again.
+/// The row where the object meets the carpet, below its lowest cells:
+/// follow non-field pixels down (at most the component's height again), so
+/// that a robot's white shins and soles count, but not through a ball at its
+/// feet (black).
 int foot_row(const ClassImage& img, const CellGrid& g, const Component& comp) {
-  const int row_begin = comp.r1 * g.cell_rows;
-  const int reach = std::max(2, comp.r1 - comp.r0 + 1) * g.cell_rows;
+  const int row_begin = comp.bottom_r * g.cell_rows;
+  const int reach = std::max(2, comp.bottom_r - comp.r0 + 1) * g.cell_rows;
   const int row_end = std::min(img.height, row_begin + reach);
-  int foot = row_begin + g.cell_rows - 1;
+  int foot = std::min(img.height - 1, row_begin + g.cell_rows - 1);
   for (int pair = comp.bottom_c0 * g.cell_pairs; pair < (comp.bottom_c1 + 1) * g.cell_pairs; ++pair) {
     int field_run = 0;
     for (int row = row_begin; row < row_end; ++row) {
-      if (img.at(pair, row) == ColorClass::field) {
+      const ColorClass c = img.at(pair, row);
+      // A ball at the feet is black-patched; the feet are not.
+      if (c == ColorClass::black && comp.kind != kBlack) break;
+      if (c == ColorClass::field) {
         if (++field_run >= 2) break;
       } else {
         field_run = 0;
@@ -233,8 +321,8 @@ MovingObjectCandidates find_moving_objects(const ClassImage& image, const FieldB
   MovingObjectCandidates out;
   if (boundary.valid == 0) return out;
   CellGrid grid = classify_cells(image, boundary, params);
-  std::vector<Component> comps = connected_components(grid);
-  merge_fragments(comps, params.merge_gap_cells);
+  std::vector<Component> comps = connected_components(grid, params.white_reach_cells);
+  merge_fragments(comps, grid, camera, params);
   std::erase_if(comps, [&](const Component& c) { return c.cells < params.min_cells; });
   std::sort(comps.begin(), comps.end(),
             [](const Component& a, const Component& b) { return a.samples > b.samples; });

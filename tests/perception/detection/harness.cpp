@@ -344,6 +344,10 @@ void Scores::add(const Frame& f, const Detections& det) {
     if (const DetectedRobot* d = match(g)) {
       ++robots_found;
       robot_rel_error.push_back((d->position.vec() - g).norm() / g.norm());
+      if (robot_rel_error.back() > 0.1 && std::getenv("DETDBG")) {
+        std::fprintf(stderr, "FAR robot box %d %d %d %d at %.0f %.0f detected at %.0f %.0f box %d %d %d %d\n", r.box.u0,
+                     r.box.v0, r.box.u1, r.box.v1, g.x(), g.y(), d->position.x, d->position.y, d->u0, d->v0, d->u1, d->v1);
+      }
       if (d->team != 0) {
         ++team_known;
         team_correct += d->team == r.team ? 1 : 0;

@@ -315,8 +315,7 @@ TEST(Render, RobotsGiveMovingObjectCandidates) {
     }
   }
   ASSERT_GE(robots, 5);
-  // Known miss: the far robot (3.6 m) of the second case (see the report).
-  EXPECT_GE(10 * found, 8 * robots);
+  EXPECT_EQ(found, robots);
   EXPECT_EQ(close_enough, found);
 }
 

@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string_view>
 
 namespace slat::perception::detection {
 
@@ -56,6 +57,12 @@ void detect_field_features(const LineCandidates& candidates, const core::CameraM
 /// Goal posts (appended to out's landmarks), robots and the ball.
 void detect_objects(const MovingObjectCandidates& candidates, const core::CameraModel& camera,
                     const YuyvView& image, const DetectionParams& params, Detections& out);
+
+/// Why detect_objects makes no robot of the candidate (before it checks
+/// for duplicates, balls and goal posts), or empty if it makes one. For
+/// tools and tests.
+std::string_view robot_rejection(const MovingObjectCandidate& candidate, const core::CameraModel& camera,
+                                 const YuyvView& image, const DetectionParams& params);
 
 /// Everything: out is cleared first.
 void detect(const LineCandidates& lines, const MovingObjectCandidates& objects,

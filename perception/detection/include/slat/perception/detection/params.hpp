@@ -92,6 +92,12 @@ struct RobotParams {
   double max_height_ratio = 1.5;
   double min_width_mm = 100.0;
   double max_width_mm = 650.0;
+  /// The shell: pixels at least this bright and as neutral as
+  /// color.white_chroma_max, at least this share of the box (measured in
+  /// the image; shaded faces are darker than the colour table's white).
+  int shell_y_min = 140;
+  double min_shell_share = 0.3;
+  /// Without an image: the candidate's white share instead.
   double min_white_share = 0.2;
   double max_black_share = 0.35;
   double min_score = 0.5;

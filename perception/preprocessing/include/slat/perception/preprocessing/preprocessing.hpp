@@ -129,10 +129,20 @@ struct ObjectParams {
   /// lines; they join nothing).
   float max_field_share = 0.5f;
   float min_object_share = 0.15f;
+  /// Object cells with at least this share of black are the ball's: they
+  /// form components of their own and merge with no others.
+  float min_black_cell_share = 0.05f;
+  /// White cells (no more field than max_field_share, too little other
+  /// for an object cell) join a component up to this many cells away from
+  /// its object cells: a robot's white shell parts, not a whole field line.
+  int white_reach_cells = 1;
   int min_cells = 2;
   /// Components whose boxes come closer than this (cells) are merged (a
   /// robot falls apart into legs, arms and jersey).
   int merge_gap_cells = 1;
+  /// Side-by-side fragments with a common bottom row merge when together no
+  /// wider than this on the ground (a robot's feet).
+  float max_feet_width_mm = 350.0f;
   /// Pushes the foot point along the viewing ray: the lowest visible point
   /// is the front of the feet, the robot's centre is behind it.
   float foot_to_centre_mm = 60.0f;
