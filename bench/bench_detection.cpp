@@ -85,7 +85,7 @@ BENCHMARK(BM_ObjectsTruthCandidates)->Unit(benchmark::kMicrosecond);
 const std::vector<Input>& preprocessed_inputs() {
   static const std::vector<Input> inputs = [] {
     std::vector<Input> out;
-    preprocessing::Preprocessor pre(preprocessing::ColorTable::load(kConfig));
+    preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(kConfig);
     for (const Input& t : truth_inputs()) {
       Input in{t.frame, {}, {}};
       preprocessing::PreprocessingOutput candidates;

@@ -11,4 +11,5 @@ slat_library(perception_preprocessing
     src/objects.cpp
     src/real_data.cpp
     src/calibration.cpp
+    src/params.cpp
   DEPS slat::perception_representations slat::core)

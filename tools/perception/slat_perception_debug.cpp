@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
       frames.push_back(std::move(f));
     }
     std::filesystem::create_directories(out_dir);
-    pre::Preprocessor preprocessor(table);
+    pre::Preprocessor preprocessor = pre::Preprocessor::load(config_dir);
     nlohmann::json all = nlohmann::json::object();
     for (const Frame& f : frames) {
       pre::PreprocessingOutput result;

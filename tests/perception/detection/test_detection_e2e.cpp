@@ -68,7 +68,7 @@ TEST(DetectionEndToEnd, PreprocessingCandidatesOnRenderedFrames) {
   // Detection finds the feet in the image itself (and adds its own foot
   // offset), so the preprocessing's foot shift does not add up.
   const auto params = DetectionParams::load(config);
-  preprocessing::Preprocessor pre(preprocessing::ColorTable::load(config));
+  preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
   test::Scores scores;
   constexpr std::uint32_t kFrames = 100;
   for (std::uint32_t seed = 1; seed <= kFrames; ++seed) {

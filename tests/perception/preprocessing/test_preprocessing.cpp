@@ -184,6 +184,45 @@ TEST(ColorTable, AutoCalibrationFindsTheCarpetOfARender) {
   EXPECT_EQ(a.thresholds.classify(o.floor.y, o.floor.u, o.floor.v), ColorClass::other);
 }
 
+// --- parameters -------------------------------------------------------------
+
+TEST(Params, ShippedConfigHoldsTheDefaults) {
+  const pre::PreprocessingParams shipped = pre::PreprocessingParams::load(SLAT_SOURCE_DIR "/config");
+  const pre::PreprocessingParams defaults;
+  EXPECT_EQ(shipped.boundary.column_step, defaults.boundary.column_step);
+  EXPECT_EQ(shipped.lines.row_step, defaults.lines.row_step);
+  EXPECT_FLOAT_EQ(shipped.lines.max_width_factor, defaults.lines.max_width_factor);
+  EXPECT_EQ(shipped.objects.white_reach_cells, defaults.objects.white_reach_cells);
+  EXPECT_FLOAT_EQ(shipped.objects.max_feet_width_mm, defaults.objects.max_feet_width_mm);
+  EXPECT_FLOAT_EQ(shipped.objects.min_black_cell_share, defaults.objects.min_black_cell_share);
+}
+
+TEST(Params, LoaderNamesFileLineAndKey) {
+  const auto error_of = [](const std::string& yaml) -> std::string {
+    try {
+      pre::PreprocessingParams::from_config(core::ConfigNode::parse(yaml, "pp.yaml"));
+    } catch (const core::ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(error_of("lines:\n  row_step: 2\n"), "");
+  const std::string range = error_of("boundary:\n  min_score: 4\n  column_step: 1\n");
+  EXPECT_NE(range.find("pp.yaml:3"), std::string::npos) << range;
+  EXPECT_NE(range.find("column_step"), std::string::npos) << range;
+  const std::string share = error_of("objects:\n  max_field_share: 1.5\n");
+  EXPECT_NE(share.find("pp.yaml:2"), std::string::npos) << share;
+  EXPECT_NE(share.find("[0,1]"), std::string::npos) << share;
+  const std::string order = error_of("lines:\n  min_width_factor: 2\n  max_width_factor: 1\n");
+  EXPECT_NE(order.find("pp.yaml:3"), std::string::npos) << order;
+  EXPECT_NE(order.find("min_width_factor"), std::string::npos) << order;
+  const std::string unknown = error_of("objects:\n  cell_size: 3\n");
+  EXPECT_NE(unknown.find("pp.yaml:2"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("cell_size"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("unknown"), std::string::npos) << unknown;
+  EXPECT_NE(error_of("lines:\n  line_width_mm: wide\n").find("line_width_mm"), std::string::npos);
+}
+
 // --- bad frames -----------------------------------------------------------
 
 TEST(Frames, BadFramesGiveClearErrors) {

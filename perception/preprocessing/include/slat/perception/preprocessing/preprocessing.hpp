@@ -12,6 +12,7 @@
 #include "slat/perception/representations.hpp"
 
 #include <cstdint>
+#include <filesystem>
 #include <span>
 #include <stdexcept>
 #include <vector>
@@ -160,10 +161,18 @@ void remove_lines_in_objects(LineCandidates& lines, const MovingObjectCandidates
 
 // --- all stages ----------------------------------------------------------
 
+/// Every stage's parameters, as config/preprocessing.yaml holds them (every
+/// key optional, the defaults above are the shipped values).
 struct PreprocessingParams {
   BoundaryParams boundary;
   LineParams lines;
   ObjectParams objects;
+
+  /// Reads the layout of config/preprocessing.yaml; a value out of its range
+  /// or an unknown key is a ConfigError naming file:line: key.
+  static PreprocessingParams from_config(const core::ConfigNode& root);
+  /// config_dir/preprocessing.yaml.
+  static PreprocessingParams load(const std::filesystem::path& config_dir);
 };
 
 struct PreprocessingOutput {
@@ -179,6 +188,9 @@ class Preprocessor {
  public:
   explicit Preprocessor(ColorTable table, PreprocessingParams params = {})
       : table_(std::move(table)), params_(params) {}
+  /// The colour table and the parameters from config_dir (color_table.yaml,
+  /// preprocessing.yaml); throws core::ConfigError.
+  static Preprocessor load(const std::filesystem::path& config_dir);
 
   /// Throws FrameError for a bad frame (out is then left alone).
   void run(const YuyvView& frame, const core::CameraModel& camera, PreprocessingOutput& out);
