@@ -96,7 +96,7 @@ class Pipeline {
         board_(ctx.board(std::string(perception::kBoard)), perception::board_layout()),
         source_(open_source(ctx, o, camera_)),
         body_(ctx, o),
-        preprocessor_(perception::preprocessing::ColorTable::load(ctx.config_dir())),
+        preprocessor_(perception::preprocessing::Preprocessor::load(ctx.config_dir())),
         detection_params_(perception::detection::DetectionParams::load(ctx.config_dir())),
         gate_params_(perception::keyframe::load_gate_params(ctx.config_dir())),
         gate_(perception::keyframe::make_gate(gate_params_)),
