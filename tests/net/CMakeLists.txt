@@ -55,3 +55,22 @@ if(SLAT_CLANGXX)
 else()
   message(STATUS "tests/net: no clang++, the libFuzzer targets are not built")
 endif()
+
+# Interop: a Cyclone DDS subscriber (Debian's cyclonedds-dev; the type through
+# its idlc from the same IDL) reads what slat-net publishes.
+find_package(CycloneDDS QUIET)
+if(CycloneDDS_FOUND)
+  enable_language(C)
+  idlc_generate(TARGET slat_cyclone_idl FILES ${PROJECT_SOURCE_DIR}/net/idl/TeamMessage.idl)
+  add_executable(slat_cyclone_sub cyclone/slat_cyclone_sub.c)
+  target_link_libraries(slat_cyclone_sub PRIVATE slat_cyclone_idl CycloneDDS::ddsc)
+  slat_test(test_net_cyclone
+    SOURCES test_net_cyclone.cpp
+    DEPS slat::net
+    LABELS process
+    TIMEOUT 120)
+  target_compile_definitions(test_net_cyclone PRIVATE SLAT_CYCLONE_SUB="$<TARGET_FILE:slat_cyclone_sub>")
+  add_dependencies(test_net_cyclone slat-net slat_cyclone_sub)
+else()
+  message(STATUS "tests/net: no CycloneDDS (cyclonedds-dev), no interop test")
+endif()

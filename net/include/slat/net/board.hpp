@@ -163,10 +163,10 @@ struct GameControllerState {
   std::uint8_t competition_phase = 0;
   std::uint8_t competition_type = 0;
   std::uint8_t game_phase = 0;
-  std::uint8_t state = 0;          // 0 initial, 1 ready, 2 set, 3 playing, 4 finished
+  std::uint8_t state = 0;          // 0 initial, 1 ready, 2 set, 3 playing, 4 finished, 5 standby
   std::uint8_t set_play = 0;
   std::uint8_t first_half = 0;
-  std::uint8_t kicking_team = 0;
+  std::uint8_t kicking_team = 0;   // a team number, 255: none
   std::int16_t secs_remaining = 0;
   std::int16_t secondary_time = 0;
   std::array<GcTeam, 2> teams{};
