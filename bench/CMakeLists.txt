@@ -44,3 +44,7 @@ slat_warnings(bench_detection)
 add_executable(bench_localization bench_localization.cpp)
 target_link_libraries(bench_localization PRIVATE slat::perception_localization slat::perception_team benchmark::benchmark)
 slat_warnings(bench_localization)
+
+# bench_net: team message bytes (DDS, SPL compact) and end to end through two slat-net processes.
+slat_executable(bench_net SOURCES bench_net.cpp DEPS slat::net benchmark::benchmark)
+target_compile_definitions(bench_net PRIVATE SLAT_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
