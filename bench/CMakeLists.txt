@@ -46,5 +46,6 @@ target_link_libraries(bench_localization PRIVATE slat::perception_localization s
 slat_warnings(bench_localization)
 
 # bench_net: team message bytes (DDS, SPL compact) and end to end through two slat-net processes.
-slat_executable(bench_net SOURCES bench_net.cpp DEPS slat::net benchmark::benchmark)
+slat_executable(bench_net SOURCES bench_net.cpp DEPS slat::net slat_test_support benchmark::benchmark)
+target_include_directories(bench_net PRIVATE ${PROJECT_SOURCE_DIR}/tests/net)  # netns_lab.hpp
 target_compile_definitions(bench_net PRIVATE SLAT_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -12,6 +12,9 @@
 //                and the time runs until robot 2's team board shows it
 //                (spinning on the entry's version); p50_us / p99_us counters,
 //                the mean is the manual time
+//   e2e_netns/.. the same with each slat-net in a network namespace of its
+//                own on a bridge (DDS over UDP only: profile
+//                slat_multicast_udp); needs root, skipped otherwise
 //
 // slat-net is taken from the folder of this program (the same build).
 #include <benchmark/benchmark.h>
@@ -34,6 +37,7 @@
 #include "slat/net/compact.hpp"
 #include "slat/net/convert.hpp"
 #include "slat/shm/naming.hpp"
+#include "netns_lab.hpp"
 
 extern char** environ;
 
@@ -131,8 +135,22 @@ shm::BoardLayout perception_layout() {
   return runtime::with_runtime_entries(std::move(layout));
 }
 
-void BM_EndToEnd(benchmark::State& state, bool spl) {
-  const std::string ns = "bnet" + std::to_string(getpid()) + (spl ? "s" : "d");
+void BM_EndToEnd(benchmark::State& state, bool spl, bool netns) {
+  const std::string ns = "bnet" + std::to_string(getpid()) + (spl ? "s" : "d") + (netns ? "n" : "");
+  std::unique_ptr<net_test::NetnsLab> lab;
+  if (netns) {
+    const auto ip = net_test::find_tool("ip");
+    const auto nft = net_test::find_tool("nft");
+    if (ip.empty() || nft.empty() || ::geteuid() != 0) {
+      state.SkipWithError("needs root, ip and nft for network namespaces");
+      return;
+    }
+    lab = std::make_unique<net_test::NetnsLab>(2, ip, nft);
+    if (!lab->ok()) {
+      state.SkipWithError(lab->error().c_str());
+      return;
+    }
+  }
   constexpr int kTeam = 9;
   const int port = 20000 + static_cast<int>(getpid() % 20000);
   const int domain = 100 + static_cast<int>(getpid() % 100);
@@ -141,13 +159,17 @@ void BM_EndToEnd(benchmark::State& state, bool spl) {
   for (int player = 1; player <= 2; ++player) {
     perception.push_back(std::make_unique<shm::BoardWriter>(shm::BoardName{ns, kTeam, player, "perception"},
                                                             perception_layout()));
-    std::vector<std::string> argv{program_dir() + "/slat-net", "--ns", ns, "--team", std::to_string(kTeam),
+    std::vector<std::string> argv = lab ? lab->exec_prefix(player) : std::vector<std::string>{};
+    const std::vector<std::string> command{program_dir() + "/slat-net", "--ns", ns, "--team", std::to_string(kTeam),
                                   "--player", std::to_string(player), "--config-dir",
                                   std::string(SLAT_BENCH_SOURCE_DIR) + "/config", "--domain-id",
                                   std::to_string(domain), "--gc-port", "0", "--log-level", "warn"};
+    argv.insert(argv.end(), command.begin(), command.end());
     if (spl) {
-      argv.insert(argv.end(), {"--transport", "spl", "--spl-address", "127.255.255.255", "--spl-port-base",
-                               std::to_string(port)});
+      const std::string address = lab ? net_test::NetnsLab::broadcast() : "127.255.255.255";
+      argv.insert(argv.end(), {"--transport", "spl", "--spl-address", address, "--spl-port-base", std::to_string(port)});
+    } else if (lab) {
+      argv.insert(argv.end(), {"--dds-profile", "slat_multicast_udp"});
     }
     nets.push_back(std::make_unique<Spawned>(argv));
   }
@@ -209,8 +231,10 @@ void BM_EndToEnd(benchmark::State& state, bool spl) {
   state.counters["lost"] = static_cast<double>(state.iterations()) - static_cast<double>(latencies_us.size());
 }
 
-BENCHMARK_CAPTURE(BM_EndToEnd, dds, false)->Name("e2e/dds")->UseManualTime()->Iterations(400)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_EndToEnd, compact, true)->Name("e2e/compact")->UseManualTime()->Iterations(400)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_EndToEnd, dds, false, false)->Name("e2e/dds")->UseManualTime()->Iterations(400)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_EndToEnd, compact, true, false)->Name("e2e/compact")->UseManualTime()->Iterations(400)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_EndToEnd, dds, false, true)->Name("e2e_netns/dds")->UseManualTime()->Iterations(400)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_EndToEnd, compact, true, true)->Name("e2e_netns/compact")->UseManualTime()->Iterations(400)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
