@@ -108,16 +108,18 @@ void label(benchmark::State& state, const Localizer& l) {
 void BM_Predict(benchmark::State& state) {
   Setup& s = setup(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   constexpr int kFrames = 30;  // one second: snapshots for late messages included
+  std::optional<Localizer> l;
   for (auto _ : state) {
     state.PauseTiming();
-    Localizer l = *s.localizer;
+    l.reset();  // freeing a copy is not what is measured
+    l.emplace(*s.localizer);
     core::Nanoseconds t = s.stamp;
     state.ResumeTiming();
     for (int i = 0; i < kFrames; ++i) {
       t += kFrame;
-      l.predict(t, core::OdometryDelta(6.0, 0.0, 0.01));
+      l->predict(t, core::OdometryDelta(6.0, 0.0, 0.01));
     }
-    benchmark::DoNotOptimize(l.best().ekf.state().data());
+    benchmark::DoNotOptimize(l->best().ekf.state().data());
   }
   label(state, *s.localizer);
   state.counters["us_per_predict"] = benchmark::Counter(static_cast<double>(state.iterations()) * kFrames * 1e-6,
@@ -128,12 +130,14 @@ void BM_Predict(benchmark::State& state) {
 
 void BM_KeyframeUpdate(benchmark::State& state) {
   Setup& s = setup(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  std::optional<Localizer> l;
   for (auto _ : state) {
     state.PauseTiming();
-    Localizer l = *s.localizer;
+    l.reset();
+    l.emplace(*s.localizer);
     state.ResumeTiming();
-    l.update_keyframe(s.stamp, s.keyframe, s.view);
-    benchmark::DoNotOptimize(l.best().ekf.state().data());
+    l->update_keyframe(s.stamp, s.keyframe, s.view);
+    benchmark::DoNotOptimize(l->best().ekf.state().data());
   }
   label(state, *s.localizer);
   const auto& d = s.keyframe;
@@ -156,11 +160,13 @@ void BM_TeammateMessage(benchmark::State& state) {
     if (i % 3 == 2) base.update_keyframe(t, s.keyframe, s.view);
   }
   const net::TeamMeasurement m = s.message(2, late ? t - 9 * kFrame : t);
+  std::optional<Localizer> l;
   for (auto _ : state) {
     state.PauseTiming();
-    Localizer l = base;
+    l.reset();
+    l.emplace(base);
     state.ResumeTiming();
-    benchmark::DoNotOptimize(l.add_teammate_message(m));
+    benchmark::DoNotOptimize(l->add_teammate_message(m));
   }
   label(state, base);
 }
@@ -170,13 +176,15 @@ void BM_KeyframeAndTeamMessages(benchmark::State& state) {
   Setup& s = setup(5, static_cast<int>(state.range(0)));
   std::vector<net::TeamMeasurement> messages;
   for (int p = 2; p < 2 + kTeammates; ++p) messages.push_back(s.message(p, s.stamp));
+  std::optional<Localizer> l;
   for (auto _ : state) {
     state.PauseTiming();
-    Localizer l = *s.localizer;
+    l.reset();
+    l.emplace(*s.localizer);
     state.ResumeTiming();
-    l.update_keyframe(s.stamp, s.keyframe, s.view);
-    for (const auto& m : messages) l.add_teammate_message(m);
-    benchmark::DoNotOptimize(l.best().ekf.state().data());
+    l->update_keyframe(s.stamp, s.keyframe, s.view);
+    for (const auto& m : messages) l->add_teammate_message(m);
+    benchmark::DoNotOptimize(l->best().ekf.state().data());
   }
   label(state, *s.localizer);
 }

@@ -139,14 +139,16 @@ void AugmentedEkf::predict_odometry(int robot, const core::OdometryDelta& delta,
   x_[i + 1] += s * dx + c * dy;
   x_[i + 2] = core::normalize_angle(theta + delta.theta());
 
-  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
-  F(0, 2) = -s * dx - c * dy;
-  F(1, 2) = c * dx - s * dy;
+  // P' = F P F^T with F the identity but for column 2 of the robot's block
+  // (x and y depend on theta): two row and two column updates, O(n).
+  const double f02 = -s * dx - c * dy;
+  const double f12 = c * dx - s * dy;
+  P_.row(i) += f02 * P_.row(i + 2);
+  P_.row(i + 1) += f12 * P_.row(i + 2);
+  P_.col(i) += f02 * P_.col(i + 2);
+  P_.col(i + 1) += f12 * P_.col(i + 2);
   Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
   G.topLeftCorner<2, 2>() = rotation(theta);
-  // P' = F P F^T on the robot's rows and columns only (F is the identity elsewhere).
-  P_.middleRows(i, 3) = (F * P_.middleRows(i, 3)).eval();
-  P_.middleCols(i, 3) = (P_.middleCols(i, 3) * F.transpose()).eval();
   P_.block<3, 3>(i, i) += G * Q * G.transpose();
 }
 
@@ -200,8 +202,13 @@ void AugmentedEkf::predict_object(int object, double dt, double p_cv, double acc
   const Eigen::Matrix4d block = p_cv * (F_cv * B * F_cv.transpose() + Q_cv + d_cv * d_cv.transpose()) +
                                 p_st * (F_st * B * F_st.transpose() + Q_st + d_st * d_st.transpose());
   x_.segment<4>(i) = mean;
-  P_.middleRows(i, 4) = (F_mix * P_.middleRows(i, 4)).eval();
-  P_.middleCols(i, 4) = (P_.middleCols(i, 4) * F_mix.transpose()).eval();
+  // F_mix is the identity but for position += p_cv dt velocity: the cross
+  // terms take two row and two column updates (the block is replaced).
+  const double a = F_mix(0, 2);
+  P_.row(i) += a * P_.row(i + 2);
+  P_.row(i + 1) += a * P_.row(i + 3);
+  P_.col(i) += a * P_.col(i + 2);
+  P_.col(i + 1) += a * P_.col(i + 3);
   P_.block<4, 4>(i, i) = block;
 }
 
@@ -209,11 +216,13 @@ template <int M>
 Innovation AugmentedEkf::update(const std::array<int, 7>& idx, int k, const Eigen::Matrix<double, M, 7>& H,
                                 const Eigen::Matrix<double, M, 1>& y, const Eigen::Matrix<double, M, M>& R,
                                 bool apply) {
-  const int n = dim();
-  Eigen::Matrix<double, Eigen::Dynamic, M> PHt = Eigen::Matrix<double, Eigen::Dynamic, M>::Zero(n, M);
-  for (int c = 0; c < k; ++c) PHt.noalias() += P_.col(idx[static_cast<std::size_t>(c)]) * H.col(c).transpose();
-  Eigen::Matrix<double, M, M> S = R;
-  for (int c = 0; c < k; ++c) S.noalias() += H.col(c) * PHt.row(idx[static_cast<std::size_t>(c)]);
+  // S needs only the k x k block of P over the touched indices (gating asks
+  // for nothing more); P H^T (n x M) only when the update is applied.
+  Eigen::Matrix<double, 7, 7> P_sub = Eigen::Matrix<double, 7, 7>::Zero();
+  for (int a = 0; a < k; ++a) {
+    for (int b = 0; b < k; ++b) P_sub(a, b) = P_(idx[static_cast<std::size_t>(a)], idx[static_cast<std::size_t>(b)]);
+  }
+  const Eigen::Matrix<double, M, M> S = H * P_sub * H.transpose() + R;
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
   Innovation out;
   out.dof = M;
@@ -225,9 +234,15 @@ Innovation AugmentedEkf::update(const std::array<int, 7>& idx, int k, const Eige
   out.nis = y.dot(Sinv_y);
   out.log_det_ratio = std::log(S.determinant() / R.determinant());
   if (apply) {
-    const Eigen::Matrix<double, Eigen::Dynamic, M> K = llt.solve(PHt.transpose()).transpose();
-    x_.noalias() += PHt * Sinv_y;
-    P_.noalias() -= K * PHt.transpose();
+    const int n = dim();
+    Eigen::Matrix<double, Eigen::Dynamic, M> PHt = Eigen::Matrix<double, Eigen::Dynamic, M>::Zero(n, M);
+    for (int c = 0; c < k; ++c) PHt.noalias() += P_.col(idx[static_cast<std::size_t>(c)]) * H.col(c).transpose();
+    // K = P H^T S^-1; P -= K (P H^T)^T as M rank-1 outer products (M <= 2:
+    // a general matrix product would cost more than the update itself).
+    const Eigen::Matrix<double, M, M> S_inv = llt.solve(Eigen::Matrix<double, M, M>::Identity());
+    const Eigen::Matrix<double, Eigen::Dynamic, M> K = PHt * S_inv;
+    x_.noalias() += K * y;
+    for (int a = 0; a < M; ++a) P_.noalias() -= K.col(a) * PHt.col(a).transpose();
     normalize_angles();
   }
   return out;

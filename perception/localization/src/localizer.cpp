@@ -223,7 +223,7 @@ void Localizer::update_keyframe(core::Nanoseconds stamp, const Detections& detec
 void Localizer::update_keyframe(core::Nanoseconds stamp, const Detections& detections, const ViewCone& view) {
   if (!started_ || stamp > now_) predict(stamp, core::OdometryDelta());
   stamp = std::max(stamp, now_);
-  append({{stamp, 1, next_order_++}, KeyframeEvent{detections, view}});
+  append({{stamp, 1, next_order_++}, KeyframeEvent{std::make_shared<const Detections>(detections), view}});
   if (detections.ball.valid) {
     const auto& ekf = best().ekf;
     ball_.update(ball_in_field(stamp, ekf.robot_pose(0), ekf.robot_covariance(0), polar(detections.ball.measurement)));
@@ -258,7 +258,7 @@ MessageResult Localizer::add_teammate_message(const net::TeamMeasurement& m) {
     return MessageResult::too_old;
   }
   book.pending_lost = 0;
-  Event e{key, TeamEvent{m, since, lost}};
+  Event e{key, TeamEvent{std::make_shared<const net::TeamMeasurement>(m), since, lost}};
   if (!late) {
     append(std::move(e));
   } else {
@@ -487,11 +487,11 @@ std::vector<Localizer::Observation> Localizer::team_observations(const net::Team
 }
 
 void Localizer::process_keyframe(core::Nanoseconds stamp, const KeyframeEvent& e) {
-  run_update(stamp, own_observations(e.detections), &e.view);
+  run_update(stamp, own_observations(*e.detections), &e.view);
 }
 
 void Localizer::process_team(core::Nanoseconds stamp, const TeamEvent& e) {
-  const auto& m = e.message;
+  const auto& m = *e.message;
   const auto& tm = params_.teammates;
   const Eigen::Matrix3d reported_cov = matrix3(m.pose_covariance);
   const core::RobotPose reported(m.pose_x_mm, m.pose_y_mm, m.pose_theta_rad);

@@ -19,8 +19,8 @@ namespace slat::perception::localization {
 
 /// A range and bearing in the observer's frame with its 2x2 covariance.
 struct PolarMeasurement {
-  Eigen::Vector2d z;  ///< range mm, bearing rad
-  Eigen::Matrix2d R;
+  Eigen::Vector2d z = Eigen::Vector2d::Zero();  ///< range mm, bearing rad
+  Eigen::Matrix2d R = Eigen::Matrix2d::Identity();
 };
 
 /// The point a polar measurement names, in the observer's frame.

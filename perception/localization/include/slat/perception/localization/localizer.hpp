@@ -33,6 +33,7 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <utility>
 #include <variant>
@@ -127,12 +128,14 @@ class Localizer {
     core::Nanoseconds from;
     core::OdometryDelta delta;
   };
+  // The large inputs sit behind shared pointers: the log holds ~45 events,
+  // mostly odometry, and copies of it must stay cheap.
   struct KeyframeEvent {
-    Detections detections;
+    std::shared_ptr<const Detections> detections;
     ViewCone view;
   };
   struct TeamEvent {
-    net::TeamMeasurement message;
+    std::shared_ptr<const net::TeamMeasurement> message;
     double since_previous_s;  // the teammate's time since its previous message (0: the first)
     std::uint32_t lost;       // messages lost before this one
   };
