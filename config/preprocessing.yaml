@@ -31,4 +31,3 @@ objects:
   min_cells: 2            # smaller components are dropped
   merge_gap_cells: 1      # stacked fragments this close merge (legs, jersey, head)
   max_feet_width_mm: 350  # side-by-side fragments merge when no wider together (two feet)
-  foot_to_centre_mm: 60

@@ -283,8 +283,7 @@ int foot_row(const ClassImage& img, const CellGrid& g, const Component& comp) {
 }
 
 MovingObjectCandidate to_candidate(const ClassImage& img, const CellGrid& g, const Component& comp,
-                                   const FieldBoundary& boundary, const core::CameraModel& camera,
-                                   const ObjectParams& p) {
+                                   const FieldBoundary& boundary, const core::CameraModel& camera) {
   MovingObjectCandidate m;
   m.u0 = static_cast<std::uint16_t>(2 * comp.c0 * g.cell_pairs);
   m.u1 = static_cast<std::uint16_t>(2 * (comp.c1 + 1) * g.cell_pairs - 1);
@@ -293,10 +292,9 @@ MovingObjectCandidate to_candidate(const ClassImage& img, const CellGrid& g, con
   m.v1 = static_cast<std::uint16_t>(foot);
   m.foot = {static_cast<float>(g.cell_pairs * (comp.bottom_c0 + comp.bottom_c1 + 1)) - 0.5f,
             static_cast<float>(foot)};
+  // The foot pixel's lower edge, projected as it is (see MovingObjectCandidate).
   if (const auto ground = camera.pixel_to_ground(m.foot.u, m.foot.v + 0.5f)) {
-    const double d = ground->norm();
-    const double k = d > 1.0 ? (d + static_cast<double>(p.foot_to_centre_mm)) / d : 1.0;
-    m.ground = RobotPoint{ground->x * k, ground->y * k};
+    m.ground = *ground;
     m.ground_valid = 1;
   }
   // Cuts the boundary when its top cell row is the first one under it.
@@ -328,7 +326,7 @@ MovingObjectCandidates find_moving_objects(const ClassImage& image, const FieldB
             [](const Component& a, const Component& b) { return a.samples > b.samples; });
   const std::size_t keep = std::min(comps.size(), MovingObjectCandidates::kMax);
   for (std::size_t i = 0; i < keep; ++i) {
-    out.candidates[i] = to_candidate(image, grid, comps[i], boundary, camera, params);
+    out.candidates[i] = to_candidate(image, grid, comps[i], boundary, camera);
   }
   out.count = static_cast<std::uint32_t>(keep);
   return out;

@@ -47,7 +47,6 @@ void read_objects(const ConfigNode& n, ObjectParams& p) {
   read_in(n, "min_cells", p.min_cells, 1, 1000);
   read_in(n, "merge_gap_cells", p.merge_gap_cells, 0, 16);
   read_positive(n, "max_feet_width_mm", p.max_feet_width_mm);
-  read_in(n, "foot_to_centre_mm", p.foot_to_centre_mm, 0.0f, 500.0f);
 }
 
 template <class Params, class Reader>

@@ -79,6 +79,9 @@ struct FieldBoundary {
 /// A white pixel run below the field boundary whose width projected on the
 /// ground is that of a field line (c_SO of the thesis).
 struct LinePoint {
+  // pixel: the run's centre in the frame (px). ground: that pixel projected
+  // on the ground plane with the camera model at the frame's time, in the
+  // robot's ground frame (mm), as the keyframe gate and detection use it.
   static constexpr std::string_view kTypeName = "LinePoint";
   static constexpr std::uint32_t kSchemaVersion = 1;
   Pixel pixel;        // centre of the run
@@ -88,6 +91,8 @@ struct LinePoint {
   }
 };
 
+/// The line points of one frame: at most kMax, subsampled evenly over the
+/// scans when more were found (so they spread over the whole image).
 struct LineCandidates {
   static constexpr std::string_view kTypeName = "LineCandidates";
   static constexpr std::uint32_t kSchemaVersion = 1;
@@ -106,12 +111,19 @@ struct MovingObjectCandidate {
   static constexpr std::string_view kTypeName = "MovingObjectCandidate";
   static constexpr std::uint32_t kSchemaVersion = 1;
   std::uint16_t u0 = 0, v0 = 0, u1 = 0, v1 = 0;  // bounding box, inclusive
-  Pixel foot;            // lowest point of the region (where it meets the ground)
-  RobotPoint ground;     // the foot projected on the ground
+  // foot: where the region meets the carpet: the middle of its lowest part
+  // (in a region of two robots, the nearer one's feet), at the last
+  // non-field row under it (px). ground: the foot pixel projected on the
+  // ground plane with the camera model at the frame's time, robot-relative
+  // (RobotFrame, mm), with no offset: the nearest visible point of the
+  // object, not its centre (a robot's centre is about 50 mm behind it, a
+  // ball's 50 mm; detection measures both from the image and adds that).
+  Pixel foot;
+  RobotPoint ground;
   std::uint8_t ground_valid = 0;  // 0: the foot lies above the horizon
   std::uint8_t cuts_boundary = 0;  // the region reaches above the field boundary
   std::uint32_t pixel_count = 0;
-  float white_share = 0;  // share of white pixels in the region
+  float white_share = 0;  // share of the region's samples the colour table calls white
   float black_share = 0;
   static constexpr auto fields() {
     using S = MovingObjectCandidate;
@@ -193,8 +205,8 @@ struct DetectedLandmark {
 struct DetectedRobot {
   static constexpr std::string_view kTypeName = "DetectedRobot";
   static constexpr std::uint32_t kSchemaVersion = 1;
-  RobotPoint position;  // ground point (its feet)
-  std::uint16_t u0 = 0, v0 = 0, u1 = 0, v1 = 0;
+  RobotPoint position;  // its centre on the ground: the feet's front edge, foot_offset_mm farther along the ray
+  std::uint16_t u0 = 0, v0 = 0, u1 = 0, v1 = 0;  // box in the image, down to the feet
   std::uint8_t team = 0;  // 0 unknown, else the jersey's team
   float score = 0;        // 0..1
   RangeBearing measurement;

@@ -144,13 +144,12 @@ struct ObjectParams {
   /// Side-by-side fragments with a common bottom row merge when together no
   /// wider than this on the ground (a robot's feet).
   float max_feet_width_mm = 350.0f;
-  /// Pushes the foot point along the viewing ray: the lowest visible point
-  /// is the front of the feet, the robot's centre is behind it.
-  float foot_to_centre_mm = 60.0f;
 };
 
 /// Non-green, not line-like regions below the field boundary as connected
 /// components of a cell grid; the largest MovingObjectCandidates::kMax.
+/// Each candidate's ground is its foot pixel projected, with no offset
+/// (see MovingObjectCandidate).
 MovingObjectCandidates find_moving_objects(const ClassImage& image, const FieldBoundary& boundary,
                                            const core::CameraModel& camera,
                                            const ObjectParams& params = {});
