@@ -1,12 +1,15 @@
-// slat-perception-debug: runs image preprocessing on one frame (an image
-// file, a pose of the real dataset, or a sim render) and writes a PNG with
-// the horizon (cyan), field boundary (yellow), line candidates (red) and
-// moving-object boxes (magenta, foot point blue) drawn on it, plus the class
-// image when asked. Prints a summary, or --json.
+// slat-perception-debug: runs image preprocessing and object detection on
+// one frame (an image file, a pose of the real dataset, or a sim render) and
+// writes a PNG with the horizon (cyan), field boundary (yellow), line
+// candidates (red) and moving-object boxes (magenta, foot point blue), and
+// the detections: lines (green), centre circle (orange), corners, penalty
+// marks and goal posts (labelled), robots (red boxes), the ball (white
+// ring); plus the class image when asked. Prints a summary, or --json.
 #include "slat/runtime/cli_values.hpp"
 #include "slat/core/angle.hpp"
 #include "slat/core/field.hpp"
 #include "slat/core/nao_kinematics.hpp"
+#include "slat/perception/detection/detection.hpp"
 #include "slat/perception/preprocessing/preprocessing.hpp"
 #include "slat/perception/preprocessing/real_data.hpp"
 #include "slat/sim/render/renderer.hpp"
@@ -17,11 +20,19 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <memory>
+#include <numbers>
+#include <optional>
 #include <sstream>
 
 namespace pre = slat::perception::preprocessing;
+namespace det = slat::perception::detection;
+using slat::perception::Detections;
+using slat::perception::LandmarkKind;
+using slat::perception::RobotPoint;
 namespace core = slat::core;
 namespace render = slat::sim::render;
 
@@ -52,6 +63,85 @@ cv::Mat draw(const cv::Mat& bgr, const core::CameraModel& camera, const pre::Pre
                cv::FILLED);
   }
   return out;
+}
+
+std::optional<cv::Point> pixel_of(const core::CameraModel& camera, const Eigen::Vector2d& ground) {
+  const auto px = camera.ground_to_pixel(RobotPoint(ground));
+  if (!px) return std::nullopt;
+  return cv::Point(static_cast<int>(std::lround(px->x())), static_cast<int>(std::lround(px->y())));
+}
+
+std::string_view kind_name(LandmarkKind k) {
+  switch (k) {
+    case LandmarkKind::l_corner: return "L";
+    case LandmarkKind::t_corner: return "T";
+    case LandmarkKind::x_corner: return "X";
+    case LandmarkKind::centre_circle: return "circle";
+    case LandmarkKind::penalty_mark: return "mark";
+    case LandmarkKind::goal_post: return "post";
+  }
+  return "?";
+}
+
+void draw_detections(cv::Mat& out, const core::CameraModel& camera, const Detections& d, double circle_radius) {
+  for (std::size_t i = 0; i < d.line_count; ++i) {
+    const Eigen::Vector2d a = d.lines[i].a.vec(), b = d.lines[i].b.vec();
+    // Piecewise: a long line's far end may lie behind the camera's view.
+    const int n = std::max(2, static_cast<int>((b - a).norm() / 100.0));
+    for (int k = 0; k < n; ++k) {
+      const auto p = pixel_of(camera, a + (b - a) * (static_cast<double>(k) / n));
+      const auto q = pixel_of(camera, a + (b - a) * (static_cast<double>(k + 1) / n));
+      if (p && q) cv::line(out, *p, *q, {0, 255, 0}, 2);
+    }
+  }
+  for (std::size_t i = 0; i < d.landmark_count; ++i) {
+    const auto& l = d.landmarks[i];
+    const Eigen::Vector2d c = l.position.vec();
+    if (l.kind == LandmarkKind::centre_circle) {
+      for (int k = 0; k < 72; ++k) {
+        const double t0 = 2.0 * std::numbers::pi * k / 72.0, t1 = 2.0 * std::numbers::pi * (k + 1) / 72.0;
+        const auto p = pixel_of(camera, c + circle_radius * Eigen::Vector2d(std::cos(t0), std::sin(t0)));
+        const auto q = pixel_of(camera, c + circle_radius * Eigen::Vector2d(std::cos(t1), std::sin(t1)));
+        if (p && q) cv::line(out, *p, *q, {0, 140, 255}, 2);
+      }
+    }
+    if (const auto p = pixel_of(camera, c)) {
+      cv::drawMarker(out, *p, {0, 140, 255}, cv::MARKER_CROSS, 14, 2);
+      cv::putText(out, std::string(kind_name(l.kind)), *p + cv::Point(6, -6), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                  {0, 140, 255}, 1);
+    }
+  }
+  for (std::size_t i = 0; i < d.robot_count; ++i) {
+    const auto& r = d.robots[i];
+    cv::rectangle(out, {r.u0, r.v0}, {r.u1, r.v1}, {0, 0, 255}, 2);
+    cv::putText(out, "robot" + (r.team != 0 ? " t" + std::to_string(r.team) : std::string()), {r.u0, r.v0 - 4},
+                cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 255}, 1);
+  }
+  if (d.ball.valid) {
+    cv::circle(out, {static_cast<int>(d.ball.pixel.u), static_cast<int>(d.ball.pixel.v)},
+               static_cast<int>(d.ball.radius_px) + 3, {255, 255, 255}, 2);
+  }
+}
+
+nlohmann::json detections_json(const Detections& d) {
+  nlohmann::json lines = nlohmann::json::array(), landmarks = nlohmann::json::array(),
+                 robots = nlohmann::json::array();
+  for (std::size_t i = 0; i < d.line_count; ++i) {
+    lines.push_back({{"a_mm", {d.lines[i].a.x, d.lines[i].a.y}}, {"b_mm", {d.lines[i].b.x, d.lines[i].b.y}},
+                     {"support", d.lines[i].support}});
+  }
+  for (std::size_t i = 0; i < d.landmark_count; ++i) {
+    const auto& l = d.landmarks[i];
+    landmarks.push_back({{"kind", kind_name(l.kind)}, {"position_mm", {l.position.x, l.position.y}}, {"score", l.score}});
+  }
+  for (std::size_t i = 0; i < d.robot_count; ++i) {
+    const auto& r = d.robots[i];
+    robots.push_back({{"position_mm", {r.position.x, r.position.y}}, {"box", {r.u0, r.v0, r.u1, r.v1}},
+                      {"team", r.team}, {"score", r.score}});
+  }
+  nlohmann::json ball = nullptr;
+  if (d.ball.valid) ball = {{"position_mm", {d.ball.position.x, d.ball.position.y}}, {"score", d.ball.score}};
+  return {{"lines", lines}, {"landmarks", landmarks}, {"robots", robots}, {"ball", ball}};
 }
 
 cv::Mat class_image(const pre::ClassImage& c) {
@@ -113,7 +203,7 @@ int main(int argc, char** argv) {
   std::uint64_t frame_number = 0;
   app.add_option("--config-dir", config_dir, "folder with color_table.yaml, cameras.yaml, field.yaml");
   app.add_option("--image", image, "an image file (JPEG/PNG, BGR) instead of a render");
-  app.add_option("--real", real_pose, "pose 1-5 of the real dataset (both cameras)");
+  app.add_option("--real", real_pose, "pose 1-5 of the real dataset (both cameras)")->check(CLI::Range(1, 5));
   app.add_option("--real-dir", real_dir, "the dataset folder (default $SLAT_REAL_DATA or ../shared/...)");
   app.add_option("--pose", pose_text, "render: robot pose x,y (mm), heading (deg)");
   app.add_option("--camera", camera_name, "upper or lower")->check(CLI::IsMember({"upper", "lower"}));
@@ -127,7 +217,12 @@ int main(int argc, char** argv) {
   app.add_option("-o,--out-dir", out_dir, "folder for the PNGs");
   app.add_flag("--json", json, "print the result as JSON");
   app.add_flag("--classes", classes, "also write the colour classes");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help exits 0; every usage error exits 2 with CLI11's message.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   try {
     const pre::ColorTable table = pre::ColorTable::load(config_dir);
@@ -192,12 +287,18 @@ int main(int argc, char** argv) {
     }
     std::filesystem::create_directories(out_dir);
     pre::Preprocessor preprocessor = pre::Preprocessor::load(config_dir);
+    const det::DetectionParams detection_params = det::DetectionParams::load(config_dir);
+    auto detections = std::make_unique<Detections>();
     nlohmann::json all = nlohmann::json::object();
     for (const Frame& f : frames) {
       pre::PreprocessingOutput result;
       preprocessor.run({f.yuyv, f.camera.width(), f.camera.height()}, f.camera, result);
+      det::detect(result.lines, result.objects, f.camera, {f.yuyv, f.camera.width(), f.camera.height()},
+                  detection_params, *detections);
       const auto png = std::filesystem::path(out_dir) / (f.name + ".png");
-      if (!cv::imwrite(png.string(), draw(f.bgr, f.camera, result))) {
+      cv::Mat overlay = draw(f.bgr, f.camera, result);
+      draw_detections(overlay, f.camera, *detections, detection_params.circle.radius_mm);
+      if (!cv::imwrite(png.string(), overlay)) {
         throw std::runtime_error("cannot write " + png.string());
       }
       if (classes) {
@@ -205,16 +306,28 @@ int main(int argc, char** argv) {
                     class_image(preprocessor.classes()));
       }
       all[f.name] = summary(result);
+      all[f.name]["detections"] = detections_json(*detections);
       if (!json) {
         std::cout << png.string() << ": boundary " << (result.boundary.valid ? "valid" : "none")
                   << ", " << result.lines.count << " line candidates, " << result.objects.count
-                  << " moving-object candidates\n";
+                  << " moving-object candidates; detected " << detections->line_count << " lines, "
+                  << detections->landmark_count << " landmarks, " << detections->robot_count << " robots, "
+                  << (detections->ball.valid ? "a ball" : "no ball") << "\n";
+        for (std::size_t i = 0; i < detections->landmark_count; ++i) {
+          const auto& l = detections->landmarks[i];
+          std::cout << "  " << kind_name(l.kind) << " at (" << std::lround(l.position.x) << ", "
+                    << std::lround(l.position.y) << ") mm\n";
+        }
       }
     }
     if (json) std::cout << all.dump(2) << "\n";
-  } catch (const std::exception& e) {
+  } catch (const CLI::Error& e) {
+    // A bad option value found after parsing (e.g. --pose 1,x).
     std::cerr << "slat-perception-debug: " << e.what() << "\n";
     return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "slat-perception-debug: " << e.what() << "\n";
+    return 1;
   }
   return 0;
 }

@@ -6,17 +6,21 @@
 // candidate is no robot.
 #include "harness.hpp"
 
+#include "slat/core/nao_kinematics.hpp"
 #include "slat/core/yuyv.hpp"
 #include "slat/perception/preprocessing/preprocessing.hpp"
+#include "slat/perception/preprocessing/real_data.hpp"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <iostream>
 
+#include <Eigen/Core>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -65,8 +69,8 @@ void debug_image(const test::Frame& frame, const preprocessing::Preprocessor& pr
 
 TEST(DetectionEndToEnd, PreprocessingCandidatesOnRenderedFrames) {
   const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
-  // Detection finds the feet in the image itself (and adds its own foot
-  // offset), so the preprocessing's foot shift does not add up.
+  // Detection finds the feet in the image itself and adds its own foot
+  // offset; the candidates' ground points carry none.
   const auto params = DetectionParams::load(config);
   preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
   test::Scores scores;
@@ -107,6 +111,58 @@ TEST(DetectionEndToEnd, PreprocessingCandidatesOnRenderedFrames) {
   // image edge. These bounds keep what was reached.
   EXPECT_GE(scores.robots_found * 100, scores.robots_truth * 87);
   EXPECT_LE(test::percentile(scores.robot_rel_error, 0.95), 0.13);
+}
+
+/// The five real NAO v6 images (nao-v6-field-poses, read from
+/// SLAT_REAL_DATA): the dataset's README says every upper camera sees the
+/// centre circle. (That at least 80% of their line candidates lie on white
+/// line pixels is Real.LineCandidatesLieOnWhiteLinePixels... in
+/// tests/perception/preprocessing; slat-perception-debug --real N draws
+/// boundary, candidates and detections.) The robot-relative distance to its centre does not depend
+/// on the heading (which the README gives only roughly), so it is checked
+/// against the distance of the README's position from the field's centre.
+TEST(DetectionReal, CentreCircleWhereTheDatasetSaysItIsVisible) {
+  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto dir = preprocessing::real_data_dir(std::filesystem::path(SLAT_SOURCE_DIR) / "../shared/datasets/nao-v6-field-poses");
+  if (!dir) GTEST_SKIP() << "real NAO v6 images not found (set SLAT_REAL_DATA to nao-v6-field-poses)";
+  const std::array<Eigen::Vector2d, 5> positions{Eigen::Vector2d(1300, 1220), Eigen::Vector2d(2790, 0),
+                                                 Eigen::Vector2d(2210, -1500), Eigen::Vector2d(-1510, -1300),
+                                                 Eigen::Vector2d(-2100, 900)};
+  const core::CameraConfig cameras = core::load_camera_config(config);
+  const auto params = DetectionParams::load(config);
+  preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
+  int found = 0;
+  for (int n = 1; n <= 5; ++n) {
+    const auto pose_dir = *dir / ("pose" + std::to_string(n));
+    const cv::Mat bgr = cv::imread((pose_dir / "imagetop.jpg").string(), cv::IMREAD_COLOR);
+    ASSERT_FALSE(bgr.empty()) << pose_dir;
+    const auto record = preprocessing::read_real_record(pose_dir / "record.csv");
+    const auto camera = preprocessing::real_camera(cameras, core::CameraId::upper, record, bgr.cols, bgr.rows);
+    std::vector<std::uint8_t> yuyv(core::yuyv_size(bgr.cols, bgr.rows));
+    core::bgr_to_yuyv(bgr, yuyv);
+    preprocessing::PreprocessingOutput candidates;
+    pre.run({yuyv, bgr.cols, bgr.rows}, camera, candidates);
+    Detections det;
+    detect(candidates.lines, candidates.objects, camera, {yuyv, bgr.cols, bgr.rows}, params, det);
+    const double expected = positions[static_cast<std::size_t>(n - 1)].norm();
+    double best = -1.0;
+    for (std::uint32_t i = 0; i < det.landmark_count; ++i) {
+      if (det.landmarks[i].kind != LandmarkKind::centre_circle) continue;
+      const double d = det.landmarks[i].position.norm();
+      if (best < 0.0 || std::abs(d - expected) < std::abs(best - expected)) best = d;
+    }
+    // Measured: found in poses 1, 2, 4, 5 at 1.25-1.4 times the expected
+    // distance, every one too far: a bias of the camera model on these
+    // images (a few degrees of pitch: the NAO's camera calibration is not
+    // in the dataset), which the fitted 750 mm circle inherits. Pose 3 finds
+    // no circle. Checked: found, ahead, and no more than that bias off.
+    const bool here = best > 0.0 && best >= 0.9 * expected && best <= 1.5 * expected;
+    found += here ? 1 : 0;
+    std::printf("[ real     ] pose%d upper: %u line candidates, %u lines; centre circle %s at %.0f mm (expected %.0f mm)\n", n,
+                candidates.lines.count, det.line_count, best > 0.0 ? (here ? "found" : "found but off") : "not found", best,
+                expected);
+  }
+  EXPECT_GE(found, 4);
 }
 
 }  // namespace
