@@ -60,7 +60,7 @@ ColorClass parse_class(const std::string& name) {
   if (name == "white") return ColorClass::white;
   if (name == "black") return ColorClass::black;
   if (name == "other") return ColorClass::other;
-  throw std::invalid_argument("--rect: class '" + name + "' is not field, white, black or other");
+  throw CLI::ValidationError("--rect", "class '" + name + "' is not field, white, black or other");
 }
 
 struct Rect {
@@ -70,12 +70,12 @@ struct Rect {
 
 Rect parse_rect(const std::string& text) {
   const auto colon = text.find(':');
-  if (colon == std::string::npos) throw std::invalid_argument("--rect: expected CLASS:u0,v0,u1,v1, got '" + text + "'");
+  if (colon == std::string::npos) throw CLI::ValidationError("--rect", "expected CLASS:u0,v0,u1,v1, got '" + text + "'");
   Rect r{parse_class(text.substr(0, colon)), 0, 0, 0, 0};
   std::stringstream ss(text.substr(colon + 1));
   char c1 = 0, c2 = 0, c3 = 0;
   if (!(ss >> r.u0 >> c1 >> r.v0 >> c2 >> r.u1 >> c3 >> r.v1) || r.u1 < r.u0 || r.v1 < r.v0) {
-    throw std::invalid_argument("--rect: expected CLASS:u0,v0,u1,v1 with u0<=u1, v0<=v1, got '" + text + "'");
+    throw CLI::ValidationError("--rect", "expected CLASS:u0,v0,u1,v1 with u0<=u1, v0<=v1, got '" + text + "'");
   }
   return r;
 }
@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
   double head_yaw = 0, head_pitch = 0, torso_roll = 0, torso_pitch = 0;
   app.add_option("--config-dir", config_dir, "folder with cameras.yaml (and field.yaml for --render)");
   app.add_option("--image", images, "an image (JPEG/PNG); a mask IMAGE.labels.png next to it is used");
-  app.add_option("--real", real_poses, "poses 1-5 of the real dataset (both cameras)");
+  app.add_option("--real", real_poses, "poses 1-5 of the real dataset (both cameras)")->check(CLI::Range(1, 5));
   app.add_option("--real-dir", real_dir, "the dataset folder (default $SLAT_REAL_DATA)");
   app.add_flag("--render", use_render, "add sim renders at the real dataset's poses 1, 2, 4");
   app.add_option("--camera", camera_name, "--image: upper or lower")->check(CLI::IsMember({"upper", "lower"}));
@@ -115,7 +115,12 @@ int main(int argc, char** argv) {
   app.add_option("--rect", rects, "CLASS:u0,v0,u1,v1 labelled on every image (repeatable)");
   app.add_option("-o,--out", out, "write the YAML here instead of printing it");
   app.add_flag("--json", json, "print thresholds and statistics as JSON");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help exits 0; every usage error exits 2 with CLI11's message.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   try {
     const core::CameraConfig cameras = core::load_camera_config(config_dir);
@@ -156,7 +161,7 @@ int main(int argc, char** argv) {
         inputs.push_back({"render", render::yuyv_to_yuv(yuyv, 640, 480), camera, {}});
       }
     }
-    if (inputs.empty()) throw std::invalid_argument("no images: give --image, --real or --render");
+    if (inputs.empty()) throw CLI::ValidationError("input", "no images: give --image, --real or --render");
 
     std::vector<Rect> parsed;
     for (const auto& r : rects) parsed.push_back(parse_rect(r));
@@ -223,9 +228,13 @@ int main(int argc, char** argv) {
                 << report["ground_share"]["white"] << ", black " << report["ground_share"]["black"] << ", other "
                 << report["ground_share"]["other"] << "\n";
     }
-  } catch (const std::exception& e) {
+  } catch (const CLI::Error& e) {
+    // A bad option value found after parsing (e.g. --pose 1,x).
     std::cerr << "slat-colortable: " << e.what() << "\n";
     return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "slat-colortable: " << e.what() << "\n";
+    return 1;
   }
   return 0;
 }
