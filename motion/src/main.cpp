@@ -1,12 +1,20 @@
-// slat-motion: the first form of motion. At its cycle rate it executes the
-// walk request on the behavior board within the NAO's limits, integrates the
-// odometry of what it executed and writes it, with head angles and torso, to
-// the motion board. In the sim, the sim moves the true body from that board.
+// slat-motion: executes behavior's motion request with the pendulum walk and
+// the keyframe motions (MotionEngine), and writes odometry, head and torso,
+// joint targets and its status to the motion board.
+//
+//   in the sim: one cycle per sim tick (--lockstep) or at --rate; the sim
+//               moves the true body by the executed walk on the board
+//   on a NAO:   --lola PATH: one cycle per LoLA packet (83 Hz); the LoLA
+//               bridge thread answers LoLA and sits the robot down if the
+//               cycles stop (lola_bridge.hpp)
 #include <spdlog/spdlog.h>
 
+#include <mutex>
+
 #include "slat/motion/board.hpp"
+#include "slat/motion/engine.hpp"
+#include "slat/motion/lola_bridge.hpp"
 #include "slat/motion/request.hpp"
-#include "slat/motion/walk.hpp"
 #include "slat/runtime/process.hpp"
 
 using namespace slat;
@@ -52,59 +60,164 @@ class RequestSource {
   shm::EntryReader<motion::MotionRequest> entry_;
 };
 
+/// The board's writers and the history, one place for both loops.
+class BoardOut {
+ public:
+  explicit BoardOut(shm::BoardWriter& board)
+      : state_(board.latest<motion::MotionState>("state")),
+        history_(board.latest<motion::MotionHistory>("history")),
+        joints_(board.latest<motion::MotionJoints>("joints")),
+        status_(board.latest<motion::MotionStatus>("status")) {}
+
+  void write(const motion::MotionEngine& engine, const std::optional<motion::Imu>& imu,
+             core::Nanoseconds now, bool stale, std::uint64_t version,
+             const motion::JointArray* measured, motion::MotionStatus status) {
+    motion::MotionState state;
+    state.sample.stamp_ns = now;
+    engine.fill_sample(state.sample, imu);
+    const auto& executed = engine.walk().executed();
+    state.vx_mm_s = executed.vx_mm_s;
+    state.vy_mm_s = executed.vy_mm_s;
+    state.omega_rad_s = executed.omega_rad_s;
+    state.walking = engine.walk().walking() ? 1 : 0;
+    state.behavior_stale = stale ? 1 : 0;
+    state.request_version = version;
+    history_buffer_.push(state.sample);
+    state_.write(state, now);
+    history_.write(history_buffer_, now);
+
+    motion::MotionJoints joints;
+    joints.stamp_ns = now;
+    joints.target = engine.joints();
+    joints.stiffness.fill(engine.stiffness());
+    joints.measured = measured ? *measured : engine.joints();
+    joints.measured_from_robot = measured ? 1 : 0;
+    joints_.write(joints, now);
+
+    status.action = static_cast<std::uint8_t>(engine.action());
+    status.fall_state = static_cast<std::uint8_t>(engine.fall_state());
+    status.legs_exact = engine.walk().legs_exact() ? 1 : 0;
+    status.steps = engine.walk().steps_taken();
+    status_.write(status, now);
+  }
+
+ private:
+  shm::EntryWriter<motion::MotionState> state_;
+  shm::EntryWriter<motion::MotionHistory> history_;
+  shm::EntryWriter<motion::MotionJoints> joints_;
+  shm::EntryWriter<motion::MotionStatus> status_;
+  motion::MotionHistory history_buffer_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  runtime::Process process("slat-motion", "Motion: executes walk requests, integrates odometry");
+  runtime::Process process("slat-motion", "Motion: walk and keyframe motions, odometry, the LoLA bridge");
   double rate_hz = 100;
-  process.cli().add_option("--rate", rate_hz, "cycle rate (Hz)")->check(CLI::Range(10.0, 1000.0));
+  std::string lola_path;
+  int missed_for_safe_sit = 3;
+  double lola_silent_after_s = 0.1;
+  process.cli().add_option("--rate", rate_hz, "cycle rate without LoLA (Hz)")->check(CLI::Range(10.0, 1000.0));
+  process.cli()
+      .add_option("--lola", lola_path, "run on LoLA at this Unix socket (a NAO: /tmp/robocup)")
+      ->expected(0, 1)
+      ->default_str(motion::lola::kDefaultSocket);
+  process.cli()
+      .add_option("--lola-missed-cycles", missed_for_safe_sit,
+                  "LoLA packets without a motion cycle before the bridge sits the robot down")
+      ->check(CLI::Range(1, 100));
+  process.cli()
+      .add_option("--lola-silent-after", lola_silent_after_s, "no LoLA packet for this long is reported (s)")
+      ->check(CLI::Range(0.02, 10.0));
 
   return process.run(argc, argv, [&](runtime::Context& ctx) {
+    const bool on_lola = process.cli().count("--lola") > 0;
+    if (on_lola && lola_path.empty()) lola_path = motion::lola::kDefaultSocket;
     shm::BoardWriter board(ctx.board(std::string(motion::kBoard)), motion::board_layout());
     ctx.attach(board);
-    auto state_out = board.latest<motion::MotionState>("state");
-    auto history_out = board.latest<motion::MotionHistory>("history");
+    BoardOut out(board);
 
-    motion::WalkController walk;
-    motion::MotionHistory history;
+    const auto library = motion::MotionLibrary::load(ctx.config_dir());
+    const motion::KeyframeMotion sit = library.get("sit");
+    motion::MotionEngine engine(library);
     if (board.took_over()) {
       // A restarted motion continues the odometry its predecessor left.
       const auto reader = shm::BoardReader::open(board.name(), motion::board_layout());
       if (const auto last = reader.latest<motion::MotionState>("state").read()) {
-        walk.reset_odometry(last->value.sample.odometry);
+        engine.walk().reset_odometry(last->value.sample.odometry);
         spdlog::info("took over the motion board; odometry continues from ({:.0f}, {:.0f})",
                      last->value.sample.odometry.x(), last->value.sample.odometry.y());
       }
     }
     RequestSource requests(ctx.board("behavior"));
-    const double period_s = 1.0 / rate_hz;
-    std::optional<core::Nanoseconds> last_time;
 
-    ctx.run_periodic(rate_hz, runtime::Phase::motion, [&] {
-      const core::Nanoseconds now = ctx.now();
-      // Real time: integrate over the time that passed (bounded, in case the
-      // process was stopped); lockstep: exactly one period.
-      double dt = period_s;
-      if (!ctx.lockstep() && last_time) dt = std::clamp(core::to_seconds(now - *last_time), 0.0, 0.1);
-      last_time = now;
+    if (!on_lola) {
+      const double period_s = 1.0 / rate_hz;
+      std::optional<core::Nanoseconds> last_time;
+      ctx.run_periodic(rate_hz, runtime::Phase::motion, [&] {
+        const core::Nanoseconds now = ctx.now();
+        // Real time: integrate over the time that passed (bounded, in case the
+        // process was stopped); lockstep: exactly one period.
+        double dt = period_s;
+        if (!ctx.lockstep() && last_time) dt = std::clamp(core::to_seconds(now - *last_time), 0.0, 0.1);
+        last_time = now;
+        bool stale = true;
+        std::uint64_t version = 0;
+        const auto request = requests.current(now, stale, version);
+        engine.step(request, core::to_seconds(now), dt);
+        out.write(engine, std::nullopt, now, stale, version, nullptr, {});
+      });
+      return;
+    }
 
-      bool stale = true;
-      std::uint64_t version = 0;
-      const auto request = requests.current(now, stale, version);
-      const auto executed = walk.step(request, dt);
-
-      motion::MotionState state;
-      state.sample.stamp_ns = now;
-      walk.fill_body(request, core::to_seconds(now), state.sample);
-      state.vx_mm_s = executed.vx_mm_s;
-      state.vy_mm_s = executed.vy_mm_s;
-      state.omega_rad_s = executed.omega_rad_s;
-      state.walking = walk.walking() ? 1 : 0;
-      state.behavior_stale = stale ? 1 : 0;
-      state.request_version = version;
-      history.push(state.sample);
-      state_out.write(state, now);
-      history_out.write(history, now);
-    });
+    spdlog::info("on LoLA at {}", lola_path);
+    motion::lola::Bridge bridge(lola_path, sit, missed_for_safe_sit);
+    std::optional<motion::lola::Sensors> sensors;
+    bool silent_reported = false;
+    bool started = false;  // the first packet: stand up from where the joints are
+    ctx.run_on_input(
+        [&](core::Nanoseconds timeout) {
+          // A cycle per LoLA packet; without packets one now and then, so the
+          // board says LoLA is silent.
+          sensors = bridge.wait_for_sensors(std::min<core::Nanoseconds>(timeout, 100 * core::kNanosPerMilli));
+          return true;
+        },
+        [&] {
+          const core::Nanoseconds now = ctx.now();
+          const auto stats = bridge.stats();
+          motion::MotionStatus status;
+          status.lola = 1;
+          status.lola_connected = stats.connected ? 1 : 0;
+          status.lola_packets = stats.packets;
+          status.lola_malformed = stats.malformed;
+          status.lola_last_packet_ns = stats.last_packet_ns;
+          status.safe_sit = stats.safe_sit ? 1 : 0;
+          status.safe_sits = stats.safe_sits;
+          const bool silent = stats.last_packet_ns == 0 ||
+                              core::to_seconds(now - stats.last_packet_ns) > lola_silent_after_s;
+          status.lola_silent = silent ? 1 : 0;
+          if (silent != silent_reported) {
+            if (silent) spdlog::warn("no LoLA packet for {:.2f} s", lola_silent_after_s);
+            else spdlog::info("LoLA packets arrive");
+            silent_reported = silent;
+          }
+          bool stale = true;
+          std::uint64_t version = 0;
+          const auto request = requests.current(now, stale, version);
+          std::optional<motion::Imu> imu;
+          if (sensors && !started) {
+            engine.start_from(sensors->position);
+            started = true;
+          }
+          if (sensors) {
+            imu = motion::Imu{sensors->angles[0], sensors->angles[1], sensors->gyroscope[0],
+                              sensors->gyroscope[1]};
+            engine.step(request, core::to_seconds(now), 1.0 / motion::lola::kCycleHz, imu);
+            motion::JointArray stiffness;
+            stiffness.fill(engine.stiffness());
+            bridge.set_targets(engine.joints(), stiffness);
+          }
+          out.write(engine, imu, now, stale, version, sensors ? &sensors->position : nullptr, status);
+        });
   });
 }

@@ -3,12 +3,17 @@
 //   state   - MotionState: the latest odometry, executed walk, head and torso
 //   history - MotionHistory: the last samples, so that perception can take
 //             the head angles and torso pose at a camera frame's own time
+//   joints  - MotionJoints: the joint targets and stiffness sent to the robot
+//             (LoLA order), and the measured positions when there is a robot
+//   status  - MotionStatus: the action, fall state, the walk's legs and the
+//             LoLA connection (packets, refusals, silence, safe sit)
 #include <array>
 #include <cstdint>
 #include <string_view>
 #include <tuple>
 
 #include "slat/core/pose2d.hpp"
+#include "slat/motion/joints.hpp"
 #include "slat/runtime/process_stats.hpp"
 #include "slat/shm/board.hpp"
 #include "slat/shm/core_types.hpp"
@@ -93,9 +98,61 @@ struct MotionHistory {
   }
 };
 
+struct MotionJoints {
+  static constexpr std::string_view kTypeName = "MotionJoints";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+
+  std::int64_t stamp_ns = 0;
+  JointArray target{};     // rad, LoLA order (hands 0..1)
+  JointArray stiffness{};  // 0..1
+  JointArray measured{};   // LoLA's Position; the targets without a robot
+  std::uint8_t measured_from_robot = 0;
+
+  static constexpr auto fields() {
+    using S = MotionJoints;
+    return std::tuple{shm::field("stamp_ns", &S::stamp_ns), shm::field("target", &S::target),
+                      shm::field("stiffness", &S::stiffness), shm::field("measured", &S::measured),
+                      shm::field("measured_from_robot", &S::measured_from_robot)};
+  }
+};
+
+struct MotionStatus {
+  static constexpr std::string_view kTypeName = "MotionStatus";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+
+  std::uint8_t action = 0;      // motion::Action (engine.hpp)
+  std::uint8_t fall_state = 0;  // motion::FallState
+  std::uint8_t legs_exact = 1;  // the leg IK reached both soles
+  std::uint64_t steps = 0;      // steps the walk has taken
+  // LoLA (all zero in the sim):
+  std::uint8_t lola = 0;            // 1: motion runs on LoLA
+  std::uint8_t lola_connected = 0;
+  std::uint8_t lola_silent = 0;     // 1: no LoLA packet for lola_silent_after
+  std::uint64_t lola_packets = 0;   // sensor packets accepted
+  std::uint64_t lola_malformed = 0; // refused (not msgpack, no map, a key missing or wrong)
+  std::int64_t lola_last_packet_ns = 0;
+  std::uint8_t safe_sit = 0;        // the bridge sat the robot down: motion's cycle missed
+  std::uint64_t safe_sits = 0;      // how often that happened
+
+  static constexpr auto fields() {
+    using S = MotionStatus;
+    return std::tuple{shm::field("action", &S::action), shm::field("fall_state", &S::fall_state),
+                      shm::field("legs_exact", &S::legs_exact), shm::field("steps", &S::steps),
+                      shm::field("lola", &S::lola), shm::field("lola_connected", &S::lola_connected),
+                      shm::field("lola_silent", &S::lola_silent),
+                      shm::field("lola_packets", &S::lola_packets),
+                      shm::field("lola_malformed", &S::lola_malformed),
+                      shm::field("lola_last_packet_ns", &S::lola_last_packet_ns),
+                      shm::field("safe_sit", &S::safe_sit), shm::field("safe_sits", &S::safe_sits)};
+  }
+};
+
 inline shm::BoardLayout board_layout() {
   shm::BoardLayout layout{std::string(kBoard)};
-  layout.latest<MotionState>("state").latest<MotionHistory>("history");
+  layout.latest<MotionState>("state")
+      .latest<MotionHistory>("history")
+      .latest<MotionJoints>("joints")
+      .latest<MotionStatus>("status");
   return runtime::with_runtime_entries(std::move(layout));
 }
 

@@ -9,12 +9,15 @@
 
 namespace slat::motion {
 
-enum class MotionMode : std::uint8_t { stand = 0, walk = 1 };
-enum class HeadMode : std::uint8_t { fixed = 0, scan = 1 };
+/// stand and walk go through the walk; the others are keyframe motions
+/// (config/motions/*.yaml) that start once the walk has stopped.
+enum class MotionMode : std::uint8_t { stand = 0, walk = 1, sit = 2, kick_left = 3, kick_right = 4 };
+/// look_at: the head points at look_at_{x,y,z}_mm (robot frame).
+enum class HeadMode : std::uint8_t { fixed = 0, scan = 1, look_at = 2 };
 
 struct MotionRequest {
   static constexpr std::string_view kTypeName = "MotionRequest";
-  static constexpr std::uint32_t kSchemaVersion = 1;
+  static constexpr std::uint32_t kSchemaVersion = 2;
 
   MotionMode mode = MotionMode::stand;
   double vx_mm_s = 0;      // robot frame: forward
@@ -25,6 +28,9 @@ struct MotionRequest {
   double head_pitch = 0;   // rad, positive looks down
   double scan_amplitude = 0;  // rad, scan mode: yaw swings +- this about head_yaw
   double scan_period_s = 4;
+  double look_at_x_mm = 1000;  // look_at mode: the point, robot frame
+  double look_at_y_mm = 0;
+  double look_at_z_mm = 0;
 
   static constexpr auto fields() {
     using S = MotionRequest;
@@ -36,7 +42,10 @@ struct MotionRequest {
                       shm::field("head_yaw", &S::head_yaw),
                       shm::field("head_pitch", &S::head_pitch),
                       shm::field("scan_amplitude", &S::scan_amplitude),
-                      shm::field("scan_period_s", &S::scan_period_s)};
+                      shm::field("scan_period_s", &S::scan_period_s),
+                      shm::field("look_at_x_mm", &S::look_at_x_mm),
+                      shm::field("look_at_y_mm", &S::look_at_y_mm),
+                      shm::field("look_at_z_mm", &S::look_at_z_mm)};
   }
 };
 
