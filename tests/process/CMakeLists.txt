@@ -16,3 +16,10 @@ slat_test(test_team
   LABELS process
   TIMEOUT 600)
 add_dependencies(test_team slat-team slat-sim slat-motion slat-behavior slat-perception slat-net)
+
+slat_test(test_lola_motion
+  SOURCES test_lola_motion.cpp
+  DEPS slat::motion slat::behavior nlohmann_json::nlohmann_json
+  LABELS process
+  TIMEOUT 300)
+add_dependencies(test_lola_motion slat-motion slat-lola-emulator)

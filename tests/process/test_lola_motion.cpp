@@ -1,0 +1,174 @@
+// slat-motion on LoLA, driven by the LoLA emulator (a real process speaking
+// LoLA's msgpack at 83 Hz on a socket of the test's own): a walk request
+// becomes joint commands within the limits, malformed packets are counted,
+// LoLA's silence is reported, and a stale behavior makes motion stand.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "slat/behavior/board.hpp"
+#include "slat/core/time.hpp"
+#include "slat/motion/board.hpp"
+#include "slat/motion/joints.hpp"
+#include "slat/shm/board.hpp"
+#include "slat/testing/child_process.hpp"
+#include "slat/testing/unique_ns.hpp"
+#include "slat/testing/wait.hpp"
+
+using namespace slat;
+namespace fs = std::filesystem;
+using test::program;
+using test::wait_until;
+
+namespace {
+
+const std::string kConfig = std::string(SLAT_SOURCE_DIR) + "/config";
+
+/// The emulator, slat-motion on it, and this test as behavior.
+class LolaRig {
+ public:
+  explicit LolaRig(std::vector<std::string> emulator_args) {
+    dir_ = fs::temp_directory_path() / ("slat-lola-" + ns_.name());
+    fs::create_directories(dir_);
+    socket_ = (dir_ / "robocup").string();
+    record_ = dir_ / "actuators.jsonl";
+    std::vector<std::string> argv{program("slat-lola-emulator"), "--socket", socket_, "--record",
+                                  record_.string()};
+    argv.insert(argv.end(), emulator_args.begin(), emulator_args.end());
+    emulator_.emplace(argv);
+    wait_until([&] { return fs::exists(socket_); }, 10);
+    motion_.emplace(std::vector<std::string>{program("slat-motion"), "--lola", socket_, "--ns", ns_.name(),
+                                             "--config-dir", kConfig, "--log-level", "warn"});
+  }
+  ~LolaRig() {
+    motion_.reset();
+    emulator_.reset();
+    fs::remove_all(dir_);
+  }
+
+  /// Behavior's board, written by the test (the process test's own pid is alive).
+  void request(const motion::MotionRequest& r) {
+    if (!behavior_) {
+      behavior_.emplace(ns_.board("behavior"), behavior::board_layout());
+      request_ = behavior_->latest<motion::MotionRequest>("request");
+    }
+    request_.write(r, core::monotonic_ns());
+  }
+
+  std::optional<motion::MotionStatus> status() { return read<motion::MotionStatus>("status"); }
+  std::optional<motion::MotionState> state() { return read<motion::MotionState>("state"); }
+
+  std::vector<nlohmann::json> recorded() const {
+    std::vector<nlohmann::json> lines;
+    std::ifstream in(record_);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (!line.empty()) lines.push_back(nlohmann::json::parse(line));
+    }
+    return lines;
+  }
+  bool motion_running() { return motion_->running(); }
+
+ private:
+  template <class T>
+  std::optional<T> read(const char* entry) {
+    if (!reader_) {
+      try {
+        reader_.emplace(shm::BoardReader::open(ns_.board("motion"), motion::board_layout()));
+      } catch (const std::exception&) {
+        return std::nullopt;
+      }
+    }
+    const auto v = reader_->latest<T>(entry).read();
+    if (!v) return std::nullopt;
+    return v->value;
+  }
+
+  test::ScopedNamespace ns_;
+  fs::path dir_;
+  std::string socket_;
+  fs::path record_;
+  std::optional<test::ChildProcess> emulator_;
+  std::optional<test::ChildProcess> motion_;
+  std::optional<shm::BoardWriter> behavior_;
+  shm::EntryWriter<motion::MotionRequest> request_;
+  std::optional<shm::BoardReader> reader_;
+};
+
+motion::MotionRequest walk_forward() {
+  motion::MotionRequest r;
+  r.mode = motion::MotionMode::walk;
+  r.vx_mm_s = 200;
+  return r;
+}
+
+}  // namespace
+
+TEST(LolaMotion, AWalkRequestBecomesJointCommandsWithinTheLimits) {
+  LolaRig rig({});
+  ASSERT_TRUE(wait_until([&] {
+    rig.request(walk_forward());
+    const auto s = rig.status();
+    return s && s->lola_connected && s->steps >= 6;
+  }, 30)) << "motion did not walk on LoLA";
+  const auto state = rig.state();
+  ASSERT_TRUE(state);
+  EXPECT_GT(state->sample.odometry.x(), 50.0);
+  const auto lines = rig.recorded();
+  ASSERT_GT(lines.size(), 50u);
+  double knee_lo = 10, knee_hi = -10;
+  for (const auto& l : lines) {
+    ASSERT_EQ(l["position"].size(), motion::kJointCount);
+    for (std::size_t i = 0; i < motion::kJointCount; ++i) {
+      const double v = l["position"][i].get<double>();
+      ASSERT_TRUE(motion::kNaoV6Limits[i].contains(v)) << motion::kJointNames[i] << " = " << v;
+    }
+    const double knee = l["position"][motion::index(motion::Joint::LKneePitch)].get<double>();
+    if (l["stiffness"][motion::index(motion::Joint::LKneePitch)].get<double>() > 0) {
+      knee_lo = std::min(knee_lo, knee);
+      knee_hi = std::max(knee_hi, knee);
+    }
+  }
+  EXPECT_GT(knee_hi - knee_lo, 0.05) << "the legs step";
+}
+
+TEST(LolaMotion, MalformedAndReorderedPacketsAreCountedAndSurvived) {
+  LolaRig rig({"--malformed-every", "5", "--reorder"});
+  ASSERT_TRUE(wait_until([&] {
+    const auto s = rig.status();
+    return s && s->lola_malformed >= 8 && s->lola_packets >= 30;
+  }, 30));
+  EXPECT_TRUE(rig.motion_running());
+  const auto s = rig.status();
+  // Four in five packets are good (in reversed key order), one is refused.
+  EXPECT_GT(s->lola_packets, 2 * s->lola_malformed);
+}
+
+TEST(LolaMotion, LolaFallingSilentIsReported) {
+  LolaRig rig({"--stop-after", "1.0"});
+  ASSERT_TRUE(wait_until([&] {
+    const auto s = rig.status();
+    return s && s->lola_packets > 20;
+  }, 30));
+  ASSERT_TRUE(wait_until([&] {
+    const auto s = rig.status();
+    return s && s->lola_silent == 1;
+  }, 30)) << "the board does not say LoLA went silent";
+  EXPECT_TRUE(rig.motion_running());
+}
+
+TEST(LolaMotion, StaleBehaviorMakesMotionStand) {
+  LolaRig rig({});
+  ASSERT_TRUE(wait_until([&] {
+    rig.request(walk_forward());
+    const auto s = rig.state();
+    return s && s->walking && !s->behavior_stale;
+  }, 30));
+  // Behavior stops writing: its request grows old.
+  ASSERT_TRUE(wait_until([&] {
+    const auto s = rig.state();
+    return s && s->behavior_stale && !s->walking;
+  }, 30)) << "motion kept walking on a stale request";
+}
