@@ -49,3 +49,8 @@ slat_warnings(bench_localization)
 slat_executable(bench_net SOURCES bench_net.cpp DEPS slat::net slat_test_support benchmark::benchmark)
 target_include_directories(bench_net PRIVATE ${PROJECT_SOURCE_DIR}/tests/net)  # netns_lab.hpp
 target_compile_definitions(bench_net PRIVATE SLAT_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# bench_motion: leg IK, one walk cycle and LoLA packets (motion/), each with its baseline.
+add_executable(bench_motion bench_motion.cpp)
+target_link_libraries(bench_motion PRIVATE slat::motion slat::motion_lola benchmark::benchmark)
+slat_warnings(bench_motion)
