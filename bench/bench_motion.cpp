@@ -13,6 +13,7 @@
 // The summary prints each cost as a ratio to its baseline.
 #include <benchmark/benchmark.h>
 
+#include <map>
 #include <random>
 
 #include "slat/motion/leg_kinematics.hpp"
@@ -97,14 +98,18 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const auto& r : runs) {
-      if (r.run_type == Run::RT_Iteration) ns_[r.benchmark_name()] = r.GetAdjustedCPUTime();
+      // CPU time (the machine is shared); one run, or the mean of repetitions.
+      if (r.run_type == Run::RT_Iteration || r.aggregate_name == "mean") {
+        ns_[r.run_name.function_name] = r.GetAdjustedCPUTime();
+      }
     }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
     auto ratio = [&](const char* what, const char* base) {
       if (ns_.count(what) && ns_.count(base)) {
-        std::printf("%-22s %9.0f ns   %6.1f x %s\n", what, ns_[what], ns_[what] / ns_[base], base);
+        std::printf("%-22s %9.0f ns CPU   %6.1f x %s (%.0f ns)\n", what, ns_[what], ns_[what] / ns_[base],
+                    base, ns_[base]);
       }
     };
     std::printf("\nsummary (ratio to the baseline run in this program)\n");
