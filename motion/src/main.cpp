@@ -9,7 +9,9 @@
 //               cycles stop (lola_bridge.hpp)
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <mutex>
+#include <thread>
 
 #include "slat/motion/board.hpp"
 #include "slat/motion/engine.hpp"
@@ -117,6 +119,7 @@ int main(int argc, char** argv) {
   std::string lola_path;
   int missed_for_safe_sit = 3;
   double lola_silent_after_s = 0.1;
+  double debug_stall_after_s = 0;
   process.cli().add_option("--rate", rate_hz, "cycle rate without LoLA (Hz)")->check(CLI::Range(10.0, 1000.0));
   process.cli()
       .add_option("--lola", lola_path, "run on LoLA at this Unix socket (a NAO: /tmp/robocup)")
@@ -129,6 +132,11 @@ int main(int argc, char** argv) {
   process.cli()
       .add_option("--lola-silent-after", lola_silent_after_s, "no LoLA packet for this long is reported (s)")
       ->check(CLI::Range(0.02, 10.0));
+
+  process.cli()
+      .add_option("--debug-stall-after", debug_stall_after_s,
+                  "tests: the LoLA cycle hangs after this many seconds (the bridge must sit down)")
+      ->group("");
 
   return process.run(argc, argv, [&](runtime::Context& ctx) {
     const bool on_lola = process.cli().count("--lola") > 0;
@@ -175,6 +183,7 @@ int main(int argc, char** argv) {
     std::optional<motion::lola::Sensors> sensors;
     bool silent_reported = false;
     bool started = false;  // the first packet: stand up from where the joints are
+    core::Nanoseconds started_ns = 0;
     ctx.run_on_input(
         [&](core::Nanoseconds timeout) {
           // A cycle per LoLA packet; without packets one now and then, so the
@@ -208,6 +217,13 @@ int main(int argc, char** argv) {
           if (sensors && !started) {
             engine.start_from(sensors->position);
             started = true;
+            started_ns = now;
+          }
+          if (debug_stall_after_s > 0 && started &&
+              core::to_seconds(now - started_ns) > debug_stall_after_s) {
+            spdlog::warn("--debug-stall-after: the cycle hangs now");
+            while (!ctx.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+            return;
           }
           if (sensors) {
             imu = motion::Imu{sensors->angles[0], sensors->angles[1], sensors->gyroscope[0],

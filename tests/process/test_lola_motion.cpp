@@ -29,7 +29,7 @@ const std::string kConfig = std::string(SLAT_SOURCE_DIR) + "/config";
 /// The emulator, slat-motion on it, and this test as behavior.
 class LolaRig {
  public:
-  explicit LolaRig(std::vector<std::string> emulator_args) {
+  explicit LolaRig(std::vector<std::string> emulator_args, std::vector<std::string> motion_args = {}) {
     dir_ = fs::temp_directory_path() / ("slat-lola-" + ns_.name());
     fs::create_directories(dir_);
     socket_ = (dir_ / "robocup").string();
@@ -39,8 +39,10 @@ class LolaRig {
     argv.insert(argv.end(), emulator_args.begin(), emulator_args.end());
     emulator_.emplace(argv);
     wait_until([&] { return fs::exists(socket_); }, 10);
-    motion_.emplace(std::vector<std::string>{program("slat-motion"), "--lola", socket_, "--ns", ns_.name(),
-                                             "--config-dir", kConfig, "--log-level", "warn"});
+    std::vector<std::string> motion{program("slat-motion"), "--lola", socket_, "--ns", ns_.name(),
+                                    "--config-dir", kConfig, "--log-level", "warn"};
+    motion.insert(motion.end(), motion_args.begin(), motion_args.end());
+    motion_.emplace(motion);
   }
   ~LolaRig() {
     motion_.reset();
@@ -171,4 +173,24 @@ TEST(LolaMotion, StaleBehaviorMakesMotionStand) {
     const auto s = rig.state();
     return s && s->behavior_stale && !s->walking;
   }, 30)) << "motion kept walking on a stale request";
+}
+
+TEST(LolaMotion, WhenTheCycleHangsTheBridgeSitsTheRobotDownAndGoesLimp) {
+  LolaRig rig({}, {"--debug-stall-after", "2"});
+  const auto knee = motion::index(motion::Joint::LKneePitch);
+  ASSERT_TRUE(wait_until([&] {
+    const auto lines = rig.recorded();
+    if (lines.size() < 100) return false;
+    const auto& last = lines.back();
+    for (std::size_t i = 0; i < motion::kJointCount; ++i) {
+      if (last["stiffness"][i].get<double>() != 0.0) return false;
+    }
+    return last["position"][knee].get<double>() > 2.0;  // sitting
+  }, 30)) << "the robot was not left sitting and limp";
+  // Before the hang it stood with stiffness.
+  const auto lines = rig.recorded();
+  bool stood = false;
+  for (const auto& l : lines) stood |= l["stiffness"][knee].get<double>() > 0.5;
+  EXPECT_TRUE(stood);
+  EXPECT_TRUE(rig.motion_running());  // the process is alive, its cycle is not
 }
