@@ -12,4 +12,4 @@ slat_library(perception_preprocessing
     src/real_data.cpp
     src/calibration.cpp
     src/params.cpp
-  DEPS slat::perception_representations slat::core)
+  DEPS slat::perception_representations slat::core slat::core_image)

@@ -19,10 +19,10 @@ void check_frame(const YuyvView& frame, const core::CameraModel& camera) {
   }
   const std::size_t expected =
       static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height) * 2u;
-  if (frame.bytes.size() != expected) {
+  if (frame.data.size() != expected) {
     throw FrameError("frame: " + size(frame.width, frame.height) + " YUYV needs " +
                      std::to_string(expected) + " bytes, got " +
-                     std::to_string(frame.bytes.size()));
+                     std::to_string(frame.data.size()));
   }
   if (camera.width() != frame.width || camera.height() != frame.height) {
     throw FrameError("frame: " + size(frame.width, frame.height) + " but the camera model is " +
@@ -59,7 +59,7 @@ void segment(const YuyvView& frame, const core::CameraModel& camera, const Color
       static_cast<std::size_t>(out.first_ground_row) * static_cast<std::size_t>(out.width);
   std::fill(out.classes.begin(), out.classes.begin() + static_cast<std::ptrdiff_t>(sky),
             ColorClass::other);
-  const std::uint8_t* src = frame.bytes.data() + sky * 4u;
+  const std::uint8_t* src = frame.data.data() + sky * 4u;
   ColorClass* dst = out.classes.data() + sky;
   ColorClass* const end = out.classes.data() + out.classes.size();
   for (; dst != end; ++dst, src += 4) {

@@ -30,6 +30,22 @@ inline Yuv yuyv_at(std::span<const std::uint8_t> yuyv, int width, int u, int v) 
   return {yuyv[pair + ((u & 1) != 0 ? 2u : 0u)], yuyv[pair + 1], yuyv[pair + 3]};
 }
 
+/// A YUYV frame the caller owns, as the perception stages take it: the bytes,
+/// width and height (an aggregate: {bytes, width, height}).
+struct YuyvView {
+  using Yuv = core::Yuv;
+  std::span<const std::uint8_t> data;
+  int width = 0;
+  int height = 0;
+
+  /// A positive, even width, and yuyv_size(width, height) bytes.
+  bool valid() const {
+    return width > 0 && height > 0 && (width % 2) == 0 && data.size() == yuyv_size(width, height);
+  }
+  /// Pixel (u, v), which must be inside the image.
+  Yuv at(int u, int v) const { return yuyv_at(data, width, u, v); }
+};
+
 /// A BGR image of a YUYV buffer; throws std::invalid_argument (naming both
 /// sizes) if the buffer does not hold yuyv_size(width, height) bytes or the
 /// width is odd.

@@ -14,6 +14,7 @@
 // plain and reentrant: no state between frames, no allocation that outlives
 // a call.
 #include "slat/core/camera.hpp"
+#include "slat/core/yuyv.hpp"
 #include "slat/perception/detection/params.hpp"
 #include "slat/perception/representations.hpp"
 
@@ -23,26 +24,9 @@
 
 namespace slat::perception::detection {
 
-/// A YUYV frame (Y0 U Y1 V per pixel pair) the caller owns.
-struct YuyvView {
-  std::span<const std::uint8_t> data;
-  int width = 0;
-  int height = 0;
-
-  struct Yuv {
-    std::uint8_t y, u, v;
-  };
-  bool valid() const {
-    return width > 0 && height > 0 && (width % 2) == 0 &&
-           data.size() == static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 2u;
-  }
-  /// Pixel (u, v), which must be inside the image.
-  Yuv at(int u, int v) const {
-    const std::size_t pair =
-        (static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + static_cast<std::size_t>(u)) / 2u * 4u;
-    return {data[pair + ((u & 1) != 0 ? 2u : 0u)], data[pair + 1], data[pair + 3]};
-  }
-};
+/// A YUYV frame the caller owns (the one view type of core and the
+/// preprocessing).
+using YuyvView = core::YuyvView;
 
 /// Range, bearing and their covariance of a robot-relative ground point
 /// (see MeasurementNoise for the model).

@@ -8,6 +8,7 @@
 //   ClassImage + FieldBoundary --find_line_candidates()--> LineCandidates
 //   ClassImage + FieldBoundary --find_moving_objects()-->  MovingObjectCandidates
 #include "slat/core/camera.hpp"
+#include "slat/core/yuyv.hpp"
 #include "slat/perception/preprocessing/color_table.hpp"
 #include "slat/perception/representations.hpp"
 
@@ -26,12 +27,9 @@ class FrameError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// A YUYV frame the caller owns (Y0 U Y1 V per pixel pair).
-struct YuyvView {
-  std::span<const std::uint8_t> bytes;
-  int width = 0;
-  int height = 0;
-};
+/// A YUYV frame the caller owns (Y0 U Y1 V per pixel pair): core's view,
+/// which detection takes too.
+using YuyvView = core::YuyvView;
 
 /// Throws FrameError unless the view is a usable frame of the camera's size.
 void check_frame(const YuyvView& frame, const core::CameraModel& camera);
