@@ -4,4 +4,4 @@ slat_library(sim
   SOURCES src/scenario.cpp src/world.cpp src/run_output.cpp
   DEPS slat::core slat::shm slat::runtime slat::motion slat::behavior slat::sim_render)
 
-slat_executable(slat-sim SOURCES src/main.cpp DEPS slat::sim slat::runtime slat::perception_representations)
+slat_executable(slat-sim SOURCES src/main.cpp DEPS slat::sim slat::runtime slat::perception_representations opencv_imgcodecs)

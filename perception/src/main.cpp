@@ -204,6 +204,7 @@ class Pipeline {
       cv::extractChannel(yuyv, grey_, 0);
       frame.grey = grey_;
     }
+    gate_frame_ = frame;
     return gate_->decide(frame);
   }
 
@@ -236,6 +237,9 @@ class Pipeline {
     out.similarity_so = static_cast<float>(s.stationary.similarity);
     out.icp_iterations = static_cast<std::uint16_t>(s.stationary.icp_iterations);
     out.line_points = static_cast<std::uint16_t>(gate_lines_.size());
+    out.self_vx_mm_s = static_cast<float>(gate_frame_.self_velocity.x());
+    out.self_vy_mm_s = static_cast<float>(gate_frame_.self_velocity.y());
+    out.odometry = gate_frame_.odometry;
     out.odometry_since_keyframe = s.odometry_since_keyframe;
     out.frames_since_keyframe = static_cast<std::uint32_t>(s.frames_since_keyframe);
     return out;
@@ -262,6 +266,7 @@ class Pipeline {
   std::unique_ptr<perception::keyframe::FrameGate> gate_;
   std::vector<perception::RobotPoint> gate_moving_, gate_lines_;
   cv::Mat grey_;
+  perception::keyframe::GateFrame gate_frame_;  // the last frame the gate saw
   std::uint64_t last_keyframe_number_ = 0;
   std::unique_ptr<perception::Detections> detections_;  // 10 KB: not on the stack
   std::optional<perception::Frame> pending_;

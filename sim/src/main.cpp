@@ -2,6 +2,8 @@
 // robots by what their motion executed, through the error model; scripted
 // robots by their script), renders every stack robot's camera, writes the
 // ground truth, and in lockstep drives the whole team's clock.
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -38,6 +40,7 @@ struct Options {
   double duration_s = 0;  // 0: the scenario's
   std::vector<std::string> expect;  // process kinds of each stack robot (lockstep)
   double ack_timeout_s = 60;
+  bool record_frames = false;  // the upper cameras' grey images to frames/ (gate baselines)
 };
 
 std::string robot_id(int team, int player) {
@@ -79,6 +82,9 @@ struct StackRobot {
   std::unique_ptr<sim::TumWriter> estimate_tum;
   std::optional<shm::BoardReader> perception_reader;
   std::optional<shm::EntryReader<perception::FrameInfo>> perception_frame;
+  std::optional<shm::EntryReader<perception::KeyframeStatus>> gate_status;
+  std::optional<shm::EntryReader<perception::LineCandidates>> gate_lines;
+  std::optional<shm::EntryReader<perception::MovingObjectCandidates>> gate_moving;
   std::uint64_t perception_seen = 0;
   std::ofstream keyframes;
 };
@@ -268,19 +274,49 @@ class Simulation {
           return shm::BoardReader::open(ctx_.board(std::string(perception::kBoard), robot.team, robot.player),
                                         perception::board_layout());
         })) {
-      if (!s.perception_frame) s.perception_frame = s.perception_reader->latest<perception::FrameInfo>("frame");
+      if (!s.perception_frame) {
+        s.perception_frame = s.perception_reader->latest<perception::FrameInfo>("frame");
+        s.gate_status = s.perception_reader->latest<perception::KeyframeStatus>("keyframe");
+        s.gate_lines = s.perception_reader->latest<perception::LineCandidates>("lines");
+        s.gate_moving = s.perception_reader->latest<perception::MovingObjectCandidates>("moving");
+      }
       if (s.perception_frame->version() > s.perception_seen) {
         if (const auto frame = s.perception_frame->read()) {
           s.perception_seen = frame->info.version;
-          s.keyframes << nlohmann::json{{"t", std::round(t * 1000) / 1000},
-                                        {"frame", frame->value.frame_number},
-                                        {"camera", frame->value.camera},
-                                        {"keyframe", frame->value.keyframe}}
-                             .dump()
-                      << '\n';
+          s.keyframes << gate_record(s, t, frame->value).dump() << '\n';
         }
       }
     }
+  }
+
+  /// One line of keyframes/robot_T_P.jsonl: the gate's decision with every
+  /// value it computed and its inputs (the candidates' ground points and the
+  /// odometry), so that slat-keyframe can replay the run with other
+  /// parameters. Candidates are the frame's only if written for it.
+  nlohmann::json gate_record(StackRobot& s, double t, const perception::FrameInfo& frame) {
+    nlohmann::json record{{"t", std::round(t * 1000) / 1000},
+                          {"frame", frame.frame_number},
+                          {"camera", frame.camera},
+                          {"keyframe", frame.keyframe}};
+    const auto status = s.gate_status->read();
+    if (!status || status->value.frame_number != frame.frame_number) return record;
+    record["gate"] = shm::to_json_value(status->value);
+    const auto same_frame = [&](const auto& entry) { return entry && entry->info.stamp_ns == frame.stamp_ns; };
+    const auto round_mm = [](const auto& p) { return nlohmann::json{std::round(p.x), std::round(p.y)}; };
+    if (const auto moving = s.gate_moving->read(); same_frame(moving)) {
+      auto& out = record["moving"] = nlohmann::json::array();
+      for (std::size_t i = 0; i < std::min<std::size_t>(moving->value.count, moving->value.candidates.size()); ++i) {
+        const auto& c = moving->value.candidates[i];
+        if (c.ground_valid) out.push_back(round_mm(c.ground));
+      }
+    }
+    if (const auto lines = s.gate_lines->read(); same_frame(lines)) {
+      auto& out = record["lines"] = nlohmann::json::array();
+      for (std::size_t i = 0; i < std::min<std::size_t>(lines->value.count, lines->value.points.size()); ++i) {
+        out.push_back(round_mm(lines->value.points[i].ground));
+      }
+    }
+    return record;
   }
 
   void write_odometry(StackRobot& s, double t, double dt_s) {
@@ -341,11 +377,23 @@ class Simulation {
     renderer_.render(scene, render::CameraView::of_robot(robot.pose, model), image.pixels(), &visibility);
     ring.commit(sim_now_);
     render_ns_ += core::monotonic_ns() - start;
+    if (options_.record_frames && id == core::CameraId::upper) record_frame(robot.config, image);
     ++rendered_;
     const auto observation = sim::observation_of(visibility, world_.time_s(), robot.config.team,
                                                  robot.config.player, std::string(core::to_string(id)), frame_);
     events_.observe(observation);
     visibility_ << sim::visibility_json(observation, visibility, robot.pose).dump() << '\n';
+  }
+
+  /// frames/robot_T_P/FRAME.png: the frame's Y channel, for the image
+  /// baselines of the keyframe experiments.
+  void record_frame(const sim::ScenarioRobot& robot, const shm::CameraImage& image) {
+    const auto folder = options_.out / "frames" / ("robot_" + robot_id(robot.team, robot.player));
+    fs::create_directories(folder);
+    const cv::Mat yuyv(image.height, image.width, CV_8UC2, const_cast<std::uint8_t*>(image.pixels().data()));
+    cv::Mat grey;
+    cv::extractChannel(yuyv, grey, 0);
+    cv::imwrite((folder / (std::to_string(image.frame_number) + ".png")).string(), grey);
   }
 
   void publish_clock(runtime::Phase phase, bool running = true) {
@@ -481,6 +529,7 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::IsMember({"motion", "perception", "behavior", "net"}));
   cli.add_option("--ack-timeout", o.ack_timeout_s, "lockstep: seconds to wait for a process");
+  cli.add_flag("--record-frames", o.record_frames, "write the upper cameras' grey frames to RUN/frames/");
   return process.run(argc, argv, [&](runtime::Context& ctx) {
     Simulation sim(ctx, o);
     sim.run();

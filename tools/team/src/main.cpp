@@ -45,6 +45,7 @@ struct Options {
   bool lockstep = false;
   double duration_s = 0;
   std::string log_level = "info";
+  bool record_frames = false;
 };
 
 fs::path own_bin_dir() { return fs::canonical("/proc/self/exe").parent_path(); }
@@ -95,6 +96,7 @@ Team plan(const sim::Scenario& scenario, const Options& o, const fs::path& bin) 
   auto sim_args = common_args(bin / "slat-sim", o);
   sim_args.insert(sim_args.end(), {"--scenario", o.scenario.string(), "--out", o.out.string()});
   if (o.duration_s > 0) sim_args.insert(sim_args.end(), {"--duration", std::to_string(o.duration_s)});
+  if (o.record_frames) sim_args.emplace_back("--record-frames");
   std::string expect;
   for (const auto& k : t.robot_processes) expect += (expect.empty() ? "" : ",") + k;
   if (o.lockstep && !expect.empty()) sim_args.insert(sim_args.end(), {"--expect", expect});
@@ -189,6 +191,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out, "run folder (default runs/NAME-TIME)");
   app.add_option("--config-dir", o.config_dir, "folder of the YAML configuration")->capture_default_str();
   app.add_flag("--lockstep", o.lockstep, "step every process on the sim clock (deterministic)");
+  app.add_flag("--record-frames", o.record_frames, "the sim writes the upper cameras' grey frames to RUN/frames/");
   app.add_option("--duration", o.duration_s, "seconds to simulate (default: the scenario's)")
       ->check(CLI::Range(0.1, 3600.0));
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error")->capture_default_str();

@@ -110,6 +110,7 @@ struct KeyframeStatus {
   std::uint16_t line_points = 0;        // this frame's
   // The robot's motion the gate used.
   float self_vx_mm_s = 0, self_vy_mm_s = 0;
+  core::Pose2D<core::OdometryFrame, core::RobotFrame> odometry;  // at the frame's time
   core::OdometryDelta odometry_since_keyframe;
   std::uint32_t frames_since_keyframe = 0;
   static constexpr auto fields() {
@@ -137,6 +138,7 @@ struct KeyframeStatus {
                       shm::field("line_points", &S::line_points),
                       shm::field("self_vx_mm_s", &S::self_vx_mm_s),
                       shm::field("self_vy_mm_s", &S::self_vy_mm_s),
+                      shm::field("odometry", &S::odometry),
                       shm::field("odometry_since_keyframe", &S::odometry_since_keyframe),
                       shm::field("frames_since_keyframe", &S::frames_since_keyframe)};
   }

@@ -1,0 +1,69 @@
+#pragma once
+// What the keyframe experiments read from a sim run folder:
+//   keyframes/robot_T_P.jsonl  per frame: the gate's status and its inputs (written by slat-sim)
+//   events.json                view events from the ground truth
+//   frames/robot_T_P/N.png     grey frames (slat-team --record-frames), for the image baselines
+#include <opencv2/core/mat.hpp>
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "slat/perception/keyframe/gate.hpp"
+
+namespace slat::tools::keyframe {
+
+struct RecordedFrame {
+  double t_s = 0;
+  std::uint64_t frame = 0;
+  bool keyframe = false;  // as the running gate decided
+  perception::keyframe::GateContent content;
+  Eigen::Vector2d self_velocity{0, 0};
+};
+
+struct Event {
+  double t_s = 0;
+  std::uint64_t frame = 0;
+  std::string type;
+};
+
+/// The frames the robot's perception scored, in order. Throws with file:line
+/// on a bad record; frames without gate inputs (none written yet) are skipped.
+std::vector<RecordedFrame> read_gate_log(const std::filesystem::path& run, const std::string& robot);
+
+/// The robot's upper-camera events of the given types, one per frame.
+std::vector<Event> read_events(const std::filesystem::path& run, const std::string& robot,
+                               const std::vector<std::string>& types);
+
+/// Grey frames of the robot by frame number (empty when not recorded).
+std::map<std::uint64_t, cv::Mat> read_frames(const std::filesystem::path& run, const std::string& robot,
+                                             const std::vector<RecordedFrame>& frames);
+
+/// Replays a gate over the recorded frames; images are needed only by the
+/// image baselines.
+std::vector<perception::keyframe::GateScore> replay(const std::vector<RecordedFrame>& frames,
+                                                    const perception::keyframe::GateParams& params,
+                                                    const std::map<std::uint64_t, cv::Mat>& images);
+
+/// Event recall and keyframe precision. An event counts as detected when a
+/// keyframe falls in its window: from `lead_frames` frames before it (the
+/// truth calls a robot visible only once enough of it is in the image, and
+/// holds a change for 3 frames; perception sees the first part earlier)
+/// until the next event or `window_frames` frames after it, whichever comes
+/// first (thesis §5.2: a keyframe in the region after the event). A
+/// keyframe is explained when it lies in some event's window.
+struct EventScore {
+  int frames = 0;
+  int keyframes = 0;
+  double keyframe_ratio = 0;
+  int events = 0;
+  int detected = 0;
+  double recall = 0;
+  double precision = 0;
+};
+EventScore score_events(const std::vector<RecordedFrame>& frames, const std::vector<bool>& keyframe,
+                        const std::vector<Event>& events, int window_frames, int lead_frames);
+
+}  // namespace slat::tools::keyframe
