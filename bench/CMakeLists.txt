@@ -50,6 +50,14 @@ slat_executable(bench_net SOURCES bench_net.cpp DEPS slat::net slat_test_support
 target_include_directories(bench_net PRIVATE ${PROJECT_SOURCE_DIR}/tests/net)  # netns_lab.hpp
 target_compile_definitions(bench_net PRIVATE SLAT_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# bench_keyframe: the keyframe gate against its ORB and histogram baselines on
+# the same rendered frames (perception/keyframe).
+add_executable(bench_keyframe bench_keyframe.cpp)
+target_link_libraries(bench_keyframe PRIVATE slat::perception_keyframe slat::perception_preprocessing slat::sim_render
+                      benchmark::benchmark)
+target_compile_definitions(bench_keyframe PRIVATE SLAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+slat_warnings(bench_keyframe)
+
 # bench_motion: leg IK, one walk cycle and LoLA packets (motion/), each with its baseline.
 add_executable(bench_motion bench_motion.cpp)
 target_link_libraries(bench_motion PRIVATE slat::motion slat::motion_lola benchmark::benchmark)

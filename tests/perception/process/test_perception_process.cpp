@@ -5,7 +5,11 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "slat/perception/board.hpp"
 #include "slat/shm/camera_image.hpp"
@@ -104,4 +108,63 @@ TEST(PerceptionProcess, MissingV4l2DeviceIsAClearError) {
                                          "/dev/video-none", "--ns", ns.name(), "--config-dir", kSource + "/config"});
   EXPECT_EQ(result.status, 1);
   EXPECT_NE(result.err.find("camera /dev/video-none: cannot open"), std::string::npos) << result.err;
+}
+
+namespace {
+
+std::vector<nlohmann::json> read_jsonl(const std::filesystem::path& file) {
+  std::vector<nlohmann::json> lines;
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+  return lines;
+}
+
+}  // namespace
+
+// Thesis Figure 5.1(a): a still robot watches; another walks into its view.
+// The gate passes the first frame, then hardly any while nothing changes,
+// and a keyframe soon after the walker enters the view (events from the
+// sim's ground truth). The whole team runs in lockstep.
+TEST(PerceptionProcess, ARobotEnteringTheViewOfAStillRobotMakesAKeyframe) {
+  test::ScopedNamespace ns;
+  const auto out = std::filesystem::temp_directory_path() / ("slat-test-keyframe-" + std::to_string(getpid()));
+  std::filesystem::remove_all(out);
+  const auto result = test::run_program({test::program("slat-team"), "--scenario",
+                                         kSource + "/config/scenarios/fig51a-still-watcher.yaml", "--config-dir",
+                                         kSource + "/config", "--ns", ns.name(), "--out", out.string(), "--lockstep",
+                                         "--duration", "10", "--log-level", "warn"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  std::ifstream events_file(out / "events.json");
+  const auto events = nlohmann::json::parse(events_file);
+  std::optional<std::uint64_t> enters;
+  for (const auto& e : events) {
+    if (e["type"] == "robot_enters" && e["team"] == 1 && e["player"] == 1 && e["camera"] == "upper") {
+      enters = e["frame"].get<std::uint64_t>();
+      break;
+    }
+  }
+  ASSERT_TRUE(enters) << "the walker never entered the watcher's view in 10 s";
+  const auto records = read_jsonl(out / "keyframes" / "robot_1_1.jsonl");
+  ASSERT_GT(records.size(), 100u);
+  int before = 0, scored_before = 0;
+  std::optional<nlohmann::json> entering_keyframe;
+  for (const auto& r : records) {
+    const auto frame = r["frame"].get<std::uint64_t>();
+    if (!r.contains("gate")) continue;
+    // The truth calls the walker visible once enough of it is in the image;
+    // perception sees its first part a little earlier.
+    if (frame + 10 < *enters) {
+      ++scored_before;
+      before += r["keyframe"].get<int>();
+    } else if (frame < *enters + 60 && r["keyframe"] == 1 && !entering_keyframe) {
+      entering_keyframe = r;
+    }
+  }
+  EXPECT_LE(before, std::max(3, scored_before / 10)) << "a still view should pass few frames";
+  ASSERT_TRUE(entering_keyframe) << "no keyframe within 2 s of the walker entering (frame " << *enters << ")";
+  const auto& gate = (*entering_keyframe)["gate"];
+  EXPECT_GT(gate["e"].get<double>(), gate["threshold"].get<double>());
+  EXPECT_GT(gate["h_mo"].get<double>(), 0.5);
+  EXPECT_EQ(gate["lambda"].get<double>(), 0.0);  // the watcher does not move
+  std::filesystem::remove_all(out);
 }

@@ -1,0 +1,136 @@
+// bench_keyframe: the keyframe gate's cost per frame against its baselines,
+// side by side on the same frames: a robot walks towards two others, 8
+// rendered 640x480 frames, each preprocessed once for the gate's inputs.
+//   BM_EntropyGate   e_t of each frame against the previous (candidates only)
+//   BM_OrbGate       ORB detection and matching against the previous frame
+//   BM_HistogramGate grey-level histogram entropy
+// The targets: the gate at most 0.1 ms per frame for up to 10
+// moving-object candidates and 300 line points, and at least 50x cheaper
+// than ORB. BM_EntropyGateWorstCase scores exactly that many.
+#include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
+
+#include <random>
+
+#include "slat/core/angle.hpp"
+#include "slat/core/field.hpp"
+#include "slat/core/nao_kinematics.hpp"
+#include "slat/perception/keyframe/baselines.hpp"
+#include "slat/perception/keyframe/gate.hpp"
+#include "slat/perception/preprocessing/preprocessing.hpp"
+#include "slat/sim/render/renderer.hpp"
+#include "slat/sim/render/yuyv.hpp"
+
+namespace {
+
+namespace core = slat::core;
+namespace kf = slat::perception::keyframe;
+namespace pre = slat::perception::preprocessing;
+namespace render = slat::sim::render;
+
+const std::string kSource = SLAT_SOURCE_DIR;
+
+struct BenchFrame {
+  kf::GateContent content;
+  cv::Mat grey;
+};
+
+std::vector<BenchFrame> walk_frames() {
+  const auto config = core::load_camera_config(kSource + "/config");
+  const auto field = core::FieldModel::load(kSource + "/config");
+  render::Renderer renderer(field);
+  auto preprocessor = pre::Preprocessor::load(kSource + "/config");
+  const auto camera = core::camera_model(config, core::CameraId::upper, core::TorsoState{}, 0.0, 0.2);
+  std::vector<BenchFrame> frames;
+  for (int i = 0; i < 8; ++i) {
+    const core::RobotPose pose(-2500 + 40.0 * i, -200, core::deg_to_rad(5.0 * i));
+    const std::vector<render::RenderRobot> robots{{pose, 1, 1, false},
+                                                  {core::RobotPose(-700, 400, 3.0), 2, 1, true},
+                                                  {core::RobotPose(-1000 + 30.0 * i, -900, 1.5), 2, 2, true}};
+    render::RenderScene scene;
+    scene.robots = robots;
+    scene.ball = core::Point2<core::FieldFrame>(-1200, 300);
+    scene.frame_number = static_cast<std::uint64_t>(i);
+    std::vector<std::uint8_t> yuyv(render::yuyv_size(camera.width(), camera.height()));
+    renderer.render(scene, render::CameraView::of_robot(pose, camera), yuyv);
+    pre::PreprocessingOutput out;
+    preprocessor.run({yuyv, camera.width(), camera.height()}, camera, out);
+    BenchFrame f;
+    f.content = {kf::ground_points(out.objects), kf::ground_points(out.lines),
+                 kf::OdometryPose(40.0 * i, 0, core::deg_to_rad(5.0 * i))};
+    const cv::Mat packed(camera.height(), camera.width(), CV_8UC2, yuyv.data());
+    cv::extractChannel(packed, f.grey, 0);
+    frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+const std::vector<BenchFrame>& frames() {
+  static const auto f = walk_frames();
+  return f;
+}
+
+kf::GateFrame gate_frame(const BenchFrame& f) {
+  return {f.content.moving, f.content.lines, f.content.odometry, {200, 0}, f.grey};
+}
+
+void BM_EntropyGate(benchmark::State& state) {
+  const auto& fs = frames();
+  const kf::EntropyGateParams params;
+  std::size_t i = 1;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(kf::entropy_score(fs[i - 1].content, gate_frame(fs[i]), params));
+    i = i + 1 == fs.size() ? 1 : i + 1;
+  }
+  state.counters["moving"] = static_cast<double>(fs[1].content.moving.size());
+  state.counters["line_points"] = static_cast<double>(fs[1].content.lines.size());
+}
+BENCHMARK(BM_EntropyGate)->Unit(benchmark::kMicrosecond);
+
+// 10 moving-object candidates and 300 line points in both frames, the
+// current ones moved a little.
+void BM_EntropyGateWorstCase(benchmark::State& state) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> x(500, 4000), y(-2000, 2000), jitter(-40, 40);
+  kf::GateContent keyframe, current;
+  for (int i = 0; i < 10; ++i) keyframe.moving.emplace_back(x(rng), y(rng));
+  for (int i = 0; i < 300; ++i) {
+    // Points on four lines, as a view of the field has them.
+    const double s = (i % 75) * 40.0;
+    const int line = i / 75;
+    keyframe.lines.emplace_back(line % 2 ? 800 + s : 1500 + 700 * line, line % 2 ? -1500 + 1000 * line : -1500 + s);
+  }
+  for (const auto& p : keyframe.moving) current.moving.emplace_back(p.x + jitter(rng), p.y + jitter(rng));
+  for (const auto& p : keyframe.lines) current.lines.emplace_back(p.x + 30, p.y - 20);
+  current.odometry = kf::OdometryPose(30, -20, 0.01);
+  const kf::GateFrame frame{current.moving, current.lines, current.odometry, {150, 0}, {}};
+  const kf::EntropyGateParams params;
+  for (auto _ : state) benchmark::DoNotOptimize(kf::entropy_score(keyframe, frame, params));
+}
+BENCHMARK(BM_EntropyGateWorstCase)->Unit(benchmark::kMicrosecond);
+
+void BM_OrbGate(benchmark::State& state) {
+  const auto& fs = frames();
+  kf::OrbGate gate({});
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(gate.decide(gate_frame(fs[i])));
+    i = (i + 1) % fs.size();
+  }
+}
+BENCHMARK(BM_OrbGate)->Unit(benchmark::kMicrosecond);
+
+void BM_HistogramGate(benchmark::State& state) {
+  const auto& fs = frames();
+  kf::HistogramGate gate({});
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(gate.decide(gate_frame(fs[i])));
+    i = (i + 1) % fs.size();
+  }
+}
+BENCHMARK(BM_HistogramGate)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
