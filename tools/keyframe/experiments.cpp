@@ -36,7 +36,7 @@ std::vector<bool> decisions(const std::vector<perception::keyframe::GateScore>& 
 json to_json(const EventScore& s) {
   return {{"frames", s.frames}, {"keyframes", s.keyframes}, {"keyframe_ratio", s.keyframe_ratio},
           {"events", s.events}, {"detected", s.detected},   {"recall", s.recall},
-          {"precision", s.precision}};
+          {"precision", s.precision},  {"mean_delay_frames", s.mean_delay_frames}};
 }
 
 /// Recall of a method's sweep at a keyframe ratio, linearly between the two

@@ -115,6 +115,7 @@ EventScore score_events(const std::vector<RecordedFrame>& frames, const std::vec
   s.keyframe_ratio = s.frames > 0 ? static_cast<double>(s.keyframes) / s.frames : 0.0;
   // Per event the index range [first, last) of this robot's frames in its window.
   std::vector<char> explained(frames.size(), 0);
+  double delay_sum = 0;
   const auto index_of = [&](std::uint64_t frame) {
     return static_cast<std::size_t>(std::lower_bound(frames.begin(), frames.end(), frame,
                                                      [](const RecordedFrame& f, std::uint64_t n) { return f.frame < n; }) -
@@ -128,14 +129,18 @@ EventScore score_events(const std::vector<RecordedFrame>& frames, const std::vec
     std::size_t first = at >= static_cast<std::size_t>(lead_frames) ? at - static_cast<std::size_t>(lead_frames) : 0;
     if (e > 0) first = std::max(first, index_of(events[e - 1].frame) + 1);
     ++s.events;
-    bool detected = false;
+    std::optional<std::size_t> first_keyframe;
     for (std::size_t i = first; i < last; ++i) {
       if (!keyframe[i]) continue;
-      detected = true;
+      if (!first_keyframe) first_keyframe = i;
       explained[i] = 1;
     }
-    if (detected) ++s.detected;
+    if (first_keyframe) {
+      ++s.detected;
+      delay_sum += static_cast<double>(*first_keyframe) - static_cast<double>(at);
+    }
   }
+  s.mean_delay_frames = s.detected > 0 ? delay_sum / s.detected : 0.0;
   s.recall = s.events > 0 ? static_cast<double>(s.detected) / s.events : 1.0;
   int explained_keyframes = 0;
   for (std::size_t i = 0; i < frames.size(); ++i) explained_keyframes += keyframe[i] && explained[i];

@@ -62,6 +62,7 @@ struct EventScore {
   int detected = 0;
   double recall = 0;
   double precision = 0;
+  double mean_delay_frames = 0;  // from the event to its first keyframe, over detected events
 };
 EventScore score_events(const std::vector<RecordedFrame>& frames, const std::vector<bool>& keyframe,
                         const std::vector<Event>& events, int window_frames, int lead_frames);
