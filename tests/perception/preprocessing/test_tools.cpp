@@ -6,8 +6,14 @@
 
 namespace {
 
-using slat::test::program;
 using slat::test::run_program;
+
+/// The tool with the source tree's config (tests run in the build tree).
+std::vector<std::string> tool(const std::string& name, std::vector<std::string> args) {
+  std::vector<std::string> argv{slat::test::program(name), "--config-dir", std::string(SLAT_SOURCE_DIR) + "/config"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return argv;
+}
 
 TEST(PerceptionTools, BadOptionsExitTwoWithAMessage) {
   struct Case {
@@ -15,13 +21,13 @@ TEST(PerceptionTools, BadOptionsExitTwoWithAMessage) {
     std::string mentions;
   };
   const std::vector<Case> cases{
-      {{program("slat-colortable"), "--bogus"}, "--bogus"},
-      {{program("slat-colortable"), "--real", "7"}, "--real"},
-      {{program("slat-colortable")}, "no images"},
-      {{program("slat-perception-debug"), "--camera", "middle"}, "--camera"},
-      {{program("slat-perception-debug"), "--real", "0"}, "--real"},
-      {{program("slat-perception-debug"), "--pose", "1,x,3"}, "--pose"},
-      {{program("slat-perception-debug"), "--frame", "many"}, "--frame"},
+      {tool("slat-colortable", {"--bogus"}), "--bogus"},
+      {tool("slat-colortable", {"--real", "7"}), "--real"},
+      {tool("slat-colortable", {}), "no images"},
+      {tool("slat-perception-debug", {"--camera", "middle"}), "--camera"},
+      {tool("slat-perception-debug", {"--real", "0"}), "--real"},
+      {tool("slat-perception-debug", {"--pose", "1,x,3"}), "--pose"},
+      {tool("slat-perception-debug", {"--frame", "many"}), "--frame"},
   };
   for (const Case& c : cases) {
     const auto r = run_program(c.argv);
@@ -31,8 +37,8 @@ TEST(PerceptionTools, BadOptionsExitTwoWithAMessage) {
 }
 
 TEST(PerceptionTools, HelpExitsZeroAndAMissingImageOne) {
-  EXPECT_EQ(run_program({program("slat-colortable"), "--help"}).status, 0);
-  const auto r = run_program({program("slat-perception-debug"), "--image", "/nonexistent/frame.png", "-o", "/tmp"});
+  EXPECT_EQ(run_program(tool("slat-colortable", {"--help"})).status, 0);
+  const auto r = run_program(tool("slat-perception-debug", {"--image", "/nonexistent/frame.png", "-o", "/tmp"}));
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("/nonexistent/frame.png"), std::string::npos) << r.err;
 }

@@ -46,7 +46,9 @@ TEST(PerceptionProcess, CameraModelAtFrameTimeMatchesTheRenderingCamera) {
   EXPECT_EQ(frame->value.camera_valid, 1);
   EXPECT_EQ(frame->value.width, 640);
   EXPECT_EQ(frame->value.height, 480);
-  EXPECT_GE(frame->value.keyframes, 10u);
+  // The first frame is a keyframe; a still view passes few more (the gate).
+  EXPECT_GE(frame->value.keyframes, 1u);
+  EXPECT_LT(frame->value.keyframes, frame->value.processed);
 
   // The watcher stands still with a fixed head: the camera perception
   // computes from the motion board is the one the sim rendered with.
