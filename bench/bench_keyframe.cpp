@@ -1,12 +1,20 @@
 // bench_keyframe: the keyframe gate's cost per frame against its baselines,
 // side by side on the same frames: a robot walks towards two others, 8
 // rendered 640x480 frames, each preprocessed once for the gate's inputs.
-//   BM_EntropyGate   e_t of each frame against the previous (candidates only)
-//   BM_OrbGate       ORB detection and matching against the previous frame
-//   BM_HistogramGate grey-level histogram entropy
+//   BM_EntropyGate      e_t of each frame against the previous (candidates
+//                       only), the previous frame's k-d tree and line normals
+//                       built beforehand, as the gate keeps them with its keyframe
+//   BM_EntropyGateKeyframeTaken   what taking a frame as the new keyframe costs
+//                       on top (its k-d tree and line normals)
+//   BM_EntropyGateOneOff           entropy_score on bare candidates (slat-keyframe
+//                       score): both of the above
+//   BM_MovingObjectTerm, BM_StationaryObjectTerm, BM_DownsampleLines
+//                       the parts of BM_EntropyGate
+//   BM_OrbGate          ORB detection and matching against the previous frame
+//   BM_HistogramGate    grey-level histogram entropy
 // The targets: the gate at most 0.1 ms per frame for up to 10
 // moving-object candidates and 300 line points, and at least 50x cheaper
-// than ORB. BM_EntropyGateWorstCase scores exactly that many.
+// than ORB. The *WorstCase variants score exactly that many.
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
@@ -17,6 +25,7 @@
 #include "slat/core/nao_kinematics.hpp"
 #include "slat/perception/keyframe/baselines.hpp"
 #include "slat/perception/keyframe/gate.hpp"
+#include "slat/perception/keyframe/icp.hpp"
 #include "slat/perception/preprocessing/preprocessing.hpp"
 #include "slat/sim/render/renderer.hpp"
 #include "slat/sim/render/yuyv.hpp"
@@ -74,7 +83,57 @@ kf::GateFrame gate_frame(const BenchFrame& f) {
   return {f.content.moving, f.content.lines, f.content.odometry, {200, 0}, f.grey};
 }
 
+/// The rendered frames as keyframes, each prepared once (k-d tree, normals).
+const std::vector<kf::KeyframeReference>& references() {
+  static const auto r = [] {
+    std::vector<kf::KeyframeReference> out;
+    for (const auto& f : frames()) out.emplace_back(f.content);
+    return out;
+  }();
+  return r;
+}
+
+void rendered_counters(benchmark::State& state) {
+  const auto& fs = frames();
+  double moving = 0, lines = 0;
+  for (const auto& f : fs) {
+    moving += static_cast<double>(f.content.moving.size());
+    lines += static_cast<double>(f.content.lines.size());
+  }
+  state.counters["moving"] = moving / static_cast<double>(fs.size());
+  state.counters["line_points"] = lines / static_cast<double>(fs.size());
+}
+
 void BM_EntropyGate(benchmark::State& state) {
+  const auto& fs = frames();
+  const auto& refs = references();
+  const kf::EntropyGateParams params;
+  std::size_t i = 1;
+  double iterations = 0, scored = 0;
+  for (auto _ : state) {
+    const auto score = kf::entropy_score(refs[i - 1], gate_frame(fs[i]), params);
+    benchmark::DoNotOptimize(score);
+    iterations += score.stationary.icp_iterations;
+    ++scored;
+    i = i + 1 == fs.size() ? 1 : i + 1;
+  }
+  rendered_counters(state);
+  state.counters["icp_iterations"] = iterations / scored;
+}
+BENCHMARK(BM_EntropyGate)->Unit(benchmark::kMicrosecond);
+
+void BM_EntropyGateKeyframeTaken(benchmark::State& state) {
+  const auto& fs = frames();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(kf::KeyframeReference(fs[i].content));
+    i = (i + 1) % fs.size();
+  }
+  rendered_counters(state);
+}
+BENCHMARK(BM_EntropyGateKeyframeTaken)->Unit(benchmark::kMicrosecond);
+
+void BM_EntropyGateOneOff(benchmark::State& state) {
   const auto& fs = frames();
   const kf::EntropyGateParams params;
   std::size_t i = 1;
@@ -82,32 +141,103 @@ void BM_EntropyGate(benchmark::State& state) {
     benchmark::DoNotOptimize(kf::entropy_score(fs[i - 1].content, gate_frame(fs[i]), params));
     i = i + 1 == fs.size() ? 1 : i + 1;
   }
-  state.counters["moving"] = static_cast<double>(fs[1].content.moving.size());
-  state.counters["line_points"] = static_cast<double>(fs[1].content.lines.size());
+  rendered_counters(state);
 }
-BENCHMARK(BM_EntropyGate)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EntropyGateOneOff)->Unit(benchmark::kMicrosecond);
+
+void BM_MovingObjectTerm(benchmark::State& state) {
+  const auto& fs = frames();
+  const kf::MovingObjectParams params;
+  std::size_t i = 1;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(kf::moving_object_term(fs[i - 1].content.moving, fs[i].content.moving, {200, 0}, params));
+    i = i + 1 == fs.size() ? 1 : i + 1;
+  }
+  rendered_counters(state);
+}
+BENCHMARK(BM_MovingObjectTerm)->Unit(benchmark::kMicrosecond);
+
+void BM_StationaryObjectTerm(benchmark::State& state) {
+  const auto& fs = frames();
+  const auto& refs = references();
+  const kf::StationaryObjectParams params;
+  std::size_t i = 1;
+  for (auto _ : state) {
+    const auto since = fs[i - 1].content.odometry.inverse() * fs[i].content.odometry;
+    benchmark::DoNotOptimize(kf::stationary_object_term(refs[i - 1].lines, fs[i].content.lines, since, params));
+    i = i + 1 == fs.size() ? 1 : i + 1;
+  }
+  rendered_counters(state);
+}
+BENCHMARK(BM_StationaryObjectTerm)->Unit(benchmark::kMicrosecond);
+
+void BM_DownsampleLines(benchmark::State& state) {
+  const auto& fs = frames();
+  std::vector<std::vector<Eigen::Vector2d>> points;
+  for (const auto& f : fs) {
+    auto& p = points.emplace_back();
+    for (const auto& l : f.content.lines) p.push_back(l.vec());
+  }
+  const double cell = kf::IcpParams{}.downsample_cell_mm;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(kf::downsample(points[i], cell));
+    i = (i + 1) % points.size();
+  }
+  rendered_counters(state);
+}
+BENCHMARK(BM_DownsampleLines)->Unit(benchmark::kMicrosecond);
 
 // 10 moving-object candidates and 300 line points in both frames, the
 // current ones moved a little.
-void BM_EntropyGateWorstCase(benchmark::State& state) {
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> x(500, 4000), y(-2000, 2000), jitter(-40, 40);
+struct WorstCase {
   kf::GateContent keyframe, current;
-  for (int i = 0; i < 10; ++i) keyframe.moving.emplace_back(x(rng), y(rng));
-  for (int i = 0; i < 300; ++i) {
-    // Points on four lines, as a view of the field has them.
-    const double s = (i % 75) * 40.0;
-    const int line = i / 75;
-    keyframe.lines.emplace_back(line % 2 ? 800 + s : 1500 + 700 * line, line % 2 ? -1500 + 1000 * line : -1500 + s);
+  WorstCase() {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> x(500, 4000), y(-2000, 2000), jitter(-40, 40);
+    for (int i = 0; i < 10; ++i) keyframe.moving.emplace_back(x(rng), y(rng));
+    for (int i = 0; i < 300; ++i) {
+      // Points on four lines, as a view of the field has them.
+      const double s = (i % 75) * 40.0;
+      const int line = i / 75;
+      keyframe.lines.emplace_back(line % 2 ? 800 + s : 1500 + 700 * line, line % 2 ? -1500 + 1000 * line : -1500 + s);
+    }
+    for (const auto& p : keyframe.moving) current.moving.emplace_back(p.x + jitter(rng), p.y + jitter(rng));
+    for (const auto& p : keyframe.lines) current.lines.emplace_back(p.x + 30, p.y - 20);
+    current.odometry = kf::OdometryPose(30, -20, 0.01);
   }
-  for (const auto& p : keyframe.moving) current.moving.emplace_back(p.x + jitter(rng), p.y + jitter(rng));
-  for (const auto& p : keyframe.lines) current.lines.emplace_back(p.x + 30, p.y - 20);
-  current.odometry = kf::OdometryPose(30, -20, 0.01);
-  const kf::GateFrame frame{current.moving, current.lines, current.odometry, {150, 0}, {}};
+  kf::GateFrame frame() const { return {current.moving, current.lines, current.odometry, {150, 0}, {}}; }
+};
+
+void BM_EntropyGateWorstCase(benchmark::State& state) {
+  const WorstCase w;
+  const kf::KeyframeReference reference(w.keyframe);
+  const auto frame = w.frame();
   const kf::EntropyGateParams params;
-  for (auto _ : state) benchmark::DoNotOptimize(kf::entropy_score(keyframe, frame, params));
+  int iterations = 0;
+  for (auto _ : state) {
+    const auto score = kf::entropy_score(reference, frame, params);
+    benchmark::DoNotOptimize(score);
+    iterations = score.stationary.icp_iterations;
+  }
+  state.counters["icp_iterations"] = iterations;
 }
 BENCHMARK(BM_EntropyGateWorstCase)->Unit(benchmark::kMicrosecond);
+
+void BM_EntropyGateWorstCaseKeyframeTaken(benchmark::State& state) {
+  const WorstCase w;
+  for (auto _ : state) benchmark::DoNotOptimize(kf::KeyframeReference(w.keyframe));
+}
+BENCHMARK(BM_EntropyGateWorstCaseKeyframeTaken)->Unit(benchmark::kMicrosecond);
+
+void BM_MovingObjectTermWorstCase(benchmark::State& state) {
+  const WorstCase w;
+  const kf::MovingObjectParams params;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(kf::moving_object_term(w.keyframe.moving, w.current.moving, {150, 0}, params));
+  }
+}
+BENCHMARK(BM_MovingObjectTermWorstCase)->Unit(benchmark::kMicrosecond);
 
 void BM_OrbGate(benchmark::State& state) {
   const auto& fs = frames();

@@ -1,6 +1,7 @@
 #include "slat/perception/keyframe/gate.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "slat/perception/keyframe/baselines.hpp"
 
@@ -18,12 +19,14 @@ double threshold_for(const ThresholdParams& params, bool has_moving_candidates) 
   return has_moving_candidates ? params.adaptive_with_moving : params.adaptive_without_moving;
 }
 
-GateScore entropy_score(const GateContent& keyframe, const GateFrame& current, const EntropyGateParams& params) {
+KeyframeReference::KeyframeReference(GateContent keyframe) : content(std::move(keyframe)), lines(content.lines) {}
+
+GateScore entropy_score(const KeyframeReference& keyframe, const GateFrame& current, const EntropyGateParams& params) {
   GateScore score;
   score.method = GateMethod::entropy;
-  score.odometry_since_keyframe = keyframe.odometry.inverse() * current.odometry;
+  score.odometry_since_keyframe = keyframe.content.odometry.inverse() * current.odometry;
   const bool has_moving = !current.moving.empty();
-  score.moving = moving_object_term(keyframe.moving, current.moving, current.self_velocity, params.moving);
+  score.moving = moving_object_term(keyframe.content.moving, current.moving, current.self_velocity, params.moving);
   score.stationary =
       stationary_object_term(keyframe.lines, current.lines, score.odometry_since_keyframe, params.stationary);
   score.h_mo = score.moving.entropy;
@@ -35,9 +38,14 @@ GateScore entropy_score(const GateContent& keyframe, const GateFrame& current, c
   return score;
 }
 
+GateScore entropy_score(const GateContent& keyframe, const GateFrame& current, const EntropyGateParams& params) {
+  return entropy_score(KeyframeReference(keyframe), current, params);
+}
+
 namespace {
 
-/// The thesis's gate: e_t against the last keyframe's candidates.
+/// The thesis's gate: e_t against the last keyframe's candidates, whose line
+/// points' k-d tree and normals are built once, when the keyframe is taken.
 class EntropyGate final : public FrameGate {
  public:
   explicit EntropyGate(const EntropyGateParams& params) : params_(params) {}
@@ -52,9 +60,9 @@ class EntropyGate final : public FrameGate {
       score.threshold = threshold_for(params_.threshold, !frame.moving.empty());
     }
     if (score.keyframe) {
-      reference_ = GateContent{{frame.moving.begin(), frame.moving.end()},
-                               {frame.lines.begin(), frame.lines.end()},
-                               frame.odometry};
+      reference_.emplace(GateContent{{frame.moving.begin(), frame.moving.end()},
+                                     {frame.lines.begin(), frame.lines.end()},
+                                     frame.odometry});
       frames_since_ = 0;
     }
     return score;
@@ -62,7 +70,7 @@ class EntropyGate final : public FrameGate {
 
  private:
   EntropyGateParams params_;
-  std::optional<GateContent> reference_;
+  std::optional<KeyframeReference> reference_;
   int frames_since_ = 0;
 };
 

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <unordered_set>
+#include <utility>
 
 namespace slat::perception::keyframe {
 namespace {
@@ -28,30 +29,12 @@ struct PointCloud {
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>, PointCloud, 2,
                                                    std::size_t>;
 
-struct Nearest {
-  std::size_t index = 0;
-  double distance = 0;
-};
-
-Nearest nearest(const KdTree& tree, const Eigen::Vector2d& query) {
-  Nearest n;
-  double squared = 0;
-  tree.knnSearch(query.data(), 1, &n.index, &squared);
-  n.distance = std::sqrt(squared);
-  return n;
-}
-
-/// The keyframe's points with, where their neighbourhood is a line, its
-/// normal.
-struct Target {
-  std::span<const Eigen::Vector2d> points;
-  std::vector<std::optional<Eigen::Vector2d>> normals;
-};
-
-Target with_normals(std::span<const Eigen::Vector2d> points, const KdTree& tree) {
+/// Where the keyframe's points around point i (its 6 nearest neighbours)
+/// form a line, that line's normal.
+std::vector<std::optional<Eigen::Vector2d>> line_normals(std::span<const Eigen::Vector2d> points, const KdTree& tree) {
   constexpr std::size_t kNeighbours = 6;
-  Target target{points, std::vector<std::optional<Eigen::Vector2d>>(points.size())};
-  if (points.size() < 3) return target;
+  std::vector<std::optional<Eigen::Vector2d>> normals(points.size());
+  if (points.size() < 3) return normals;
   std::array<std::size_t, kNeighbours> index{};
   std::array<double, kNeighbours> squared{};
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -67,9 +50,9 @@ Target with_normals(std::span<const Eigen::Vector2d> points, const KdTree& tree)
     }
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(scatter);
     constexpr double kLineLike = 0.05;  // spread across the line / along it
-    if (eigen.eigenvalues()(0) <= kLineLike * eigen.eigenvalues()(1)) target.normals[i] = eigen.eigenvectors().col(0);
+    if (eigen.eigenvalues()(0) <= kLineLike * eigen.eigenvalues()(1)) normals[i] = eigen.eigenvectors().col(0);
   }
-  return target;
+  return normals;
 }
 
 /// A source point's error against its neighbour: along the normal where the
@@ -80,10 +63,10 @@ struct Residual {
   double magnitude() const { return normal ? std::abs(offset.dot(*normal)) : offset.norm(); }
 };
 
-Residual residual_of(const Eigen::Vector2d& moved, const Target& target, const KdTree& tree, const IcpParams& params) {
-  const auto n = nearest(tree, moved);
-  Residual r{moved - target.points[n.index], target.normals[n.index]};
-  if (n.distance > params.line_neighbourhood_mm) r.normal.reset();
+Residual residual_of(const Eigen::Vector2d& moved, const IcpTarget& target, const IcpParams& params) {
+  const auto n = target.nearest(moved);
+  Residual r{moved - target.points()[n.index], target.normal(n.index)};
+  if (std::sqrt(n.squared_distance) > params.line_neighbourhood_mm) r.normal.reset();
   return r;
 }
 
@@ -137,24 +120,51 @@ std::vector<Eigen::Vector2d> downsample(std::span<const Eigen::Vector2d> points,
   return kept;
 }
 
-IcpResult register_icp(std::span<const Eigen::Vector2d> source, std::span<const Eigen::Vector2d> target,
+struct IcpTarget::Index {
+  explicit Index(std::vector<Eigen::Vector2d> p)
+      : points(std::move(p)), cloud{points}, tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10)),
+        normals(line_normals(points, tree)) {}
+  std::vector<Eigen::Vector2d> points;
+  PointCloud cloud;  // refers to points, the tree to cloud: an Index never moves
+  KdTree tree;
+  std::vector<std::optional<Eigen::Vector2d>> normals;
+};
+
+IcpTarget::IcpTarget(std::vector<Eigen::Vector2d> points) {
+  if (points.empty()) throw std::invalid_argument("IcpTarget: an empty point set");
+  index_ = std::make_unique<Index>(std::move(points));
+}
+IcpTarget::IcpTarget(IcpTarget&&) noexcept = default;
+IcpTarget& IcpTarget::operator=(IcpTarget&&) noexcept = default;
+IcpTarget::~IcpTarget() = default;
+
+std::span<const Eigen::Vector2d> IcpTarget::points() const { return index_->points; }
+
+const std::optional<Eigen::Vector2d>& IcpTarget::normal(std::size_t i) const { return index_->normals[i]; }
+
+IcpTarget::Nearest IcpTarget::nearest(const Eigen::Vector2d& query) const {
+  Nearest n;
+  index_->tree.knnSearch(query.data(), 1, &n.index, &n.squared_distance);
+  return n;
+}
+
+IcpResult register_icp(std::span<const Eigen::Vector2d> source, const IcpTarget& target,
                        const Eigen::Isometry2d& initial_guess, const IcpParams& params) {
-  if (source.empty() || target.empty()) throw std::invalid_argument("register_icp: an empty point set");
-  const PointCloud cloud{target};
-  const KdTree tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-  const Target keyframe = with_normals(target, tree);
+  if (source.empty()) throw std::invalid_argument("register_icp: an empty point set");
   IcpResult result;
   result.source_points = static_cast<int>(source.size());
   result.target_points = static_cast<int>(target.size());
   result.target_from_source = initial_guess;
   std::vector<Eigen::Vector2d> moved;
   std::vector<Residual> residuals;
+  moved.reserve(source.size());
+  residuals.reserve(source.size());
   for (int iteration = 0; iteration < params.max_iterations; ++iteration) {
     moved.clear();
     residuals.clear();
     for (const auto& p : source) {
       const Eigen::Vector2d m = result.target_from_source * p;
-      const auto r = residual_of(m, keyframe, tree, params);
+      const auto r = residual_of(m, target, params);
       if (r.offset.norm() > params.max_correspondence_mm) continue;
       moved.push_back(m);
       residuals.push_back(r);
@@ -166,9 +176,15 @@ IcpResult register_icp(std::span<const Eigen::Vector2d> source, std::span<const 
     if (step_size_mm(step) < params.converged_mm) break;
   }
   double error_sum = 0;
-  for (const auto& p : source) error_sum += residual_of(result.target_from_source * p, keyframe, tree, params).magnitude();
+  for (const auto& p : source) error_sum += residual_of(result.target_from_source * p, target, params).magnitude();
   result.mean_absolute_error_mm = error_sum / static_cast<double>(source.size());
   return result;
+}
+
+IcpResult register_icp(std::span<const Eigen::Vector2d> source, std::span<const Eigen::Vector2d> target,
+                       const Eigen::Isometry2d& initial_guess, const IcpParams& params) {
+  if (source.empty() || target.empty()) throw std::invalid_argument("register_icp: an empty point set");
+  return register_icp(source, IcpTarget({target.begin(), target.end()}), initial_guess, params);
 }
 
 }  // namespace slat::perception::keyframe

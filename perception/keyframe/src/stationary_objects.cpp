@@ -24,24 +24,33 @@ StationaryObjectTerm from_similarity(double s) {
 
 }  // namespace
 
-StationaryObjectTerm stationary_object_term(std::span<const RobotPoint> keyframe, std::span<const RobotPoint> current,
+// Only the current frame's points are thinned: the keyframe's stay dense in
+// the k-d tree, so a point on the same line finds a neighbour close by and E
+// measures what changed, not how the two samplings fall.
+KeyframeLines::KeyframeLines(std::span<const RobotPoint> lines) {
+  if (!lines.empty()) target_.emplace(sampled(lines, 0));
+}
+
+StationaryObjectTerm stationary_object_term(const KeyframeLines& keyframe, std::span<const RobotPoint> current,
                                             const core::OdometryDelta& odometry_since_keyframe,
                                             const StationaryObjectParams& params) {
-  // Only the current frame's points are thinned: the keyframe's stay dense
-  // in the k-d tree, so a point on the same line finds a neighbour close by
-  // and E measures what changed, not how the two samplings fall.
-  const auto target = sampled(keyframe, 0);
   const auto source = sampled(current, params.icp.downsample_cell_mm);
   const auto min_points = static_cast<std::size_t>(params.min_points);
-  const bool keyframe_has = target.size() >= min_points;
+  const bool keyframe_has = keyframe.size() >= min_points;
   const bool current_has = source.size() >= min_points;
   if (!keyframe_has || !current_has) return from_similarity(keyframe_has == current_has ? 1.0 : 0.0);
 
-  const auto icp = register_icp(source, target, odometry_since_keyframe.to_isometry(), params.icp);
+  const auto icp = register_icp(source, *keyframe.target(), odometry_since_keyframe.to_isometry(), params.icp);
   auto term = from_similarity(std::exp(-params.c * icp.mean_absolute_error_mm));  // eq. 4.8
   term.icp_error_mm = icp.mean_absolute_error_mm;
   term.icp_iterations = icp.iterations;
   return term;
+}
+
+StationaryObjectTerm stationary_object_term(std::span<const RobotPoint> keyframe, std::span<const RobotPoint> current,
+                                            const core::OdometryDelta& odometry_since_keyframe,
+                                            const StationaryObjectParams& params) {
+  return stationary_object_term(KeyframeLines(keyframe), current, odometry_since_keyframe, params);
 }
 
 }  // namespace slat::perception::keyframe

@@ -3,6 +3,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <optional>
+
 #include "slat/perception/keyframe/baselines.hpp"
 #include "slat/perception/keyframe/gate.hpp"
 
@@ -182,4 +184,35 @@ TEST(Baselines, OrbTracksTheSameImageAndLosesAnother) {
   EXPECT_TRUE(gate->decide(f).keyframe) << "after max_frames";
   GateFrame no_image;
   EXPECT_THROW(gate->decide(no_image), std::invalid_argument);
+}
+
+TEST(Gate, TheGateScoresEachFrameLikeEntropyScoreAgainstItsKeyframe) {
+  // The gate keeps its keyframe's k-d tree and line normals; every decision
+  // must be what a one-off entropy_score against the keyframe's candidates gives.
+  GateParams p;
+  p.entropy.threshold.tau = 0.3;
+  auto gate = make_gate(p);
+  std::optional<GateContent> keyframe;
+  int keyframes = 0;
+  for (int i = 0; i < 12; ++i) {
+    const auto lines = a_line(2000 - 25.0 * i + (i % 4 == 3 ? 300 : 0));
+    const std::vector<RobotPoint> robots{{1500.0 + 10 * i, 300}, {2500, -900.0 + 90 * i}};
+    const OdometryPose odometry(25.0 * i, 0, 0.002 * i);
+    const auto frame = frame_of(robots, lines, odometry);
+    const auto s = gate->decide(frame);
+    if (keyframe) {
+      const auto expected = entropy_score(*keyframe, frame, p.entropy);
+      EXPECT_EQ(s.keyframe, expected.keyframe) << "frame " << i;
+      EXPECT_EQ(s.utility, expected.utility) << "frame " << i;
+      EXPECT_EQ(s.h_mo, expected.h_mo) << "frame " << i;
+      EXPECT_EQ(s.h_so, expected.h_so) << "frame " << i;
+      EXPECT_EQ(s.stationary.icp_error_mm, expected.stationary.icp_error_mm) << "frame " << i;
+    }
+    if (s.keyframe) {
+      keyframe = GateContent{robots, lines, odometry};
+      ++keyframes;
+    }
+  }
+  EXPECT_GT(keyframes, 1);  // the reference changed on the way
+  EXPECT_LT(keyframes, 12);
 }

@@ -1,7 +1,9 @@
 // The stationary-object term (thesis §4.3): ICP on known transforms, eq. 4.8-4.9.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "slat/perception/keyframe/icp.hpp"
 #include "slat/perception/keyframe/stationary_objects.hpp"
@@ -112,4 +114,61 @@ TEST(StationaryObjects, MissingLinePointsOnOneSideMeanTheFramesDiffer) {
   EXPECT_EQ(term.similarity, 1.0);
   EXPECT_EQ(term.entropy, 0.0);
   EXPECT_FALSE(term.icp_error_mm.has_value());
+}
+
+TEST(Icp, ATargetFindsTheNearestPoint) {
+  const auto points = field_lines();
+  const IcpTarget target(points);
+  ASSERT_EQ(target.size(), points.size());
+  for (const Eigen::Vector2d& query : {Eigen::Vector2d(1990, 13), Eigen::Vector2d(1200, 310), Eigen::Vector2d(-400, 0),
+                                       Eigen::Vector2d(1401, -653), Eigen::Vector2d(1401, -650)}) {
+    double best = (points[0] - query).squaredNorm();
+    for (const auto& p : points) best = std::min(best, (p - query).squaredNorm());
+    const auto n = target.nearest(query);
+    ASSERT_LT(n.index, points.size());
+    EXPECT_DOUBLE_EQ((points[n.index] - query).squaredNorm(), best);  // one of them where two are as near
+    EXPECT_DOUBLE_EQ(n.squared_distance, best);
+  }
+  // The long line across: its normal is along x.
+  ASSERT_TRUE(target.normal(10).has_value());
+  EXPECT_NEAR(std::abs(target.normal(10)->x()), 1.0, 1e-9);
+  EXPECT_THROW(IcpTarget({}), std::invalid_argument);
+}
+
+TEST(Icp, ATargetBuiltOnceRegistersLikeAOneOffRegistration) {
+  // The gate keeps the keyframe's target and registers every later frame
+  // onto it: the same results as building the target for each frame.
+  const auto points = field_lines();
+  const IcpTarget target(points);
+  for (const auto& truth : {transform(40, -30, 0.04), transform(-120, 60, -0.1), transform(0, 0, 0)}) {
+    std::vector<Eigen::Vector2d> source;
+    for (const auto& p : points) source.push_back(truth.inverse() * p);
+    for (double x = 500; x <= 1500; x += 40) source.emplace_back(x, 1200);  // and a line the keyframe lacks
+    const auto cached = register_icp(source, target, Eigen::Isometry2d::Identity(), {});
+    const auto one_off = register_icp(source, points, Eigen::Isometry2d::Identity(), {});
+    EXPECT_EQ(cached.mean_absolute_error_mm, one_off.mean_absolute_error_mm);
+    EXPECT_EQ(cached.iterations, one_off.iterations);
+    EXPECT_EQ(cached.target_from_source.matrix(), one_off.target_from_source.matrix());
+  }
+}
+
+TEST(StationaryObjects, KeyframeLinesPreparedOnceGiveTheSameTerm) {
+  const auto world = field_lines();
+  const auto keyframe = as_robot_points(world);
+  const KeyframeLines prepared(keyframe);
+  EXPECT_EQ(prepared.size(), keyframe.size());
+  for (const core::OdometryDelta walked : {core::OdometryDelta(300, 50, 0.3), core::OdometryDelta(40, 0, 0.05)}) {
+    std::vector<Eigen::Vector2d> seen_now;
+    for (const auto& p : world) seen_now.push_back(walked.to_isometry().inverse() * p);
+    const auto current = as_robot_points(seen_now);
+    const auto a = stationary_object_term(prepared, current, walked, {});
+    const auto b = stationary_object_term(keyframe, current, walked, {});
+    EXPECT_EQ(a.icp_error_mm, b.icp_error_mm);
+    EXPECT_EQ(a.entropy, b.entropy);
+    EXPECT_EQ(a.icp_iterations, b.icp_iterations);
+  }
+  const std::vector<RobotPoint> none;
+  EXPECT_EQ(KeyframeLines(none).size(), 0u);
+  EXPECT_FALSE(KeyframeLines(none).target().has_value());
+  EXPECT_EQ(stationary_object_term(KeyframeLines(none), keyframe, {}, {}).similarity, 0.0);
 }

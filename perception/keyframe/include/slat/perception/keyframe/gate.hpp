@@ -60,7 +60,19 @@ struct GateScore {
   int frames_since_keyframe = 0;
 };
 
+/// A keyframe as the entropy gate keeps it: its candidates and its line
+/// points prepared for registration (k-d tree and line normals), built once
+/// when the keyframe is taken and reused for every frame scored against it.
+struct KeyframeReference {
+  explicit KeyframeReference(GateContent keyframe);
+  GateContent content;
+  KeyframeLines lines;  // of content.lines
+};
+
 /// Eq. 3.1 and its weighting for one frame against a keyframe (no state).
+GateScore entropy_score(const KeyframeReference& keyframe, const GateFrame& current, const EntropyGateParams& params);
+
+/// The same for a one-off comparison: prepares the keyframe first.
 GateScore entropy_score(const GateContent& keyframe, const GateFrame& current, const EntropyGateParams& params);
 
 /// lambda (end of §4.3): 0 when the robot has not moved since the keyframe,

@@ -9,6 +9,9 @@
 // point-to-plane in 3D); elsewhere it is the distance to the neighbour.
 #include <Eigen/Geometry>
 
+#include <cstddef>
+#include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -33,8 +36,42 @@ struct IcpResult {
 /// One point per occupied cell (the first one seen), order kept.
 std::vector<Eigen::Vector2d> downsample(std::span<const Eigen::Vector2d> points, double cell_mm);
 
-/// Registers source onto target from the initial guess. Both must hold at
-/// least one point.
+/// The keyframe's side of the registration: its points, their k-d tree and,
+/// where a point's 6 nearest neighbours form a line, that line's normal.
+/// None of it depends on the frame registered onto it, so a gate builds it
+/// once when it takes a keyframe and registers every later frame onto the
+/// same target. Movable, not copyable (the tree refers to the points).
+class IcpTarget {
+ public:
+  /// At least one point.
+  explicit IcpTarget(std::vector<Eigen::Vector2d> points);
+  IcpTarget(IcpTarget&&) noexcept;
+  IcpTarget& operator=(IcpTarget&&) noexcept;
+  ~IcpTarget();
+
+  std::span<const Eigen::Vector2d> points() const;
+  std::size_t size() const { return points().size(); }
+  /// The line normal at point i, if its neighbourhood is a line.
+  const std::optional<Eigen::Vector2d>& normal(std::size_t i) const;
+
+  struct Nearest {
+    std::size_t index = 0;
+    double squared_distance = 0;
+  };
+  Nearest nearest(const Eigen::Vector2d& query) const;
+
+ private:
+  struct Index;
+  std::unique_ptr<Index> index_;
+};
+
+/// Registers source onto the target from the initial guess. Source must
+/// hold at least one point.
+IcpResult register_icp(std::span<const Eigen::Vector2d> source, const IcpTarget& target,
+                       const Eigen::Isometry2d& initial_guess, const IcpParams& params);
+
+/// The same for a one-off registration: builds the target from its points
+/// (both sets must hold at least one point).
 IcpResult register_icp(std::span<const Eigen::Vector2d> source, std::span<const Eigen::Vector2d> target,
                        const Eigen::Isometry2d& initial_guess, const IcpParams& params);
 
