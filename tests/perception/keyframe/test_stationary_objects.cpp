@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 #include "slat/perception/keyframe/icp.hpp"
@@ -171,4 +173,56 @@ TEST(StationaryObjects, KeyframeLinesPreparedOnceGiveTheSameTerm) {
   EXPECT_EQ(KeyframeLines(none).size(), 0u);
   EXPECT_FALSE(KeyframeLines(none).target().has_value());
   EXPECT_EQ(stationary_object_term(KeyframeLines(none), keyframe, {}, {}).similarity, 0.0);
+}
+
+TEST(Icp, ABoundOnlySpeedsTheNearestPointsUp) {
+  const auto points = field_lines();
+  const IcpTarget target(points);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> x(600, 2200), y(-1600, 1600), scale(1.0, 3.0);
+  for (int q = 0; q < 200; ++q) {
+    const Eigen::Vector2d query(x(rng), y(rng));
+    std::array<std::size_t, 3> index{}, bounded_index{};
+    std::array<double, 3> squared{}, bounded_squared{};
+    ASSERT_EQ(target.nearest(query, index, squared), 3u);
+    EXPECT_EQ(index[0], target.nearest(query).index);
+    // A bound at or above the third distance, and one too tight (then the search runs unbounded).
+    for (const double bound : {squared[2], squared[2] * scale(rng), squared[0] * 0.5}) {
+      ASSERT_EQ(target.nearest(query, bounded_index, bounded_squared, bound), 3u);
+      EXPECT_EQ(bounded_index, index);
+      EXPECT_EQ(bounded_squared, squared);
+    }
+  }
+}
+
+TEST(Icp, TheNeighboursItReusesAreTheTrees) {
+  // ICP asks the tree again only where a point's nearest keyframe point may
+  // have changed. Its error must be what every point's nearest point, asked
+  // of the tree, gives at the transform it returns.
+  auto points = field_lines();
+  points.push_back(points[10]);  // a duplicate: ties
+  const IcpTarget target(points);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> jitter(-15, 15), shift(-150, 150), turn(-0.15, 0.15);
+  const IcpParams params;
+  for (int c = 0; c < 40; ++c) {
+    const auto truth = c == 0 ? transform(0, 0, 0) : transform(shift(rng), shift(rng), turn(rng));
+    std::vector<Eigen::Vector2d> source;
+    for (std::size_t i = 0; i < points.size(); i += 3) {
+      source.push_back(truth.inverse() * (points[i] + Eigen::Vector2d(jitter(rng), jitter(rng))));
+    }
+    for (double x = 500; x <= 1500; x += 40) source.emplace_back(x, 1200);
+    const auto result = register_icp(source, target, Eigen::Isometry2d::Identity(), params);
+    EXPECT_GE(result.iterations, 1);
+    double error_sum = 0;
+    for (const auto& p : source) {
+      const Eigen::Vector2d m = result.target_from_source * p;
+      const auto n = target.nearest(m);
+      const Eigen::Vector2d offset = m - points[n.index];
+      const auto& normal = target.normal(n.index);
+      const bool on_line = normal && std::sqrt(n.squared_distance) <= params.line_neighbourhood_mm;
+      error_sum += on_line ? std::abs(offset.dot(*normal)) : offset.norm();
+    }
+    EXPECT_EQ(result.mean_absolute_error_mm, error_sum / static_cast<double>(source.size()));
+  }
 }

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include <cstddef>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -59,6 +60,12 @@ class IcpTarget {
     double squared_distance = 0;
   };
   Nearest nearest(const Eigen::Vector2d& query) const;
+  /// The index.size() nearest points, nearest first (the first as the
+  /// one-point query finds it); returns how many (fewer when the target holds
+  /// fewer points). A finite bound_squared, known to be at least the squared
+  /// distance of the index.size()-th nearest point, only speeds the search up.
+  std::size_t nearest(const Eigen::Vector2d& query, std::span<std::size_t> index, std::span<double> squared_distance,
+                      double bound_squared = std::numeric_limits<double>::infinity()) const;
 
  private:
   struct Index;
