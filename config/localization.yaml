@@ -32,6 +32,8 @@ tracks:                       # log-odds track management
   max_position_sigma_mm: 1500 # lost: marginalised out
   max_tracks: 10
   new_track_min_distance_mm: 500  # no new track this close to an existing one
+  goal_post_exclusion_mm: 400     # robot detections this close to a goal (posts to net) start no track
+  field_margin_mm: 400            # nor those further than this beyond the field lines
   view_half_angle_rad: 0.5    # the camera's view when the caller gives none
   view_max_range_mm: 4500
 
@@ -89,3 +91,5 @@ initial_poses:                # own team's field frame
   penalty_return_x_mm: -3200
   penalty_return_sigma_mm: 300
   penalty_return_sigma_rad: 0.2
+  known_start_sigma_mm: 100   # slat-perception --start-pose (a scenario's known start)
+  known_start_sigma_rad: 0.05

@@ -14,6 +14,7 @@ add_subdirectory(localization)
 add_subdirectory(keyframe)
 
 slat_executable(slat-perception
-  SOURCES src/main.cpp
+  SOURCES src/main.cpp src/localization_stage.cpp
   DEPS slat::perception_camera slat::perception_frames slat::perception_preprocessing
-       slat::perception_detection slat::perception_team slat::perception_keyframe slat::runtime slat::motion)
+       slat::perception_detection slat::perception_team slat::perception_keyframe
+       slat::perception_localization slat::runtime slat::motion slat::net_types)

@@ -1,6 +1,13 @@
 // slat-behavior: the first form of behavior. It runs the scripted role: the
-// robot follows its waypoints from the scenario, from where it believes it
-// is (start pose plus odometry until localization lands).
+// robot follows its waypoints from the scenario by dead reckoning (the start
+// pose moved by the odometry), as the walkers of the thesis's experiments
+// walked their paths: so every run of a scenario walks the same path, whatever
+// the keyframe gate and localization do, and runs compare fairly. Its status
+// reports localization's own pose from the perception board as the believed
+// pose (dead reckoning while there is none).
+//
+// reads:  motion board (state), perception board (world: the own pose)
+// writes: behavior board (request, status)
 #include <cstring>
 
 #include <spdlog/spdlog.h>
@@ -8,6 +15,7 @@
 #include "slat/behavior/board.hpp"
 #include "slat/behavior/scenario_role.hpp"
 #include "slat/motion/board.hpp"
+#include "slat/perception/board.hpp"
 #include "slat/runtime/process.hpp"
 
 using namespace slat;
@@ -15,9 +23,9 @@ using namespace slat;
 namespace {
 
 /// Dead reckoning: the start pose moved by the odometry since the first sample.
-class BelievedPose {
+class DeadReckoning {
  public:
-  explicit BelievedPose(core::RobotPose start) : start_(start) {}
+  explicit DeadReckoning(core::RobotPose start) : start_(start) {}
   core::RobotPose update(const core::Pose2D<core::OdometryFrame, core::RobotFrame>& odometry) {
     if (!first_) first_ = odometry;
     return start_ * (first_->inverse() * odometry);
@@ -26,6 +34,31 @@ class BelievedPose {
  private:
   core::RobotPose start_;
   std::optional<core::Pose2D<core::OdometryFrame, core::RobotFrame>> first_;
+};
+
+/// Localization's own pose from the perception board, when it has one.
+class LocalizedPose {
+ public:
+  explicit LocalizedPose(runtime::Context& ctx) : perception_board_(ctx.board(std::string(perception::kBoard))) {}
+
+  std::optional<core::RobotPose> read() {
+    if (!perception_) {
+      try {
+        perception_ = shm::BoardReader::open(perception_board_, perception::board_layout());
+      } catch (const shm::BoardNotFound&) {
+        return std::nullopt;  // perception is not (yet) running
+      }
+      world_ = perception_->latest<perception::WorldModel>("world");
+    }
+    const auto world = world_.read();
+    if (!world || !world->value.own.valid) return std::nullopt;
+    return world->value.own.pose;
+  }
+
+ private:
+  shm::BoardName perception_board_;
+  std::optional<shm::BoardReader> perception_;
+  shm::EntryReader<perception::WorldModel> world_;
 };
 
 void copy_text(char* out, std::size_t size, const char* text) {
@@ -63,12 +96,13 @@ int main(int argc, char** argv) {
     const auto motion_state = motion_board->latest<motion::MotionState>("state");
 
     behavior::ScriptFollower follower(me ? me->script : behavior::Script{});
-    BelievedPose believed(me ? me->start : core::RobotPose{});
+    DeadReckoning dead_reckoning(me ? me->start : core::RobotPose{});
+    LocalizedPose localized(ctx);
 
     ctx.run_periodic(rate_hz, runtime::Phase::behavior, [&] {
       const auto state = motion_state.read();
       if (!state) return;  // motion has not written yet
-      const auto pose = believed.update(state->value.sample.odometry);
+      const auto pose = dead_reckoning.update(state->value.sample.odometry);
       const double t = core::to_seconds(ctx.now());
       const auto request = follower.step(pose, t);
       request_out.write(request, ctx.now());
@@ -77,7 +111,7 @@ int main(int argc, char** argv) {
       copy_text(status.role, sizeof status.role, me ? "scripted" : "idle");
       copy_text(status.state, sizeof status.state, follower.state_name());
       status.target = follower.target(pose);
-      status.believed_pose = pose;
+      status.believed_pose = localized.read().value_or(pose);
       status.waypoint = static_cast<std::uint32_t>(follower.index());
       status.finished = follower.finished() ? 1 : 0;
       status_out.write(status, ctx.now());

@@ -1,15 +1,21 @@
 // slat-perception: per camera frame, the camera model at the frame's time,
 // image preprocessing, the keyframe gate, and (on keyframes) object
-// detection; everything goes to the perception board.
+// detection, and localization (odometry prediction every frame, the
+// measurement update on keyframes and teammates' messages); everything goes
+// to the perception board.
 //
-// reads:  camera board (or V4L2, or an image folder), motion board (history)
+// reads:  camera board (or V4L2, or an image folder), motion board (history),
+//         team board (teammates' messages, GameController state)
 // writes: perception board (frame, camera_matrix, boundary, lines, moving,
-//         keyframe, detections, timing, outgoing)
+//         keyframe, detections, world, timing, outgoing)
 #include <spdlog/spdlog.h>
 
 #include <opencv2/core.hpp>
 
 #include <chrono>
+#include <cmath>
+
+#include "localization_stage.hpp"
 
 #include "slat/core/nao_kinematics.hpp"
 #include "slat/motion/board.hpp"
@@ -35,7 +41,13 @@ struct Options {
   std::filesystem::path folder;
   // Folder frames have no motion board: the body they were taken with.
   double head_yaw = 0, head_pitch = 0, torso_roll = 0, torso_pitch = 0;
+  std::vector<double> start_pose;  // x_mm, y_mm, heading_deg (field frame); empty: from the game state
 };
+
+std::optional<core::RobotPose> start_pose_of(const Options& o) {
+  if (o.start_pose.empty()) return std::nullopt;
+  return core::RobotPose(o.start_pose[0], o.start_pose[1], core::deg_to_rad(o.start_pose[2]));
+}
 
 float ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<float, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -100,7 +112,8 @@ class Pipeline {
         detection_params_(perception::detection::DetectionParams::load(ctx.config_dir())),
         gate_params_(perception::keyframe::load_gate_params(ctx.config_dir())),
         gate_(perception::keyframe::make_gate(gate_params_)),
-        detections_(std::make_unique<perception::Detections>()) {
+        detections_(std::make_unique<perception::Detections>()),
+        localization_(ctx, board_, start_pose_of(o)) {
     ctx.attach(board_);
     frame_out_ = board_.latest<perception::FrameInfo>("frame");
     camera_out_ = board_.latest<perception::CameraMatrix>("camera_matrix");
@@ -159,6 +172,10 @@ class Pipeline {
     }
     timing.preprocessing_ms = ms_since(preprocessing_start);
 
+    const auto prediction_start = std::chrono::steady_clock::now();
+    localization_.frame(image.stamp_ns, body->odometry);
+    timing.localization_ms = ms_since(prediction_start);
+
     const auto gate_start = std::chrono::steady_clock::now();
     const auto score = gate(image, *body);
     timing.gate_ms = ms_since(gate_start);
@@ -175,6 +192,11 @@ class Pipeline {
       ++unusable_;  // the ring slot was reused while we worked on it: drop the results
       return;
     }
+    if (score.keyframe) {
+      const auto update_start = std::chrono::steady_clock::now();
+      localization_.keyframe(image.stamp_ns, *detections_, view_of(*body, intrinsics));
+      timing.localization_ms += ms_since(update_start);
+    }
     info.dropped = source_->dropped() + unusable_;
     timing.total_ms = ms_since(start);
     camera_out_.write(preprocessed_.camera_matrix, image.stamp_ns);
@@ -187,6 +209,7 @@ class Pipeline {
       detections_out_.write(*detections_, image.stamp_ns);
       write_team_message(*body, image.stamp_ns, score.utility);
     }
+    localization_.publish(image.stamp_ns);
     timing_out_.write(timing, image.stamp_ns);
     frame_out_.write(info, image.stamp_ns);  // last: readers take it as "this frame is complete"
   }
@@ -251,7 +274,17 @@ class Pipeline {
     std::optional<core::OdometryDelta> moved;
     if (last_message_odometry_) moved = last_message_odometry_->inverse() * body.odometry;
     last_message_odometry_ = body.odometry;
-    outgoing_out_.write(perception::team_message(*detections_, stamp, moved, utility), stamp);
+    outgoing_out_.write(perception::team_message(*detections_, stamp, moved, utility, localization_.world().own),
+                        stamp);
+  }
+
+  /// What the camera covered: its horizontal field of view around the head's yaw.
+  perception::localization::ViewCone view_of(const motion::MotionSample& body,
+                                             const core::CameraIntrinsics& intrinsics) const {
+    auto view = localization_.default_view();
+    view.centre_bearing_rad = body.head_yaw;
+    view.half_angle_rad = std::atan2(0.5 * intrinsics.width, intrinsics.fx);
+    return view;
   }
 
   core::CameraConfig cameras_;
@@ -269,6 +302,7 @@ class Pipeline {
   perception::keyframe::GateFrame gate_frame_;  // the last frame the gate saw
   std::uint64_t last_keyframe_number_ = 0;
   std::unique_ptr<perception::Detections> detections_;  // 10 KB: not on the stack
+  perception::LocalizationStage localization_;
   std::optional<perception::Frame> pending_;
   shm::EntryWriter<perception::FrameInfo> frame_out_;
   shm::EntryWriter<perception::CameraMatrix> camera_out_;
@@ -301,6 +335,9 @@ int main(int argc, char** argv) {
   cli.add_option("--head-pitch", o.head_pitch, "folder frames: HeadPitch (rad)");
   cli.add_option("--torso-roll", o.torso_roll, "folder frames: torso roll (rad)");
   cli.add_option("--torso-pitch", o.torso_pitch, "folder frames: torso pitch (rad)");
+  cli.add_option("--start-pose", o.start_pose,
+                 "known start pose X_MM Y_MM HEADING_DEG (field frame); default: from the game state")
+      ->expected(3);
   return process.run(argc, argv, [&](runtime::Context& ctx) {
     if (o.source == "folder" && o.folder.empty()) throw std::invalid_argument("--source folder needs --folder");
     Pipeline pipeline(ctx, o);

@@ -13,7 +13,6 @@
 #include <map>
 
 #include "slat/core/nao_kinematics.hpp"
-#include "slat/behavior/board.hpp"
 #include "slat/motion/board.hpp"
 #include "slat/perception/board.hpp"
 #include "slat/runtime/process.hpp"
@@ -75,13 +74,13 @@ struct StackRobot {
   std::optional<motion::MotionState> latest;
   double next_frame_s = 0;  // staggered per robot: one render per tick at most
   double last_head_yaw = 0;
-  // What the robot itself believes and decides, recorded for the run folder.
-  std::optional<shm::BoardReader> behavior_reader;
-  std::optional<shm::EntryReader<behavior::BehaviorStatus>> behavior_status;
-  std::uint64_t behavior_seen = 0;
+  // What the robot itself perceives and believes, recorded for the run folder.
   std::unique_ptr<sim::TumWriter> estimate_tum;
+  std::ofstream world_log;
   std::optional<shm::BoardReader> perception_reader;
   std::optional<shm::EntryReader<perception::FrameInfo>> perception_frame;
+  std::optional<shm::EntryReader<perception::WorldModel>> world;
+  std::optional<shm::EntryReader<perception::StageTiming>> timing;
   std::optional<shm::EntryReader<perception::KeyframeStatus>> gate_status;
   std::optional<shm::EntryReader<perception::LineCandidates>> gate_lines;
   std::optional<shm::EntryReader<perception::MovingObjectCandidates>> gate_moving;
@@ -188,6 +187,7 @@ class Simulation {
     s.odometry_tum = std::make_unique<sim::TumWriter>(options_.out / "odometry" / ("robot_" + id + ".tum"));
     s.estimate_tum = std::make_unique<sim::TumWriter>(options_.out / "estimate" / ("robot_" + id + ".tum"));
     s.keyframes.open(options_.out / "keyframes" / ("robot_" + id + ".jsonl"));
+    s.world_log.open(options_.out / "estimate" / ("world_" + id + ".jsonl"));
     stack_.push_back(std::move(s));
     for (const auto& kind : options_.expect) {
       AckWait w{phase_of(kind), kind, std::nullopt, {}};
@@ -254,22 +254,10 @@ class Simulation {
     }
   }
 
-  /// The robot's own estimate (behavior's believed pose) and the perception
-  /// gate's decision per frame.
+  /// Per perception frame: the gate's decision and localization's world
+  /// model (the own pose also as TUM, for the trajectory tools).
   void record_robot(StackRobot& s, double t) {
     const auto& robot = world_.robots()[s.index].config;
-    if (ensure_open(s.behavior_reader, [&] {
-          return shm::BoardReader::open(ctx_.board(std::string(behavior::kBoard), robot.team, robot.player),
-                                        behavior::board_layout());
-        })) {
-      if (!s.behavior_status) s.behavior_status = s.behavior_reader->latest<behavior::BehaviorStatus>("status");
-      if (s.behavior_status->version() > s.behavior_seen) {
-        if (const auto status = s.behavior_status->read()) {
-          s.behavior_seen = status->info.version;
-          s.estimate_tum->write(t, status->value.believed_pose);
-        }
-      }
-    }
     if (ensure_open(s.perception_reader, [&] {
           return shm::BoardReader::open(ctx_.board(std::string(perception::kBoard), robot.team, robot.player),
                                         perception::board_layout());
@@ -279,11 +267,14 @@ class Simulation {
         s.gate_status = s.perception_reader->latest<perception::KeyframeStatus>("keyframe");
         s.gate_lines = s.perception_reader->latest<perception::LineCandidates>("lines");
         s.gate_moving = s.perception_reader->latest<perception::MovingObjectCandidates>("moving");
+        s.world = s.perception_reader->latest<perception::WorldModel>("world");
+        s.timing = s.perception_reader->latest<perception::StageTiming>("timing");
       }
       if (s.perception_frame->version() > s.perception_seen) {
         if (const auto frame = s.perception_frame->read()) {
           s.perception_seen = frame->info.version;
           s.keyframes << gate_record(s, t, frame->value).dump() << '\n';
+          record_world(s, t, frame->value);
         }
       }
     }
@@ -302,6 +293,9 @@ class Simulation {
     if (!status || status->value.frame_number != frame.frame_number) return record;
     record["gate"] = shm::to_json_value(status->value);
     const auto same_frame = [&](const auto& entry) { return entry && entry->info.stamp_ns == frame.stamp_ns; };
+    if (const auto timing = s.timing->read(); same_frame(timing)) {
+      record["ms"] = shm::to_json_value(timing->value);  // perception's cost of the frame, per stage
+    }
     const auto round_mm = [](const auto& p) { return nlohmann::json{std::round(p.x), std::round(p.y)}; };
     if (const auto moving = s.gate_moving->read(); same_frame(moving)) {
       auto& out = record["moving"] = nlohmann::json::array();
@@ -317,6 +311,51 @@ class Simulation {
       }
     }
     return record;
+  }
+
+  /// estimate/world_T_P.jsonl: localization's world model of the frame
+  /// (own pose, teammates, tracks, ball, hypotheses), and the own pose in
+  /// estimate/robot_T_P.tum.
+  void record_world(StackRobot& s, double t, const perception::FrameInfo& frame) {
+    const auto world = s.world->read();
+    if (!world || world->info.stamp_ns != frame.stamp_ns || !world->value.own.valid) return;
+    const auto& w = world->value;
+    // A robot localizes in its own team's field frame; team 2 plays the
+    // other way, so its poses turn by pi about the centre into the sim's.
+    const double flip = world_.robots()[s.index].config.team == 2 ? -1.0 : 1.0;
+    const auto to_field = [&](const core::RobotPose& p) {
+      return core::RobotPose(flip * p.x(), flip * p.y(), p.theta() + (flip < 0 ? core::kPi : 0.0));
+    };
+    const auto point = [&](const perception::FieldPoint& p) {
+      return nlohmann::json{std::round(flip * p.x), std::round(flip * p.y)};
+    };
+    s.estimate_tum->write(t, to_field(w.own.pose));
+    const auto pose = [&](const core::RobotPose& field_pose) {
+      const auto p = to_field(field_pose);
+      return nlohmann::json{std::round(p.x()), std::round(p.y()), std::round(p.theta() * 1e4) / 1e4};
+    };
+    nlohmann::json record{{"t", std::round(t * 1000) / 1000},
+                          {"keyframe", frame.keyframe},
+                          {"own", pose(w.own.pose)},
+                          {"own_sigma_mm", std::round(std::sqrt(w.own.covariance[0] + w.own.covariance[4]))},
+                          {"hypotheses", w.hypothesis_count},
+                          {"nis_per_dof", w.statistics.last_keyframe_nis_per_dof}};
+    auto& mates = record["teammates"] = nlohmann::json::array();
+    for (const auto& m : w.teammates) {
+      if (m.valid) mates.push_back({{"player", m.player}, {"pose", pose(m.pose)}});
+    }
+    auto& tracks = record["tracks"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < std::min<std::size_t>(w.track_count, w.tracks.size()); ++i) {
+      const auto& k = w.tracks[i];
+      tracks.push_back({{"id", k.id},
+                        {"team", k.team},
+                        {"position", point(k.position)}});
+    }
+    if (w.ball.valid) {
+      record["ball"] = {{"position", point(w.ball.position)},
+                        {"age_s", std::round(core::to_seconds(w.stamp_ns - w.ball.last_seen_ns) * 1000) / 1000}};
+    }
+    s.world_log << record.dump() << '\n';
   }
 
   void write_odometry(StackRobot& s, double t, double dt_s) {

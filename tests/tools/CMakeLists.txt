@@ -11,3 +11,10 @@ slat_test(test_keyframe_tool
   DEPS nlohmann_json::nlohmann_json
   LABELS process)
 add_dependencies(test_keyframe_tool slat-keyframe)
+
+# slat-eval: the trajectory metrics against hand-computed values, and the program.
+slat_test(test_eval
+  SOURCES test_eval.cpp
+  DEPS slat::eval nlohmann_json::nlohmann_json
+  LABELS process)
+add_dependencies(test_eval slat-eval)

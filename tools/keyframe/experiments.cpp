@@ -16,14 +16,11 @@ using perception::keyframe::GateParams;
 
 const std::vector<double> kPredictedRanges{300, 600, 900, 1200, 1500, 1800};
 const std::vector<double> kTaus{0.5, 0.6, 0.7, 0.8, 0.9};
-constexpr int kEventWindowFrames = 60;  // 2 s at 30 fps
-constexpr int kEventLeadFrames = 10;
-
 bool is_moving_scenario(const std::string& name) { return name.rfind("fig51", 0) == 0; }
 
 std::vector<std::string> event_types(const std::string& name) {
-  if (is_moving_scenario(name)) return {"robot_enters", "robot_leaves", "robot_count_rises"};
-  return {"landmarks_change"};
+  if (is_moving_scenario(name)) return kMovingObjectEvents;
+  return kStationaryObjectEvents;
 }
 
 std::vector<bool> decisions(const std::vector<perception::keyframe::GateScore>& scores) {

@@ -54,6 +54,14 @@ std::vector<perception::keyframe::GateScore> replay(const std::vector<RecordedFr
 /// until the next event or `window_frames` frames after it, whichever comes
 /// first (thesis §5.2: a keyframe in the region after the event). A
 /// keyframe is explained when it lies in some event's window.
+/// The thesis's windows (§5.2) at 30 fps: 2 s after an event, 10 frames before.
+inline constexpr int kEventWindowFrames = 60;
+inline constexpr int kEventLeadFrames = 10;
+/// The events of the moving-object (Figure 5.1) and the stationary-object
+/// experiments, as slat-sim names them in events.json.
+inline const std::vector<std::string> kMovingObjectEvents{"robot_enters", "robot_leaves", "robot_count_rises"};
+inline const std::vector<std::string> kStationaryObjectEvents{"landmarks_change"};
+
 struct EventScore {
   int frames = 0;
   int keyframes = 0;

@@ -614,8 +614,11 @@ void Localizer::associate_robots(Hypothesis& h, const std::vector<Observation>& 
   };
   std::vector<Pair> pairs;
   for (std::size_t i = 0; i < n; ++i) {
-    if (obs[first + i].observer >= h.ekf.robot_count()) continue;
-    cands[i] = candidates(h, obs[first + i]);
+    const Observation& o = obs[first + i];
+    if (o.observer >= h.ekf.robot_count()) continue;
+    // Detections at a goal are the goal: they neither update a track nor start one.
+    if (!may_be_a_robot(on_field(h.ekf, o.observer, o.points[0]).position)) continue;
+    cands[i] = candidates(h, o);
     for (std::size_t c = 0; c < cands[i].size(); ++c) pairs.push_back({cands[i][c].innovation.log_likelihood(), i, c});
   }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.log_likelihood > b.log_likelihood; });
@@ -786,7 +789,29 @@ void Localizer::apply(Hypothesis& h, const Observation& o, const Candidate& c, c
   }
 }
 
+/// A goal (its posts, and the net behind them) looks like robots to
+/// detection: upright and not green. The world beyond the field border has
+/// no robots in play.
+bool Localizer::may_be_a_robot(const Eigen::Vector2d& at) const {
+  const auto& tp = params_.tracks;
+  const auto area = field_->field_area();
+  if (at.x() < area.x_min - tp.field_margin_mm || at.x() > area.x_max + tp.field_margin_mm ||
+      at.y() < area.y_min - tp.field_margin_mm || at.y() > area.y_max + tp.field_margin_mm) {
+    return false;
+  }
+  // Near a post, or in a goal behind its line (a keeper in front of it stays).
+  const auto& posts = field_->goal_posts();
+  for (const auto& post : posts) {
+    if (std::hypot(at.x() - post.position.x, at.y() - post.position.y) < tp.goal_post_exclusion_mm) return false;
+  }
+  const bool in_a_goal = std::abs(at.x()) > area.x_max && std::abs(at.y()) < std::abs(posts[0].position.y);
+  return !in_a_goal;
+}
+
 void Localizer::unassociated(Hypothesis& h, const Observation& o, core::Nanoseconds stamp) {
+  if (o.kind == Observation::Kind::robot && !may_be_a_robot(on_field(h.ekf, o.observer, o.points[0]).position)) {
+    return;  // the goal, not a robot
+  }
   if (o.kind == Observation::Kind::robot && o.team != own_jersey_) {
     // A new candidate: it starts a track (the same id in every hypothesis).
     if (h.tracks.size() >= params_.tracks.max_tracks) return;

@@ -63,6 +63,8 @@ void read_tracks(const ConfigNode& n, TrackParams& p) {
   positive(n, "max_position_sigma_mm", p.max_position_sigma_mm);
   positive(n, "max_tracks", p.max_tracks);
   non_negative(n, "new_track_min_distance_mm", p.new_track_min_distance_mm);
+  non_negative(n, "goal_post_exclusion_mm", p.goal_post_exclusion_mm);
+  non_negative(n, "field_margin_mm", p.field_margin_mm);
   p.view_half_angle_rad = n.get<double>("view_half_angle_rad", p.view_half_angle_rad,
                                         core::in_open(0.0, core::kPi));
   positive(n, "view_max_range_mm", p.view_max_range_mm);
@@ -143,6 +145,8 @@ void read_initial_poses(const ConfigNode& n, InitialPoseParams& p) {
   p.penalty_return_x_mm = n.get<double>("penalty_return_x_mm", p.penalty_return_x_mm);
   positive(n, "penalty_return_sigma_mm", p.penalty_return_sigma_mm);
   positive(n, "penalty_return_sigma_rad", p.penalty_return_sigma_rad);
+  positive(n, "known_start_sigma_mm", p.known_start_sigma_mm);
+  positive(n, "known_start_sigma_rad", p.known_start_sigma_rad);
 }
 
 template <class Params, class Reader>

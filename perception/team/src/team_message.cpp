@@ -38,7 +38,7 @@ net::RangeBearing wire(const RangeBearing& m, net::MeasurementKind kind, std::ui
 
 net::TeamMeasurement team_message(const Detections& d, core::Nanoseconds stamp_ns,
                                   const std::optional<core::OdometryDelta>& odometry_since_last,
-                                  double entropy) {
+                                  double entropy, const PoseEstimate& own) {
   net::TeamMeasurement m;
   m.stamp_ns = stamp_ns;
   if (odometry_since_last) {
@@ -46,8 +46,15 @@ net::TeamMeasurement team_message(const Detections& d, core::Nanoseconds stamp_n
     m.odom_dy_mm = odometry_since_last->y();
     m.odom_dtheta_rad = odometry_since_last->theta();
   }
-  m.pose_covariance = {kUnknownPositionVariance, 0, 0, 0, kUnknownPositionVariance, 0, 0, 0,
-                       kUnknownHeadingVariance};
+  if (own.valid) {
+    m.pose_x_mm = own.pose.x();
+    m.pose_y_mm = own.pose.y();
+    m.pose_theta_rad = own.pose.theta();
+    m.pose_covariance = own.covariance;
+  } else {
+    m.pose_covariance = {kUnknownPositionVariance, 0, 0, 0, kUnknownPositionVariance, 0, 0, 0,
+                         kUnknownHeadingVariance};
+  }
   m.keyframe = 1;
   m.entropy = entropy;
   // Landmarks first, then the closest lines, as many as the message holds.

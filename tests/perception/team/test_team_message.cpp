@@ -43,3 +43,17 @@ TEST(TeamMessage, FirstMessageHasNoOdometryAndFullListsAreCut) {
   EXPECT_DOUBLE_EQ(m.odom_dx_mm, 0);
   EXPECT_EQ(m.landmark_count, net::TeamMeasurement::kMaxLandmarks);
 }
+
+TEST(TeamMessage, CarriesTheOwnPoseEstimateOfLocalization) {
+  perception::PoseEstimate own;
+  own.valid = 1;
+  own.pose = core::RobotPose(-1200, 800, 0.5);
+  own.covariance = {2500, 10, 0, 10, 3600, 0, 0, 0, 0.01};
+  const auto m = perception::team_message(perception::Detections{}, 7, std::nullopt, 0.9, own);
+  EXPECT_DOUBLE_EQ(m.pose_x_mm, -1200);
+  EXPECT_DOUBLE_EQ(m.pose_y_mm, 800);
+  EXPECT_DOUBLE_EQ(m.pose_theta_rad, 0.5);
+  EXPECT_DOUBLE_EQ(m.pose_covariance[0], 2500);
+  EXPECT_DOUBLE_EQ(m.pose_covariance[4], 3600);
+  EXPECT_DOUBLE_EQ(m.pose_covariance[8], 0.01);
+}

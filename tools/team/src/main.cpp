@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -46,6 +47,7 @@ struct Options {
   double duration_s = 0;
   std::string log_level = "info";
   bool record_frames = false;
+  std::vector<std::string> without;  // robot processes not to start (net: self-localization alone)
 };
 
 fs::path own_bin_dir() { return fs::canonical("/proc/self/exe").parent_path(); }
@@ -88,10 +90,16 @@ struct Team {
   std::vector<std::string> robot_processes;  // kinds that exist here
 };
 
+core::RobotPose own_team_frame(int team, const core::RobotPose& field_pose) {
+  if (team != 2) return field_pose;
+  return core::RobotPose(-field_pose.x(), -field_pose.y(), core::normalize_angle(field_pose.theta() + core::kPi));
+}
+
 Team plan(const sim::Scenario& scenario, const Options& o, const fs::path& bin) {
   Team t;
   for (const auto& kind : kRobotProcesses) {
-    if (fs::exists(bin / ("slat-" + kind))) t.robot_processes.push_back(kind);
+    const bool left_out = std::find(o.without.begin(), o.without.end(), kind) != o.without.end();
+    if (!left_out && fs::exists(bin / ("slat-" + kind))) t.robot_processes.push_back(kind);
   }
   auto sim_args = common_args(bin / "slat-sim", o);
   sim_args.insert(sim_args.end(), {"--scenario", o.scenario.string(), "--out", o.out.string()});
@@ -107,6 +115,14 @@ Team plan(const sim::Scenario& scenario, const Options& o, const fs::path& bin) 
       args.insert(args.end(), {"--team", std::to_string(robot->team), "--player",
                                std::to_string(robot->player)});
       if (kind == "behavior") args.insert(args.end(), {"--scenario", o.scenario.string()});
+      if (kind == "perception") {
+        // Localization starts from the scenario's known start pose, as the
+        // thesis's experiments did, in the robot's own team's field frame
+        // (team 2 plays the other way: the pose turned by pi about the centre).
+        const auto start = own_team_frame(robot->team, robot->start);
+        args.insert(args.end(), {"--start-pose", fmt::format("{:.1f}", start.x()), fmt::format("{:.1f}", start.y()),
+                                 fmt::format("{:.3f}", core::rad_to_deg(start.theta()))});
+      }
       t.children.push_back(
           {kind + "-" + std::to_string(robot->team) + "-" + std::to_string(robot->player), args, true});
     }
@@ -195,6 +211,8 @@ int main(int argc, char** argv) {
   app.add_option("--duration", o.duration_s, "seconds to simulate (default: the scenario's)")
       ->check(CLI::Range(0.1, 3600.0));
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error")->capture_default_str();
+  app.add_option("--without", o.without, "robot processes not to start (e.g. net: no team communication)")
+      ->check(CLI::IsMember({"perception", "behavior", "net"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

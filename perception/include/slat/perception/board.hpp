@@ -6,6 +6,7 @@
 //   boundary, lines, moving - image preprocessing (the keyframe gate's inputs)
 //   keyframe       - KeyframeStatus: the gate's e_t, its terms and its decision
 //   detections     - object detection (keyframes only)
+//   world          - WorldModel: localization's own pose, teammates, tracks, ball (every frame)
 //   timing         - StageTiming: the cost of each stage on this frame
 //   outgoing       - net::TeamMeasurement: a new version per keyframe, for slat-net
 #include <cstdint>
@@ -14,6 +15,7 @@
 
 #include "slat/net/team_measurement.hpp"
 #include "slat/perception/representations.hpp"
+#include "slat/perception/world_model.hpp"
 #include "slat/runtime/process_stats.hpp"
 #include "slat/shm/board.hpp"
 
@@ -51,11 +53,12 @@ struct FrameInfo {
 
 struct StageTiming {
   static constexpr std::string_view kTypeName = "StageTiming";
-  static constexpr std::uint32_t kSchemaVersion = 1;
+  static constexpr std::uint32_t kSchemaVersion = 2;
   float camera_ms = 0;
   float preprocessing_ms = 0;
   float gate_ms = 0;
   float detection_ms = 0;
+  float localization_ms = 0;  // prediction, teammates' messages and (keyframes) the update
   float total_ms = 0;
   static constexpr auto fields() {
     using S = StageTiming;
@@ -63,6 +66,7 @@ struct StageTiming {
                       shm::field("preprocessing_ms", &S::preprocessing_ms),
                       shm::field("gate_ms", &S::gate_ms),
                       shm::field("detection_ms", &S::detection_ms),
+                      shm::field("localization_ms", &S::localization_ms),
                       shm::field("total_ms", &S::total_ms)};
   }
 };
@@ -153,6 +157,7 @@ inline shm::BoardLayout board_layout() {
       .latest<MovingObjectCandidates>("moving")
       .latest<KeyframeStatus>("keyframe")
       .latest<Detections>("detections")
+      .latest<WorldModel>("world")
       .latest<StageTiming>("timing")
       .latest<net::TeamMeasurement>(std::string(net::kOutgoingEntry));
   return runtime::with_runtime_entries(std::move(layout));

@@ -188,6 +188,7 @@ class Localizer {
   std::vector<Candidate> candidates(Hypothesis& h, const Observation& o) const;
   void apply(Hypothesis& h, const Observation& o, const Candidate& c, core::Nanoseconds stamp);
   void unassociated(Hypothesis& h, const Observation& o, core::Nanoseconds stamp);
+  bool may_be_a_robot(const Eigen::Vector2d& at) const;
   void manage_tracks(Hypothesis& h, double dt);
   void miss_unseen_tracks(Hypothesis& h, const ViewCone& view);
   void manage_hypotheses();

@@ -69,6 +69,10 @@ struct TrackParams {
   double max_position_sigma_mm = 1500.0;  ///< lost track: marginalised out
   std::size_t max_tracks = 10;
   double new_track_min_distance_mm = 500.0;  ///< no new track this close to an existing one
+  /// Robot detections at a goal post or beyond the field lines by more than
+  /// this are the map or the world beyond the field: they start no track.
+  double goal_post_exclusion_mm = 400.0;
+  double field_margin_mm = 400.0;
   double view_half_angle_rad = 0.5;   ///< default view cone (a NAO camera is ~61 deg wide)
   double view_max_range_mm = 4500.0;  ///< farther a robot need not be seen
 };
@@ -134,6 +138,9 @@ struct InitialPoseParams {
   double penalty_return_x_mm = -3200.0;
   double penalty_return_sigma_mm = 300.0;
   double penalty_return_sigma_rad = 0.2;
+  /// A start pose the caller knows (a scenario's, as in the thesis's experiments).
+  double known_start_sigma_mm = 100.0;
+  double known_start_sigma_rad = 0.05;
 };
 
 struct LocalizationParams {

@@ -1,0 +1,123 @@
+#include "localization_stage.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+namespace slat::perception {
+
+namespace {
+
+// GameControllerState::state
+constexpr std::uint8_t kStateInitial = 0;
+constexpr std::uint8_t kStateReady = 1;
+constexpr std::uint8_t kStateSet = 2;
+
+localization::Localizer make_localizer(runtime::Context& ctx, const core::FieldModel& field,
+                                       localization::InitialPoseParams& start_params) {
+  const auto params = localization::LocalizationParams::load(ctx.config_dir());
+  start_params = params.initial_poses;
+  // In the sim, team t wears jersey colour t (detection.yaml's jerseys[t - 1]).
+  const auto own_jersey = static_cast<std::uint8_t>(ctx.options().team);
+  return localization::Localizer(params, field, ctx.options().player, own_jersey);
+}
+
+}  // namespace
+
+LocalizationStage::LocalizationStage(runtime::Context& ctx, shm::BoardWriter& board,
+                                     std::optional<core::RobotPose> start)
+    : ctx_(ctx),
+      field_(core::FieldModel::load(ctx.config_dir())),
+      localizer_(make_localizer(ctx, field_, start_params_)),
+      start_(start) {
+  world_out_ = board.latest<WorldModel>("world");
+}
+
+void LocalizationStage::frame(core::Nanoseconds stamp,
+                              const core::Pose2D<core::OdometryFrame, core::RobotFrame>& odometry) {
+  follow_game_state(stamp);
+  if (!started_) {
+    if (start_) {
+      const double s = start_params_.known_start_sigma_mm;
+      const double r = start_params_.known_start_sigma_rad;
+      const Eigen::Matrix3d covariance = Eigen::Vector3d(s * s, s * s, r * r).asDiagonal();
+      localizer_.reset({{*start_, covariance}}, stamp);
+    } else {
+      localizer_.reset(localization::StartSituation::ready_sidelines, stamp);
+    }
+    started_ = true;
+  }
+  const core::OdometryDelta moved = last_odometry_ ? last_odometry_->inverse() * odometry : core::OdometryDelta();
+  last_odometry_ = odometry;
+  localizer_.predict(stamp, moved);
+  read_teammates();
+}
+
+void LocalizationStage::keyframe(core::Nanoseconds stamp, const Detections& detections,
+                                 const localization::ViewCone& view) {
+  localizer_.update_keyframe(stamp, detections, view);
+}
+
+void LocalizationStage::publish(core::Nanoseconds stamp) {
+  world_ = localizer_.world_model();
+  world_out_.write(world_, stamp);
+}
+
+bool LocalizationStage::open_team_board() {
+  if (team_board_) return true;
+  try {
+    team_board_ = shm::BoardReader::open(ctx_.board(std::string(net::kBoard)), net::board_layout());
+  } catch (const shm::BoardNotFound&) {
+    return false;  // slat-net is not (yet) running: localization goes on alone
+  }
+  teammates_in_ = team_board_->latest<net::TeamStatus>("teammates");
+  game_in_ = team_board_->latest<net::GameControllerState>("game");
+  return true;
+}
+
+void LocalizationStage::read_teammates() {
+  if (!open_team_board()) return;
+  const auto status = teammates_in_.read();
+  if (!status || status->info.version == teammates_seen_) return;
+  teammates_seen_ = status->info.version;
+  for (std::size_t i = 0; i < status->value.teammates.size(); ++i) {
+    const auto& mate = status->value.teammates[i];
+    // received counts the player's accepted messages: a new count is a new
+    // message (the localizer also drops repeats and out-of-order ones).
+    if (!mate.active || mate.received == teammates_.teammates[i].received) continue;
+    localizer_.add_teammate_message(mate.message);
+  }
+  teammates_ = status->value;
+}
+
+/// Restarts where the SPL rules put the robot: READY after INITIAL (the
+/// sidelines), SET without READY (a manual placement: the kick-off
+/// position), and the end of the robot's own penalty (a sideline).
+void LocalizationStage::follow_game_state(core::Nanoseconds stamp) {
+  if (!open_team_board()) return;
+  const auto game = game_in_.read();
+  if (!game || !game->value.valid) return;
+  const auto& gc = game->value;
+  const auto player = static_cast<std::size_t>(ctx_.options().player);
+  const std::uint8_t penalty =
+      player >= 1 && player <= gc.own_team().players.size() ? gc.own_team().players[player - 1].penalty : 0;
+  std::optional<localization::StartSituation> restart;
+  if (gc.state == kStateReady && last_game_state_ == kStateInitial) restart = localization::StartSituation::ready_sidelines;
+  if (gc.state == kStateSet && last_game_state_ == kStateInitial) restart = localization::StartSituation::kickoff_positions;
+  if (last_penalty_ != 0 && penalty == 0) restart = localization::StartSituation::penalty_return;
+  last_game_state_ = gc.state;
+  last_penalty_ = penalty;
+  if (!restart) return;
+  spdlog::info("localization restarts from the game state ({})",
+               *restart == localization::StartSituation::penalty_return ? "back from a penalty"
+               : *restart == localization::StartSituation::ready_sidelines ? "READY: the sidelines"
+                                                                           : "SET: the kick-off position");
+  try {
+    localizer_.reset(*restart, stamp);
+    started_ = true;
+  } catch (const std::invalid_argument& e) {
+    spdlog::warn("localization keeps its estimate: {}", e.what());
+  }
+}
+
+}  // namespace slat::perception

@@ -1,0 +1,64 @@
+#pragma once
+// The MR-SLAT stage of slat-perception: wires perception/localization's
+// Localizer (a library that knows no board) to the boards.
+//
+// reads:  team board - the teammates' latest messages, the GameController state
+// inputs: every frame's stamp and odometry; a keyframe's detections and view
+// writes: perception board entry "world" (WorldModel), every frame
+//
+// Where it starts: from --start-pose when given (a scenario's known start, as
+// in the thesis's experiments), else from the game state (SPL rules): the
+// sidelines in INITIAL and READY, the kick-off position after a manual
+// placement in SET, a sideline after a penalty.
+#include <optional>
+
+#include "slat/core/field.hpp"
+#include "slat/core/pose2d.hpp"
+#include "slat/net/board.hpp"
+#include "slat/perception/localization/localizer.hpp"
+#include "slat/perception/world_model.hpp"
+#include "slat/runtime/process.hpp"
+#include "slat/shm/board.hpp"
+
+namespace slat::perception {
+
+class LocalizationStage {
+ public:
+  /// start: the known start pose (field frame), or none: from the game state.
+  LocalizationStage(runtime::Context& ctx, shm::BoardWriter& board, std::optional<core::RobotPose> start);
+
+  /// Every frame: odometry prediction, then the teammates' new messages.
+  void frame(core::Nanoseconds stamp, const core::Pose2D<core::OdometryFrame, core::RobotFrame>& odometry);
+  /// A keyframe's measurement update (after frame() of the same stamp).
+  void keyframe(core::Nanoseconds stamp, const Detections& detections, const localization::ViewCone& view);
+  /// Writes the world model of the latest frame to the board.
+  void publish(core::Nanoseconds stamp);
+
+  const WorldModel& world() const { return world_; }
+  /// The localizer's default view, for the caller to aim by its camera.
+  localization::ViewCone default_view() const { return localizer_.default_view(); }
+
+ private:
+  void follow_game_state(core::Nanoseconds stamp);
+  void read_teammates();
+  bool open_team_board();
+
+  runtime::Context& ctx_;
+  localization::InitialPoseParams start_params_;  // before localizer_: make_localizer fills it
+  core::FieldModel field_;
+  localization::Localizer localizer_;
+  std::optional<core::RobotPose> start_;
+  bool started_ = false;
+  std::optional<core::Pose2D<core::OdometryFrame, core::RobotFrame>> last_odometry_;
+  std::optional<shm::BoardReader> team_board_;
+  shm::EntryReader<net::TeamStatus> teammates_in_;
+  shm::EntryReader<net::GameControllerState> game_in_;
+  net::TeamStatus teammates_{};
+  std::uint64_t teammates_seen_ = 0;
+  std::uint8_t last_game_state_ = 255;
+  std::uint8_t last_penalty_ = 0;
+  WorldModel world_{};
+  shm::EntryWriter<WorldModel> world_out_;
+};
+
+}  // namespace slat::perception

@@ -1,0 +1,164 @@
+// slat-eval's trajectory metrics against values computed by hand and the TUM
+// tools' definitions, and the program on files this test writes.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "slat/testing/child_process.hpp"
+#include "slat/eval/trajectory.hpp"
+
+using namespace slat;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A TUM line of a planar pose (metres, yaw as a quaternion about z).
+std::string tum_line(double t, double x_m, double y_m, double yaw) {
+  char line[160];
+  std::snprintf(line, sizeof line, "%.4f %.5f %.5f 0 0 0 %.9f %.9f\n", t, x_m, y_m, std::sin(yaw / 2),
+                std::cos(yaw / 2));
+  return line;
+}
+
+eval::Trajectory trajectory(const std::vector<std::array<double, 4>>& poses_mm) {
+  eval::Trajectory t;
+  for (const auto& p : poses_mm) t.push_back({p[0], p[1], p[2], p[3]});
+  return t;
+}
+
+fs::path write(const fs::path& file, const std::string& text) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << text;
+  return file;
+}
+
+}  // namespace
+
+TEST(Tum, ReadsMetresAsMillimetresAndTheYawOfTheQuaternion) {
+  const auto t = eval::parse_tum("# t x y z qx qy qz qw\n" + tum_line(1.5, 0.25, -1.0, 0.5) + "\n", "a.tum");
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_DOUBLE_EQ(t[0].t_s, 1.5);
+  EXPECT_NEAR(t[0].x_mm, 250, 1e-9);
+  EXPECT_NEAR(t[0].y_mm, -1000, 1e-9);
+  EXPECT_NEAR(t[0].theta_rad, 0.5, 1e-7);
+}
+
+TEST(Tum, MalformedLinesNameFileAndLine) {
+  try {
+    eval::parse_tum(tum_line(0, 0, 0, 0) + "1.0 2.0 3.0\n", "run/estimate.tum");
+    FAIL() << "accepted a short line";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("run/estimate.tum:2"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(eval::parse_tum("0 0 0 0 0 0 0 2\n", "q.tum"), std::runtime_error);  // not a unit quaternion
+  EXPECT_THROW(eval::parse_tum(tum_line(2, 0, 0, 0) + tum_line(1, 0, 0, 0), "back.tum"), std::runtime_error);
+}
+
+TEST(Associate, PairsStampsWithinTheToleranceOneToOneClosestFirst) {
+  const auto truth = trajectory({{0.00, 0, 0, 0}, {0.01, 0, 0, 0}, {0.10, 0, 0, 0}, {0.20, 0, 0, 0}});
+  const auto estimate = trajectory({{0.004, 0, 0, 0}, {0.012, 0, 0, 0}, {0.15, 0, 0, 0}, {0.215, 0, 0, 0}});
+  const auto pairs = eval::associate(truth, estimate, 0.02);
+  ASSERT_EQ(pairs.size(), 3u);  // 0.15 is 0.05 from everything
+  EXPECT_EQ(pairs[0], (std::pair<std::size_t, std::size_t>{0, 0}));
+  EXPECT_EQ(pairs[1], (std::pair<std::size_t, std::size_t>{1, 1}));  // 0.012 takes 0.01, so 0.004 keeps 0.00
+  EXPECT_EQ(pairs[2], (std::pair<std::size_t, std::size_t>{3, 3}));
+}
+
+TEST(Ate, WithoutAlignmentIsThePositionErrorAsComputedByHand) {
+  const auto truth = trajectory({{0, 0, 0, 0}, {1, 1000, 0, 0}, {2, 2000, 0, 0}});
+  const auto estimate = trajectory({{0, 0, 30, 0.1}, {1, 1000, 40, 0.0}, {2, 2000, 0, -0.2}});
+  const auto a = eval::ate(truth, estimate);
+  EXPECT_EQ(a.position_mm.count, 3u);
+  EXPECT_NEAR(a.position_mm.rmse, std::sqrt((900.0 + 1600.0) / 3.0), 1e-9);
+  EXPECT_NEAR(a.position_mm.mean, 70.0 / 3.0, 1e-9);
+  EXPECT_NEAR(a.position_mm.median, 30, 1e-9);
+  EXPECT_NEAR(a.position_mm.max, 40, 1e-9);
+  EXPECT_NEAR(a.heading_rad.rmse, std::sqrt((0.01 + 0.04) / 3.0), 1e-9);
+}
+
+TEST(Ate, Se2AndSe3AlignmentRemoveARigidOffsetOfTheWholeEstimate) {
+  eval::Trajectory truth, estimate;
+  const Eigen::Rotation2Dd turn(0.4);
+  const Eigen::Vector2d shift(500, -300);
+  for (int i = 0; i < 50; ++i) {
+    const double t = 0.1 * i;
+    const Eigen::Vector2d p(1000 * std::cos(t), 700 * std::sin(2 * t));
+    truth.push_back({t, p.x(), p.y(), t});
+    const Eigen::Vector2d q = turn.inverse() * (p - shift);  // the estimate in a frame turned and shifted
+    estimate.push_back({t, q.x(), q.y(), t - 0.4});
+  }
+  EXPECT_GT(eval::ate(truth, estimate).position_mm.rmse, 300);
+  for (const auto alignment : {eval::Alignment::se2, eval::Alignment::se3}) {
+    const auto a = eval::ate(truth, estimate, alignment);
+    EXPECT_NEAR(a.position_mm.rmse, 0, 1e-6);
+    EXPECT_NEAR(a.heading_rad.rmse, 0, 1e-9);
+  }
+  EXPECT_THROW(eval::ate(truth, eval::Trajectory{}), std::invalid_argument);
+  EXPECT_THROW(eval::parse_alignment("sim3"), std::invalid_argument);
+}
+
+TEST(Rpe, AConstantOffsetHasNoRelativeErrorAndAScaleErrorShowsPerDelta) {
+  eval::Trajectory truth, offset, scaled;
+  for (int i = 0; i <= 100; ++i) {
+    const double t = 0.1 * i;
+    truth.push_back({t, 1000 * t, 0, 0});         // 1 m/s along x
+    offset.push_back({t, 1000 * t + 250, 80, 0});  // the same motion, elsewhere
+    scaled.push_back({t, 1100 * t, 0, 0});        // 10 % too far
+  }
+  const auto r0 = eval::rpe(truth, offset, 1.0);
+  EXPECT_NEAR(r0.translation_mm.rmse, 0, 1e-6);
+  const auto r1 = eval::rpe(truth, scaled, 1.0);
+  EXPECT_EQ(r1.translation_mm.count, 91u);  // pairs i, i + 10 of 101 poses
+  EXPECT_NEAR(r1.translation_mm.rmse, 100, 1e-6);
+  EXPECT_NEAR(r1.rotation_rad.max, 0, 1e-12);
+}
+
+TEST(PoseAt, InterpolatesAlongTheShorterArc) {
+  const auto t = trajectory({{0, 0, 0, 3.0}, {1, 100, 0, -3.0}});
+  const auto p = eval::pose_at(t, 0.5, 2.0);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->x_mm, 50, 1e-9);
+  EXPECT_NEAR(std::abs(p->theta_rad), M_PI, 1e-9);
+  EXPECT_FALSE(eval::pose_at(t, 1.5, 2.0));
+  EXPECT_FALSE(eval::pose_at(t, 0.5));  // across a gap longer than the default 0.1 s
+}
+
+class EvalProgram : public ::testing::Test {
+ protected:
+  fs::path dir = fs::temp_directory_path() / ("slat-eval-test-" + std::to_string(::getpid()));
+  void TearDown() override { fs::remove_all(dir); }
+  std::string program() const { return test::program("slat-eval"); }
+};
+
+TEST_F(EvalProgram, AteJsonMatchesTheLibrary) {
+  std::string truth, estimate;
+  for (int i = 0; i < 20; ++i) {
+    truth += tum_line(0.1 * i, 0.1 * i, 0, 0);
+    estimate += tum_line(0.1 * i + 0.005, 0.1 * i, 0.05, 0);  // 50 mm to the left, 5 ms late
+  }
+  const auto t = write(dir / "truth.tum", truth), e = write(dir / "estimate.tum", estimate);
+  const auto result = test::run_program({program(), "ate", "--truth", t.string(), "--estimate", e.string(), "--json"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  const auto out = nlohmann::json::parse(result.out);
+  EXPECT_EQ(out["position_mm"]["count"], 20);
+  EXPECT_NEAR(out["position_mm"]["rmse"].get<double>(), 50, 1e-6);
+  EXPECT_EQ(out["alignment"], "none");
+  const auto text = test::run_program({program(), "ate", "--truth", t.string(), "--estimate", e.string()});
+  ASSERT_EQ(text.status, 0);
+  EXPECT_NE(text.out.find("rmse"), std::string::npos) << text.out;
+}
+
+TEST_F(EvalProgram, BadInputAndUsageExitWithStatus2AndSayWhere) {
+  const auto t = write(dir / "truth.tum", tum_line(0, 0, 0, 0) + "garbage\n");
+  const auto bad = test::run_program({program(), "ate", "--truth", t.string(), "--estimate", t.string()});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("truth.tum:2"), std::string::npos) << bad.err;
+  EXPECT_EQ(test::run_program({program(), "ate", "--truth", t.string()}).status, 2);
+  EXPECT_EQ(test::run_program({program(), "ate", "--truth", t.string(), "--estimate", t.string(), "--align", "sim3"})
+                .status,
+            2);
+  EXPECT_EQ(test::run_program({program(), "run", (dir / "no-such-run").string()}).status, 2);
+}

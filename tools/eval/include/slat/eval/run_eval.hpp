@@ -1,0 +1,55 @@
+#pragma once
+// What a sim run folder says about localization, per stack robot:
+//   truth/robot_T_P.tum, truth/ball.tum   ground truth (slat-sim)
+//   odometry/robot_T_P.tum                dead reckoning from the start pose (slat-sim)
+//   estimate/robot_T_P.tum                localization's own pose per frame
+//   estimate/world_T_P.jsonl              its whole world model per frame
+//   keyframes/robot_T_P.jsonl             the gate's decision per frame
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "slat/eval/trajectory.hpp"
+
+namespace slat::eval {
+
+struct RobotEval {
+  std::string robot;  // "T_P"
+  std::size_t frames = 0;
+  std::size_t keyframes = 0;
+  double keyframe_share = 0;
+  AteResult estimate;  // own pose against the truth
+  AteResult odometry;
+  double odometry_over_estimate = 0;  // ATE RMSE ratio: > 1 means localization beats dead reckoning
+  ErrorStats teammates_mm;   // teammates' positions in the world model against their truth
+  ErrorStats tracks_mm;      // each track against the nearest other robot (within 1 m)
+  std::size_t tracks_unmatched = 0;  // track samples with no robot within 1 m
+  ErrorStats ball_mm;        // the ball when seen within the last second
+  double hypotheses_mean = 0;
+  double perception_ms_per_s = 0;  // perception's CPU time per second of sim time
+  double keyframes_per_minute = 0; // = team messages per minute (one per keyframe)
+};
+
+/// One frame's gate decision as slat-sim recorded it.
+struct GateSample {
+  double t_s = 0;
+  bool keyframe = false;
+  double e = 0, h_mo = 0, h_so = 0, threshold = 0;
+  double perception_ms = 0;  // the frame's whole cost in slat-perception (0: not recorded)
+};
+std::vector<GateSample> read_gate_timeline(const std::filesystem::path& run, const std::string& robot);
+
+/// The robots of a run: every estimate/robot_*.tum.
+std::vector<std::string> run_robots(const std::filesystem::path& run);
+/// Throws std::runtime_error naming the file when something is missing or bad.
+RobotEval evaluate_robot(const std::filesystem::path& run, const std::string& robot,
+                         Alignment alignment = Alignment::none);
+
+nlohmann::json to_json(const ErrorStats& s);
+nlohmann::json to_json(const AteResult& a);
+nlohmann::json to_json(const RobotEval& r);
+
+}  // namespace slat::eval

@@ -1,0 +1,174 @@
+#include "slat/eval/run_eval.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+namespace slat::eval {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kTrackMatchMm = 1000;
+constexpr double kBallRecentS = 1.0;
+
+std::vector<nlohmann::json> read_jsonl(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + ": cannot read");
+  std::vector<nlohmann::json> out;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    try {
+      out.push_back(nlohmann::json::parse(line));
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": " + e.what());
+    }
+  }
+  return out;
+}
+
+/// Truth trajectories of every robot of the run, by "T_P".
+std::map<std::string, Trajectory> truth_robots(const fs::path& run) {
+  std::map<std::string, Trajectory> out;
+  for (const auto& entry : fs::directory_iterator(run / "truth")) {
+    const auto name = entry.path().stem().string();
+    if (entry.path().extension() == ".tum" && name.rfind("robot_", 0) == 0) {
+      out.emplace(name.substr(6), read_tum(entry.path()));
+    }
+  }
+  return out;
+}
+
+double distance(const StampedPose& p, double x, double y) { return std::hypot(p.x_mm - x, p.y_mm - y); }
+
+}  // namespace
+
+std::vector<GateSample> read_gate_timeline(const fs::path& run, const std::string& robot) {
+  std::vector<GateSample> out;
+  for (const auto& record : read_jsonl(run / "keyframes" / ("robot_" + robot + ".jsonl"))) {
+    GateSample g;
+    g.t_s = record.at("t").get<double>();
+    g.keyframe = record.value("keyframe", 0) != 0;
+    if (const auto gate = record.find("gate"); gate != record.end()) {
+      g.e = gate->value("e", 0.0);
+      g.h_mo = gate->value("h_mo", 0.0);
+      g.h_so = gate->value("h_so", 0.0);
+      g.threshold = gate->value("threshold", 0.0);
+    }
+    if (const auto ms = record.find("ms"); ms != record.end()) g.perception_ms = ms->value("total_ms", 0.0);
+    out.push_back(g);
+  }
+  return out;
+}
+
+std::vector<std::string> run_robots(const fs::path& run) {
+  std::vector<std::string> out;
+  if (!fs::is_directory(run / "estimate")) throw std::runtime_error((run / "estimate").string() + ": no such folder");
+  for (const auto& entry : fs::directory_iterator(run / "estimate")) {
+    const auto name = entry.path().stem().string();
+    if (entry.path().extension() == ".tum" && name.rfind("robot_", 0) == 0) out.push_back(name.substr(6));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignment alignment) {
+  RobotEval r;
+  r.robot = robot;
+  const auto truths = truth_robots(run);
+  const auto own_truth = truths.find(robot);
+  if (own_truth == truths.end()) throw std::runtime_error(run.string() + ": no truth/robot_" + robot + ".tum");
+  const auto& truth = own_truth->second;
+  r.estimate = ate(truth, read_tum(run / "estimate" / ("robot_" + robot + ".tum")), alignment);
+  r.odometry = ate(truth, read_tum(run / "odometry" / ("robot_" + robot + ".tum")), alignment);
+  r.odometry_over_estimate = r.estimate.position_mm.rmse > 0 ? r.odometry.position_mm.rmse / r.estimate.position_mm.rmse : 0;
+
+  const auto gate = read_gate_timeline(run, robot);
+  double perception_ms = 0;
+  for (const auto& g : gate) {
+    ++r.frames;
+    if (g.keyframe) ++r.keyframes;
+    perception_ms += g.perception_ms;
+  }
+  const double duration_s = gate.size() >= 2 ? gate.back().t_s - gate.front().t_s : 0.0;
+  if (duration_s > 0) {
+    r.perception_ms_per_s = perception_ms / duration_s;
+    r.keyframes_per_minute = 60.0 * static_cast<double>(r.keyframes) / duration_s;
+  }
+  r.keyframe_share = r.frames ? static_cast<double>(r.keyframes) / static_cast<double>(r.frames) : 0;
+
+  const auto team = robot.substr(0, robot.find('_'));
+  const Trajectory ball_truth = read_tum(run / "truth" / "ball.tum");
+  std::vector<double> mates, tracks, balls;
+  double hypotheses = 0;
+  std::size_t records = 0;
+  for (const auto& w : read_jsonl(run / "estimate" / ("world_" + robot + ".jsonl"))) {
+    const double t = w.at("t").get<double>();
+    ++records;
+    hypotheses += w.value("hypotheses", 0.0);
+    for (const auto& m : w.value("teammates", nlohmann::json::array())) {
+      const auto it = truths.find(team + "_" + std::to_string(m.at("player").get<int>()));
+      if (it == truths.end()) continue;
+      if (const auto q = pose_at(it->second, t)) {
+        mates.push_back(distance(*q, m.at("pose")[0].get<double>(), m.at("pose")[1].get<double>()));
+      }
+    }
+    for (const auto& k : w.value("tracks", nlohmann::json::array())) {
+      const double x = k.at("position")[0].get<double>(), y = k.at("position")[1].get<double>();
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const auto& [other, trajectory] : truths) {
+        if (other == robot) continue;
+        if (const auto q = pose_at(trajectory, t)) nearest = std::min(nearest, distance(*q, x, y));
+      }
+      if (nearest <= kTrackMatchMm) {
+        tracks.push_back(nearest);
+      } else {
+        ++r.tracks_unmatched;
+      }
+    }
+    if (w.contains("ball") && w["ball"].value("age_s", kBallRecentS + 1.0) <= kBallRecentS) {
+      if (const auto q = pose_at(ball_truth, t)) {
+        balls.push_back(distance(*q, w["ball"]["position"][0].get<double>(), w["ball"]["position"][1].get<double>()));
+      }
+    }
+  }
+  r.teammates_mm = error_stats(std::move(mates));
+  r.tracks_mm = error_stats(std::move(tracks));
+  r.ball_mm = error_stats(std::move(balls));
+  r.hypotheses_mean = records ? hypotheses / static_cast<double>(records) : 0;
+  return r;
+}
+
+nlohmann::json to_json(const ErrorStats& s) {
+  return {{"count", s.count}, {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"max", s.max}};
+}
+
+nlohmann::json to_json(const AteResult& a) {
+  return {{"position_mm", to_json(a.position_mm)}, {"heading_deg_rmse", a.heading_rad.rmse * 180.0 / M_PI}};
+}
+
+nlohmann::json to_json(const RobotEval& r) {
+  return {{"robot", r.robot},
+          {"frames", r.frames},
+          {"keyframes", r.keyframes},
+          {"keyframe_share", r.keyframe_share},
+          {"estimate", to_json(r.estimate)},
+          {"odometry", to_json(r.odometry)},
+          {"odometry_over_estimate", r.odometry_over_estimate},
+          {"teammates_mm", to_json(r.teammates_mm)},
+          {"tracks_mm", to_json(r.tracks_mm)},
+          {"tracks_unmatched", r.tracks_unmatched},
+          {"ball_mm", to_json(r.ball_mm)},
+          {"hypotheses_mean", r.hypotheses_mean},
+          {"perception_ms_per_s", r.perception_ms_per_s},
+          {"keyframes_per_minute", r.keyframes_per_minute}};
+}
+
+}  // namespace slat::eval
