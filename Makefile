@@ -2,11 +2,12 @@
 # once, builds incrementally and then runs.
 #   make run   - a simulated team on this host (release build)
 #   make test  - the whole test suite through ctest (dev build: ASan + UBSan)
+#   make experiments - the thesis's experiments, docs/results.md (release build)
 JOBS ?= $(shell nproc)
 RUN_PRESET ?= release
 TEST_PRESET ?= dev
 
-.PHONY: run test deps bench clean
+.PHONY: run test deps bench experiments clean
 # Configured build trees stay (make would delete them as intermediate files).
 .PRECIOUS: build/%/build.ninja
 
@@ -27,6 +28,9 @@ test: build-$(TEST_PRESET)
 
 bench: build-release
 	bench/run-all
+
+experiments: build-release
+	scripts/experiments
 
 clean:
 	rm -rf build

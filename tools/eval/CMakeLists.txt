@@ -4,5 +4,5 @@ slat_library(eval
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 slat_executable(slat-eval
-  SOURCES src/slat_eval.cpp src/eval_plots.cpp
+  SOURCES src/slat_eval.cpp src/eval_plots.cpp src/report.cpp
   DEPS slat::eval slat_keyframe_runs slat::core CLI11::CLI11)

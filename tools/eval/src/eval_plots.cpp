@@ -1,5 +1,6 @@
 #include "eval_plots.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "plot.hpp"
@@ -41,6 +42,8 @@ void add_trajectory(Chart& chart, const slat::eval::Trajectory& t, const cv::Sca
   chart.line(x, y, colour, 2);
   chart.legend(label, colour);
 }
+
+}  // namespace
 
 std::string trajectory_plot(const fs::path& run, const std::string& robot, const core::FieldModel& field,
                             const fs::path& out, const slat::eval::RobotEval& e) {
@@ -91,39 +94,47 @@ std::string entropy_plot(const fs::path& run, const std::string& robot, const fs
   return file;
 }
 
-}  // namespace
+std::string trade_off_plot(const std::vector<TradeOffPoint>& points, const fs::path& file, const TradeOffPoint* best) {
+  double max_ate = 1;
+  std::vector<std::string> series;
+  for (const auto& p : points) {
+    max_ate = std::max(max_ate, p.ate_mm);
+    if (std::find(series.begin(), series.end(), p.series) == series.end()) series.push_back(p.series);
+  }
+  Chart chart("ATE against keyframe share", "keyframe share", "ATE RMSE (mm)", 0, 1.0, 0, 1.1 * max_ate);
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    std::vector<double> x, y;
+    for (const auto& p : points) {
+      if (p.series != series[i]) continue;
+      x.push_back(p.keyframe_share);
+      y.push_back(p.ate_mm);
+    }
+    chart.dots(x, y, Chart::palette(i), 5);
+    chart.legend(series[i], Chart::palette(i));
+  }
+  if (best) {
+    chart.dots({best->keyframe_share}, {best->ate_mm}, cv::Scalar(0, 0, 0), 9);
+    chart.legend("best trade-off", cv::Scalar(0, 0, 0));
+  }
+  chart.save(file.string());
+  return file.string();
+}
 
 std::vector<std::string> plot_runs(const std::vector<std::string>& runs, const fs::path& out,
                                    const fs::path& config_dir) {
   fs::create_directories(out);
   const auto field = core::FieldModel::load(config_dir);
   std::vector<std::string> written;
-  std::vector<std::vector<double>> share(3), ate(3);  // per robot index of a run
-  double max_ate = 1;
+  std::vector<TradeOffPoint> points;
   for (const auto& run : runs) {
-    const auto robots = slat::eval::run_robots(run);
-    for (std::size_t i = 0; i < robots.size(); ++i) {
-      const auto e = slat::eval::evaluate_robot(run, robots[i]);
-      written.push_back(trajectory_plot(run, robots[i], field, out, e));
-      written.push_back(entropy_plot(run, robots[i], out));
-      if (i >= share.size()) share.resize(i + 1), ate.resize(i + 1);
-      share[i].push_back(e.keyframe_share);
-      ate[i].push_back(e.estimate.position_mm.rmse);
-      max_ate = std::max(max_ate, e.estimate.position_mm.rmse);
+    for (const auto& robot : slat::eval::run_robots(run)) {
+      const auto e = slat::eval::evaluate_robot(run, robot);
+      written.push_back(trajectory_plot(run, robot, field, out, e));
+      written.push_back(entropy_plot(run, robot, out));
+      points.push_back({"robot " + robot, e.keyframe_share, e.estimate.position_mm.rmse});
     }
   }
-  if (runs.size() >= 2) {
-    Chart chart("ATE against keyframe share, one dot per run and robot", "keyframe share", "ATE RMSE (mm)", 0, 1.0,
-                0, 1.1 * max_ate);
-    for (std::size_t i = 0; i < share.size(); ++i) {
-      if (share[i].empty()) continue;
-      chart.dots(share[i], ate[i], Chart::palette(i), 5);
-      chart.legend("robot " + std::to_string(i + 1) + " of each run", Chart::palette(i));
-    }
-    const auto file = (out / "ate_vs_keyframe_ratio.png").string();
-    chart.save(file);
-    written.push_back(file);
-  }
+  if (runs.size() >= 2) written.push_back(trade_off_plot(points, out / "ate_vs_keyframe_ratio.png"));
   return written;
 }
 

@@ -6,6 +6,8 @@
 //   slat-eval keyframes RUN            keyframe ratio, event recall and precision, entropy timeline
 //   slat-eval plot RUN... --out DIR    trajectories on the field, entropy over time, ATE against
 //                                      keyframe ratio (PNG)
+//   slat-eval report --run SETTING/SEED=RUN ... --out PAGE.md
+//                                      the results page of make experiments (Table 5.2 and more)
 // Text on the terminal, JSON with --json. Exit status 2 for bad input or usage.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -14,6 +16,7 @@
 #include <iostream>
 
 #include "eval_plots.hpp"
+#include "report.hpp"
 #include "run_log.hpp"
 #include "slat/eval/run_eval.hpp"
 #include "slat/eval/trajectory.hpp"
@@ -175,6 +178,13 @@ int main(int argc, char** argv) {
   auto* plot_cmd = app.add_subcommand("plot", "PNG figures of runs");
   plot_cmd->add_option("runs", plot_runs, "run folders")->required()->check(CLI::ExistingDirectory);
   plot_cmd->add_option("--out", plot_out, "folder for the PNG files")->required();
+  std::vector<std::string> report_runs;
+  std::string report_out, keyframe_results;
+  auto* report_cmd = app.add_subcommand("report", "the results page of make experiments");
+  report_cmd->add_option("--run", report_runs, "SETTING/SEED=FOLDER (SETTING: all, tau0.6, adaptive, tau0.7, "
+                                               "tau0.8, fixed, alone)")->required();
+  report_cmd->add_option("--out", report_out, "the Markdown page (figures go to a folder of its name)")->required();
+  report_cmd->add_option("--keyframe-results", keyframe_results, "slat-keyframe experiments' results.json");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -186,6 +196,13 @@ int main(int argc, char** argv) {
     if (rpe_cmd->parsed()) return rpe_command(truth, estimate, delta, c);
     if (run_cmd->parsed()) return run_command(run, c);
     if (keyframes_cmd->parsed()) return keyframes_command(run, c.json);
+    if (report_cmd->parsed()) {
+      std::vector<tools::eval::ReportRun> runs;
+      for (const auto& r : report_runs) runs.push_back(tools::eval::parse_report_run(r));
+      tools::eval::write_report(runs, report_out, keyframe_results, config_dir);
+      std::cout << "wrote " << report_out << "\n";
+      return 0;
+    }
     const auto written = tools::eval::plot_runs(plot_runs, plot_out, config_dir);
     for (const auto& f : written) std::cout << "wrote " << f << "\n";
     return 0;

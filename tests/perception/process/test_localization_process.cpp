@@ -1,0 +1,71 @@
+// MR-SLAT inside slat-perception, with every process of the team in
+// lockstep on the three-robot scenario (thesis §5.3): the world model on the
+// perception board, the own pose in the team messages, the teammates from
+// their messages; judged against the sim's truth by slat-eval.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "slat/testing/child_process.hpp"
+#include "slat/testing/unique_ns.hpp"
+
+using namespace slat;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSource = SLAT_SOURCE_DIR;
+
+/// Runs the scenario for `seconds` in lockstep and returns slat-eval run --json.
+nlohmann::json run_and_evaluate(const std::string& name, double seconds, std::vector<std::string> extra = {}) {
+  test::ScopedNamespace ns;
+  const auto out = fs::temp_directory_path() / ("slat-test-localization-" + name + "-" + std::to_string(getpid()));
+  fs::remove_all(out);
+  std::vector<std::string> argv{test::program("slat-team"), "--scenario",
+                                kSource + "/config/scenarios/three-robot-localization.yaml", "--config-dir",
+                                kSource + "/config", "--ns", ns.name(), "--out", out.string(), "--lockstep",
+                                "--duration", std::to_string(seconds), "--log-level", "warn"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  const auto team = test::run_program(argv);
+  EXPECT_EQ(team.status, 0) << team.err;
+  const auto eval = test::run_program({test::program("slat-eval"), "run", out.string(), "--json"});
+  EXPECT_EQ(eval.status, 0) << eval.err;
+  fs::remove_all(out);
+  return eval.status == 0 ? nlohmann::json::parse(eval.out) : nlohmann::json{};
+}
+
+}  // namespace
+
+// The scripted walkers drift by their odometry; localization from keyframes
+// and teammates' messages keeps each own pose close to the truth, and each
+// robot knows where its teammates are.
+TEST(LocalizationProcess, ThreeRobotsLocalizeBetterThanOdometryAndSeeTheirTeammates) {
+  const auto result = run_and_evaluate("team", 10);
+  ASSERT_TRUE(result.contains("robots"));
+  ASSERT_EQ(result["robots"].size(), 3u);
+  for (const auto& r : result["robots"]) {
+    SCOPED_TRACE(r["robot"].get<std::string>());
+    const double estimate = r["estimate"]["position_mm"]["rmse"].get<double>();
+    const double odometry = r["odometry"]["position_mm"]["rmse"].get<double>();
+    EXPECT_GT(r["estimate"]["position_mm"]["count"].get<int>(), 300);  // a pose every frame
+    EXPECT_LT(estimate, 100.0);
+    EXPECT_LT(estimate, odometry);
+    EXPECT_LT(r["estimate"]["heading_deg_rmse"].get<double>(), 3.0);
+    EXPECT_GT(r["teammates_mm"]["count"].get<int>(), 300);  // both teammates, most of the run
+    EXPECT_LT(r["teammates_mm"]["rmse"].get<double>(), 200.0);
+  }
+}
+
+// Without slat-net a robot localizes alone: no teammates in its world model.
+TEST(LocalizationProcess, WithoutTeamCommunicationEachRobotLocalizesAlone) {
+  const auto result = run_and_evaluate("alone", 6, {"--without", "net"});
+  ASSERT_TRUE(result.contains("robots"));
+  for (const auto& r : result["robots"]) {
+    SCOPED_TRACE(r["robot"].get<std::string>());
+    EXPECT_EQ(r["teammates_mm"]["count"].get<int>(), 0);
+    EXPECT_LT(r["estimate"]["position_mm"]["rmse"].get<double>(), 150.0);
+  }
+}

@@ -1,0 +1,260 @@
+#include "report.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "eval_plots.hpp"
+#include "slat/eval/run_eval.hpp"
+
+namespace slat::tools::eval {
+
+namespace fs = std::filesystem;
+using slat::eval::RobotEval;
+
+namespace {
+
+// The rows of Table 5.2, in order, with what each setting is.
+const std::vector<std::pair<std::string, std::string>> kSettings{
+    {"all", "all frames (every frame a keyframe)"},
+    {"tau0.6", "entropy gate, tau = 0.6"},
+    {"adaptive", "entropy gate, adaptive tau_a"},
+    {"tau0.7", "entropy gate, tau = 0.7"},
+    {"tau0.8", "entropy gate, tau = 0.8"},
+    {"fixed", "fixed rate at the share of tau = 0.6"},
+    {"alone", "tau = 0.6, self-localization alone (no slat-net)"}};
+constexpr double kShareTarget = 0.25;
+
+struct Spread {
+  double mean = 0, min = 0, max = 0;
+  std::size_t n = 0;
+};
+Spread spread(const std::vector<double>& v) {
+  Spread s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  s.min = *std::min_element(v.begin(), v.end());
+  s.max = *std::max_element(v.begin(), v.end());
+  for (const double x : v) s.mean += x;
+  s.mean /= static_cast<double>(v.size());
+  return s;
+}
+
+std::string fmt(double v, int digits = 0) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(digits);
+  o << v;
+  return o.str();
+}
+std::string fmt_spread(const Spread& s, int digits = 0, double scale = 1.0) {
+  if (s.n == 0) return "–";
+  if (s.n == 1) return fmt(s.mean * scale, digits);
+  return fmt(s.mean * scale, digits) + " (" + fmt(s.min * scale, digits) + "–" + fmt(s.max * scale, digits) + ")";
+}
+
+/// evaluations[setting][robot] over seeds.
+using Table = std::map<std::string, std::map<std::string, std::vector<RobotEval>>>;
+
+std::vector<double> values(const std::vector<RobotEval>& runs, double (*of)(const RobotEval&)) {
+  std::vector<double> out;
+  for (const auto& r : runs) out.push_back(of(r));
+  return out;
+}
+double ate_of(const RobotEval& r) { return r.estimate.position_mm.rmse; }
+double odometry_of(const RobotEval& r) { return r.odometry.position_mm.rmse; }
+double share_of(const RobotEval& r) { return r.keyframe_share; }
+double heading_of(const RobotEval& r) { return r.estimate.heading_rad.rmse * 180.0 / M_PI; }
+
+void keyframe_section(std::ostream& md, const fs::path& results) {
+  md << "## The keyframe event experiments (issue 5)\n\n";
+  if (results.empty() || !fs::exists(results)) {
+    md << "Not run in this suite (no results.json given).\n\n";
+    return;
+  }
+  std::ifstream in(results);
+  const auto r = nlohmann::json::parse(in);
+  md << "Rerun by `scripts/keyframe-experiments` from the same suite; figures in `" << results.parent_path().string()
+     << "/`. The gate at each tau:\n\n"
+     << "| scenario | tau | keyframe ratio | event recall | precision |\n|---|---|---|---|---|\n";
+  for (const auto& [scenario, s] : r.items()) {
+    if (!s.contains("methods") || !s["methods"].contains("entropy")) continue;
+    for (const auto& row : s["methods"]["entropy"]) {
+      const auto setting = row.value("setting", std::string());
+      if (setting != "tau=0.60" && setting != "tau=0.80") continue;
+      const auto& score = row["score"];
+      md << "| " << scenario << " | " << setting.substr(4) << " | " << fmt(100 * score.value("keyframe_ratio", 0.0), 1)
+         << " % | " << fmt(100 * score.value("recall", 0.0), 0) << " % | " << fmt(100 * score.value("precision", 0.0), 0)
+         << " % |\n";
+    }
+  }
+  md << "\n";
+}
+
+}  // namespace
+
+ReportRun parse_report_run(const std::string& text) {
+  const auto eq = text.find('=');
+  const auto slash = text.find('/');
+  if (eq == std::string::npos || slash == std::string::npos || slash > eq) {
+    throw std::invalid_argument("--run " + text + ": expected SETTING/SEED=FOLDER");
+  }
+  ReportRun r{text.substr(0, slash), text.substr(slash + 1, eq - slash - 1), text.substr(eq + 1)};
+  if (std::none_of(kSettings.begin(), kSettings.end(), [&](const auto& s) { return s.first == r.setting; })) {
+    throw std::invalid_argument("--run " + text + ": unknown setting " + r.setting);
+  }
+  return r;
+}
+
+void write_report(const std::vector<ReportRun>& runs, const fs::path& page, const fs::path& keyframe_results,
+                  const fs::path& config_dir) {
+  Table table;
+  std::set<std::string> robots;
+  std::vector<TradeOffPoint> points;
+  const auto figures = page.parent_path() / page.stem();
+  fs::create_directories(figures);
+  const auto field = core::FieldModel::load(config_dir);
+  std::set<std::string> plotted;
+  std::vector<std::pair<std::string, std::string>> figure_files;  // caption, file
+  for (const auto& run : runs) {
+    std::cerr << "evaluating " << run.setting << " seed " << run.seed << " (" << run.folder.string() << ")\n";
+    for (const auto& robot : slat::eval::run_robots(run.folder)) {
+      const auto e = slat::eval::evaluate_robot(run.folder, robot);
+      table[run.setting][robot].push_back(e);
+      robots.insert(robot);
+      points.push_back({run.setting, e.keyframe_share, e.estimate.position_mm.rmse});
+      // One trajectory figure per setting: its first seed.
+      if (plotted.insert(run.setting + "/" + robot).second && (run.setting == "all" || run.setting == "tau0.6")) {
+        const auto caption = run.setting + ", seed " + run.seed + ", robot " + robot;
+        figure_files.emplace_back(caption + ": trajectories", trajectory_plot(run.folder, robot, field, figures, e));
+        if (run.setting == "tau0.6") {
+          figure_files.emplace_back(caption + ": entropy", entropy_plot(run.folder, robot, figures));
+        }
+      }
+    }
+  }
+
+  std::ofstream md(page);
+  if (!md) throw std::runtime_error("cannot write " + page.string());
+  md << "# Results: keyframes against all frames (thesis Table 5.2, Figures 5.10-5.15)\n\n"
+     << "Written by `make experiments` (`scripts/experiments`, `slat-eval report`) from lockstep runs of "
+        "`config/scenarios/three-robot-localization.yaml`: three robots of one team walk their loops, every "
+        "process of each robot runs, and localization (MR-SLAT) estimates each own pose from that robot's "
+        "keyframes and its teammates' messages. The walkers steer by dead reckoning, so every setting walks the "
+        "same paths and only the estimate differs. ATE is the RMSE of the own position against the sim's truth, "
+        "without alignment (the field frame is absolute); each cell is the mean over seeds (min–max).\n\n";
+
+  md << "## Table 5.2: ATE RMSE (mm) and keyframe share per robot\n\n| setting |";
+  for (const auto& r : robots) md << " robot " << r << " ATE | share |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < robots.size(); ++i) md << "---|---|";
+  md << "\n| odometry only |";
+  for (const auto& r : robots) md << " " << fmt_spread(spread(values(table["all"][r], odometry_of))) << " | – |";
+  md << "\n";
+  for (const auto& [setting, label] : kSettings) {
+    if (!table.count(setting)) continue;
+    md << "| " << label << " |";
+    for (const auto& r : robots) {
+      md << " " << fmt_spread(spread(values(table[setting][r], ate_of))) << " | "
+         << fmt_spread(spread(values(table[setting][r], share_of)), 1, 100.0) << " % |";
+    }
+    md << "\n";
+  }
+  md << "\nHeading RMSE (degrees) of the estimate:\n\n| setting |";
+  for (const auto& r : robots) md << " robot " << r << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < robots.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& [setting, label] : kSettings) {
+    if (!table.count(setting)) continue;
+    md << "| " << label << " |";
+    for (const auto& r : robots) md << " " << fmt_spread(spread(values(table[setting][r], heading_of)), 2) << " |";
+    md << "\n";
+  }
+
+  // The targets of issue 9, setting by setting.
+  md << "\n## Against the targets\n\n"
+     << "Target: at a keyframe share of at most 25 %, ATE at least 3x better than odometry for every robot and "
+        "within 1.2x of all frames. Thesis (Table 5.2): 1.57x and 1.67x better than odometry for two robots; the "
+        "third, at 1.08x, was worse.\n\n"
+     << "| setting | robot | share | odometry / estimate | estimate / all frames | verdict |\n|---|---|---|---|---|---|\n";
+  const TradeOffPoint* best = nullptr;
+  std::vector<TradeOffPoint> means;
+  for (const auto& [setting, label] : kSettings) {
+    if (setting == "all" || !table.count(setting)) continue;
+    double worst_ate = 0, share_sum = 0;
+    for (const auto& r : robots) {
+      const double share = spread(values(table[setting][r], share_of)).mean;
+      const double ate = spread(values(table[setting][r], ate_of)).mean;
+      const double odometry = spread(values(table["all"][r], odometry_of)).mean;
+      const double all = spread(values(table["all"][r], ate_of)).mean;
+      const bool met = share <= kShareTarget && odometry >= 3 * ate && ate <= 1.2 * all;
+      md << "| " << setting << " | " << r << " | " << fmt(100 * share, 1) << " % | " << fmt(odometry / ate, 2)
+         << "x | " << fmt(all > 0 ? ate / all : 0, 2) << "x | " << (met ? "met" : "not met") << " |\n";
+      worst_ate = std::max(worst_ate, ate);
+      share_sum += share;
+    }
+    means.push_back({setting, share_sum / static_cast<double>(robots.size()), worst_ate});
+  }
+  // The best trade-off: the least worst-robot ATE among settings within the share target.
+  for (const auto& m : means) {
+    if (m.keyframe_share <= kShareTarget && m.series != "alone" && (!best || m.ate_mm < best->ate_mm)) best = &m;
+  }
+  if (best) {
+    md << "\nBest trade-off within a 25 % share: **" << best->series << "** (mean share "
+       << fmt(100 * best->keyframe_share, 1) << " %, worst robot ATE " << fmt(best->ate_mm) << " mm).\n";
+  } else {
+    md << "\nNo gate setting stays within a 25 % keyframe share on this scenario.\n";
+  }
+  trade_off_plot(points, figures / "ate_vs_keyframe_share.png", best);
+
+  if (table.count("fixed") && table.count("tau0.6")) {
+    md << "\n## The gate against a fixed rate at the same share\n\n| robot | gate ATE | fixed-rate ATE | gate share | "
+          "fixed share |\n|---|---|---|---|---|\n";
+    for (const auto& r : robots) {
+      md << "| " << r << " | " << fmt(spread(values(table["tau0.6"][r], ate_of)).mean) << " | "
+         << fmt(spread(values(table["fixed"][r], ate_of)).mean) << " | "
+         << fmt(100 * spread(values(table["tau0.6"][r], share_of)).mean, 1) << " % | "
+         << fmt(100 * spread(values(table["fixed"][r], share_of)).mean, 1) << " % |\n";
+    }
+  }
+
+  md << "\n## What the gate saves\n\nPerception's CPU time per second of sim time (all stages, this host, release "
+        "build, lockstep) and team messages per robot and minute (one per keyframe), mean over robots and seeds:\n\n"
+     << "| setting | perception ms/s | messages per minute |\n|---|---|---|\n";
+  for (const auto& [setting, label] : kSettings) {
+    if (!table.count(setting)) continue;
+    std::vector<double> ms, messages;
+    for (const auto& r : robots) {
+      for (const auto& e : table[setting][r]) {
+        ms.push_back(e.perception_ms_per_s);
+        messages.push_back(e.keyframes_per_minute);
+      }
+    }
+    md << "| " << label << " | " << fmt(spread(ms).mean, 1) << " | " << fmt(spread(messages).mean) << " |\n";
+  }
+
+  md << "\n## Teammates, tracks and the ball (tau = 0.6)\n\n| robot | teammates RMSE | tracks RMSE (matched) | "
+        "track samples without a robot within 1 m | ball RMSE (seen < 1 s) |\n|---|---|---|---|---|\n";
+  for (const auto& r : robots) {
+    if (!table.count("tau0.6")) break;
+    const auto& e = table["tau0.6"][r].front();
+    md << "| " << r << " | " << fmt(e.teammates_mm.rmse) << " mm | " << fmt(e.tracks_mm.rmse) << " mm | "
+       << e.tracks_unmatched << " | " << fmt(e.ball_mm.rmse) << " mm |\n";
+  }
+  md << "\n";
+  keyframe_section(md, keyframe_results);
+  md << "## Figures\n\n![ATE against keyframe share](" << page.stem().string() << "/ate_vs_keyframe_share.png)\n\n";
+  for (const auto& [caption, file] : figure_files) {
+    md << "![" << caption << "](" << page.stem().string() << "/" << fs::path(file).filename().string() << ")\n\n";
+  }
+}
+
+}  // namespace slat::tools::eval
