@@ -10,6 +10,10 @@
 //                       score): both of the above
 //   BM_MovingObjectTerm, BM_StationaryObjectTerm, BM_DownsampleLines
 //                       the parts of BM_EntropyGate
+//   BM_EntropyGateWalk, BM_OrbGateWalk, BM_HistogramGateWalk
+//                       a 2 s walk (60 more rendered frames, small steps)
+//                       through each gate as it runs: keyframes taken where it
+//                       decides, each frame timed (median_us, mean_us per frame)
 //   BM_OrbGate          ORB detection and matching against the previous frame
 //   BM_HistogramGate    grey-level histogram entropy
 // The targets: the gate at most 0.1 ms per frame for up to 10
@@ -18,6 +22,9 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
+#include <algorithm>
+#include <chrono>
+#include <numeric>
 #include <random>
 
 #include "slat/core/angle.hpp"
@@ -72,6 +79,53 @@ std::vector<BenchFrame> walk_frames() {
     frames.push_back(std::move(f));
   }
   return frames;
+}
+
+// A 2 s walk at 30 frames/s: 150 mm/s forward and turning 0.2 rad/s
+// towards a still and a walking robot, as the gate sees a walk (frame to
+// frame small changes, the reference kept over several frames).
+struct Sequence {
+  std::vector<BenchFrame> frames;
+  std::vector<Eigen::Vector2d> self_velocity;  // robot frame, mm/s
+};
+
+Sequence walk_sequence() {
+  const auto config = core::load_camera_config(kSource + "/config");
+  const auto field = core::FieldModel::load(kSource + "/config");
+  render::Renderer renderer(field);
+  auto preprocessor = pre::Preprocessor::load(kSource + "/config");
+  const auto camera = core::camera_model(config, core::CameraId::upper, core::TorsoState{}, 0.0, 0.2);
+  constexpr int kFrames = 60;
+  constexpr double kDt = 1.0 / 30, kSpeed = 150, kTurn = 0.2;
+  Sequence seq;
+  for (int i = 0; i < kFrames; ++i) {
+    const double t = kDt * i, heading = kTurn * t;
+    const core::RobotPose pose(-2500 + kSpeed * t, -200, heading);
+    const std::vector<render::RenderRobot> robots{{pose, 1, 1, false},
+                                                  {core::RobotPose(-700, 400, 3.0), 2, 1, true},
+                                                  {core::RobotPose(-1000 + 200 * t, -900, 1.5), 2, 2, true}};
+    render::RenderScene scene;
+    scene.robots = robots;
+    scene.ball = core::Point2<core::FieldFrame>(-1200, 300);
+    scene.frame_number = static_cast<std::uint64_t>(i);
+    std::vector<std::uint8_t> yuyv(render::yuyv_size(camera.width(), camera.height()));
+    renderer.render(scene, render::CameraView::of_robot(pose, camera), yuyv);
+    pre::PreprocessingOutput out;
+    preprocessor.run({yuyv, camera.width(), camera.height()}, camera, out);
+    BenchFrame f;
+    f.content = {kf::ground_points(out.objects), kf::ground_points(out.lines),
+                 kf::OdometryPose(kSpeed * t, 0, heading)};
+    const cv::Mat packed(camera.height(), camera.width(), CV_8UC2, yuyv.data());
+    cv::extractChannel(packed, f.grey, 0);
+    seq.frames.push_back(std::move(f));
+    seq.self_velocity.push_back(Eigen::Rotation2Dd(-heading) * Eigen::Vector2d(kSpeed, 0));
+  }
+  return seq;
+}
+
+const Sequence& sequence() {
+  static const auto s = walk_sequence();
+  return s;
 }
 
 const std::vector<BenchFrame>& frames() {
@@ -238,6 +292,57 @@ void BM_MovingObjectTermWorstCase(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MovingObjectTermWorstCase)->Unit(benchmark::kMicrosecond);
+
+/// Each frame of the walk through a gate (fresh at each iteration), timed
+/// one by one: the median and mean per frame, keyframes included.
+void run_sequence(benchmark::State& state, kf::GateMethod method) {
+  const auto& seq = sequence();
+  kf::GateParams params;
+  params.method = method;
+  std::vector<double> us;
+  int keyframes = 0;
+  double iterations = 0;
+  for (auto _ : state) {
+    auto gate = kf::make_gate(params);
+    keyframes = 0;
+    iterations = 0;
+    for (std::size_t i = 0; i < seq.frames.size(); ++i) {
+      const auto& f = seq.frames[i];
+      const kf::GateFrame frame{f.content.moving, f.content.lines, f.content.odometry, seq.self_velocity[i], f.grey};
+      const auto start = std::chrono::steady_clock::now();
+      const auto score = gate->decide(frame);
+      us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+      benchmark::DoNotOptimize(score);
+      keyframes += score.keyframe ? 1 : 0;
+      iterations += score.stationary.icp_iterations;
+    }
+  }
+  std::vector<double> sorted = us;
+  std::sort(sorted.begin(), sorted.end());
+  double lines = 0, moving = 0;
+  for (const auto& f : seq.frames) {
+    lines += static_cast<double>(f.content.lines.size());
+    moving += static_cast<double>(f.content.moving.size());
+  }
+  state.counters["line_points"] = lines / static_cast<double>(seq.frames.size());
+  state.counters["moving"] = moving / static_cast<double>(seq.frames.size());
+  state.counters["frames"] = static_cast<double>(seq.frames.size());
+  state.counters["keyframes"] = keyframes;
+  if (method == kf::GateMethod::entropy) {
+    state.counters["icp_iterations"] = iterations / static_cast<double>(seq.frames.size());
+  }
+  state.counters["median_us"] = sorted[sorted.size() / 2];
+  state.counters["mean_us"] = std::accumulate(us.begin(), us.end(), 0.0) / static_cast<double>(us.size());
+}
+
+void BM_EntropyGateWalk(benchmark::State& state) { run_sequence(state, kf::GateMethod::entropy); }
+BENCHMARK(BM_EntropyGateWalk)->Unit(benchmark::kMillisecond);
+
+void BM_OrbGateWalk(benchmark::State& state) { run_sequence(state, kf::GateMethod::orb); }
+BENCHMARK(BM_OrbGateWalk)->Unit(benchmark::kMillisecond);
+
+void BM_HistogramGateWalk(benchmark::State& state) { run_sequence(state, kf::GateMethod::histogram); }
+BENCHMARK(BM_HistogramGateWalk)->Unit(benchmark::kMillisecond);
 
 void BM_OrbGate(benchmark::State& state) {
   const auto& fs = frames();

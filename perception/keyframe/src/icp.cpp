@@ -115,8 +115,8 @@ struct Residual {
 /// point outside the candidates at least dk, then after a move by delta the
 /// nearest candidate is at most d1 + delta away and every other point at least
 /// dk - delta, so while d1 + 2 delta < dk the nearest point is the nearest
-/// candidate. Where two candidates are exactly as near, the tree is asked
-/// (it breaks the tie its own way). When the tree is asked, the farthest of
+/// candidate. Where two candidates at different places are exactly as near,
+/// the tree is asked (it breaks the tie its own way). When the tree is asked, the farthest of
 /// the last candidates (or of the previous source point's) bounds its search.
 /// So the neighbours are exactly the tree's; only the work that cannot change
 /// them is saved.
@@ -153,8 +153,14 @@ class NeighbourCache {
     };
     constexpr double kAll = std::numeric_limits<double>::infinity();
     const bool all = k.count < kCandidates || target_.size() <= kCandidates;  // the candidates are all the points
-    k.slack_squared = all ? kAll : slack_squared(squared[kCandidates - 1]);
-    k.first_slack_squared = k.count == 1 ? kAll : slack_squared(squared[1]);
+    const double outside_squared = all ? kAll : squared[kCandidates - 1];
+    k.slack_squared = all ? kAll : slack_squared(outside_squared);
+    // The first candidate stays the nearest up to the nearest point elsewhere
+    // (keyframes repeat points: a copy of it is as good, see same_point).
+    std::size_t other = 1;
+    while (other < k.count && same_point(k.candidates[other], k.candidates[0])) ++other;
+    k.first_slack_squared = other < k.count ? slack_squared(squared[other])
+                                            : (all ? kAll : slack_squared(outside_squared));
     return {k.candidates[0], squared[0]};
   }
 
@@ -183,12 +189,16 @@ class NeighbourCache {
       if (squared < c.nearest.squared_distance) {
         c.nearest = {k.candidates[i], squared};
         c.unique = true;
-      } else if (squared == c.nearest.squared_distance) {
+      } else if (squared == c.nearest.squared_distance && !same_point(k.candidates[i], c.nearest.index)) {
         c.unique = false;
       }
     }
     return c;
   }
+
+  /// Copies of one point (keyframes have them) are interchangeable: the same
+  /// offset, and the same normal (computed from the same neighbours).
+  bool same_point(std::size_t a, std::size_t b) const { return target_.points()[a] == target_.points()[b]; }
 
   const IcpTarget& target_;
   std::vector<Known> known_;
