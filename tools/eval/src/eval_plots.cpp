@@ -52,7 +52,8 @@ std::string trajectory_plot(const fs::path& run, const std::string& robot, const
   Chart chart(run.filename().string() + ", robot " + robot + ": ATE " + std::to_string(int(e.estimate.position_mm.rmse)) +
                   " mm (odometry " + std::to_string(int(e.odometry.position_mm.rmse)) + " mm)",
               "x (mm)", "y (mm)", carpet.x_min, carpet.x_max, carpet.y_min, carpet.y_max,
-              cv::Size(1100, static_cast<int>(1000 / aspect) + 120));
+              // The chart's plot area is the canvas less 280 px across and 100 down: equal scales.
+              cv::Size(1100, static_cast<int>((1100 - 280) / aspect) + 100));
   draw_field(chart, field);
   add_trajectory(chart, slat::eval::read_tum(run / "truth" / ("robot_" + robot + ".tum")), kTruth, "truth");
   add_trajectory(chart, slat::eval::read_tum(run / "odometry" / ("robot_" + robot + ".tum")), kOdometry, "odometry");

@@ -226,8 +226,8 @@ void write_report(const std::vector<ReportRun>& runs, const fs::path& page, cons
     }
   }
 
-  md << "\n## What the gate saves\n\nPerception's CPU time per second of sim time (all stages, this host, release "
-        "build, lockstep) and team messages per robot and minute (one per keyframe), mean over robots and seeds:\n\n"
+  md << "\n## What the gate saves\n\nPerception's CPU time per second of sim time (all stages, on this host, in the build that ran "
+        "the suite, lockstep) and team messages per robot and minute (one per keyframe), mean over robots and seeds:\n\n"
      << "| setting | perception ms/s | messages per minute |\n|---|---|---|\n";
   for (const auto& [setting, label] : kSettings) {
     if (!table.count(setting)) continue;
