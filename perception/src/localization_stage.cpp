@@ -12,9 +12,14 @@ namespace {
 constexpr std::uint8_t kStateInitial = 0;
 constexpr std::uint8_t kStateReady = 1;
 constexpr std::uint8_t kStateSet = 2;
+constexpr std::uint8_t kStateStandby = 5;  // v18: INITIAL -> STANDBY -> READY
 
 localization::Localizer make_localizer(runtime::Context& ctx, const core::FieldModel& field,
                                        localization::InitialPoseParams& start_params) {
+  if (ctx.options().player < 1 || ctx.options().player > static_cast<int>(WorldModel::kMaxTeammates)) {
+    throw std::invalid_argument("localization: --player must be 1.." + std::to_string(WorldModel::kMaxTeammates) +
+                                ", not " + std::to_string(ctx.options().player));
+  }
   const auto params = localization::LocalizationParams::load(ctx.config_dir());
   start_params = params.initial_poses;
   // In the sim, team t wears jersey colour t (detection.yaml's jerseys[t - 1]).
@@ -102,8 +107,9 @@ void LocalizationStage::follow_game_state(core::Nanoseconds stamp) {
   const std::uint8_t penalty =
       player >= 1 && player <= gc.own_team().players.size() ? gc.own_team().players[player - 1].penalty : 0;
   std::optional<localization::StartSituation> restart;
-  if (gc.state == kStateReady && last_game_state_ == kStateInitial) restart = localization::StartSituation::ready_sidelines;
-  if (gc.state == kStateSet && last_game_state_ == kStateInitial) restart = localization::StartSituation::kickoff_positions;
+  const bool from_start = last_game_state_ == kStateInitial || last_game_state_ == kStateStandby;
+  if (gc.state == kStateReady && from_start) restart = localization::StartSituation::ready_sidelines;
+  if (gc.state == kStateSet && from_start) restart = localization::StartSituation::kickoff_positions;
   if (last_penalty_ != 0 && penalty == 0) restart = localization::StartSituation::penalty_return;
   last_game_state_ = gc.state;
   last_penalty_ = penalty;

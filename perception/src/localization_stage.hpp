@@ -26,6 +26,9 @@ class LocalizationStage {
  public:
   /// start: the known start pose (field frame), or none: from the game state.
   LocalizationStage(runtime::Context& ctx, shm::BoardWriter& board, std::optional<core::RobotPose> start);
+  // The localizer points at field_: the stage stays where it was made.
+  LocalizationStage(const LocalizationStage&) = delete;
+  LocalizationStage& operator=(const LocalizationStage&) = delete;
 
   /// Every frame: odometry prediction, then the teammates' new messages.
   void frame(core::Nanoseconds stamp, const core::Pose2D<core::OdometryFrame, core::RobotFrame>& odometry);

@@ -204,12 +204,12 @@ class Pipeline {
     lines_out_.write(preprocessed_.lines, image.stamp_ns);
     moving_out_.write(preprocessed_.objects, image.stamp_ns);
     keyframe_out_.write(status_of(score, image.frame_number), image.stamp_ns);
+    localization_.publish(image.stamp_ns);  // before the team message, which carries its own pose
     if (score.keyframe) {
       last_keyframe_number_ = image.frame_number;
       detections_out_.write(*detections_, image.stamp_ns);
       write_team_message(*body, image.stamp_ns, score.utility);
     }
-    localization_.publish(image.stamp_ns);
     timing_out_.write(timing, image.stamp_ns);
     frame_out_.write(info, image.stamp_ns);  // last: readers take it as "this frame is complete"
   }

@@ -313,13 +313,26 @@ class Simulation {
     return record;
   }
 
+  /// The own pose's covariance (x, y, theta; row major) in the sim's field
+  /// frame: turning by pi flips the signs of x and y, so of their
+  /// correlations with theta.
+  static nlohmann::json own_covariance(const std::array<double, 9>& c, double flip) {
+    nlohmann::json out = nlohmann::json::array();
+    for (std::size_t i = 0; i < 9; ++i) {
+      const bool mixed = (i / 3 == 2) != (i % 3 == 2);  // x or y with theta
+      out.push_back(mixed ? flip * c[i] : c[i]);
+    }
+    return out;
+  }
+
   /// estimate/world_T_P.jsonl: localization's world model of the frame
   /// (own pose, teammates, tracks, ball, hypotheses), and the own pose in
   /// estimate/robot_T_P.tum.
-  void record_world(StackRobot& s, double t, const perception::FrameInfo& frame) {
+  void record_world(StackRobot& s, double t, const perception::FrameInfo& frame) {  // t: this tick's sim time
     const auto world = s.world->read();
     if (!world || world->info.stamp_ns != frame.stamp_ns || !world->value.own.valid) return;
     const auto& w = world->value;
+    t -= core::to_seconds(sim_now_ - frame.stamp_ns);  // the frame's own time, not this tick's
     // A robot localizes in its own team's field frame; team 2 plays the
     // other way, so its poses turn by pi about the centre into the sim's.
     const double flip = world_.robots()[s.index].config.team == 2 ? -1.0 : 1.0;
@@ -338,6 +351,7 @@ class Simulation {
                           {"keyframe", frame.keyframe},
                           {"own", pose(w.own.pose)},
                           {"own_sigma_mm", std::round(std::sqrt(w.own.covariance[0] + w.own.covariance[4]))},
+                          {"own_covariance", own_covariance(w.own.covariance, flip)},
                           {"hypotheses", w.hypothesis_count},
                           {"nis_per_dof", w.statistics.last_keyframe_nis_per_dof}};
     auto& mates = record["teammates"] = nlohmann::json::array();

@@ -100,6 +100,23 @@ TEST(Ate, Se2AndSe3AlignmentRemoveARigidOffsetOfTheWholeEstimate) {
   EXPECT_THROW(eval::parse_alignment("sim3"), std::invalid_argument);
 }
 
+// A straight walk has a reflection about its line that fits as well as the
+// true rotation; on planar data se3 must not take it (the headings would be
+// turned by pi).
+TEST(Ate, Se3OnAStraightPlanarWalkIsNotAReflection) {
+  eval::Trajectory truth, estimate;
+  const Eigen::Rotation2Dd turn(0.4);
+  for (int i = 0; i < 40; ++i) {
+    const double t = 0.1 * i;
+    truth.push_back({t, 0.0, 150.0 * i, M_PI / 2});
+    const Eigen::Vector2d q = turn.inverse() * (Eigen::Vector2d(0.0, 150.0 * i) - Eigen::Vector2d(200, 100));
+    estimate.push_back({t, q.x(), q.y(), M_PI / 2 - 0.4});
+  }
+  const auto a = eval::ate(truth, estimate, eval::Alignment::se3);
+  EXPECT_NEAR(a.position_mm.rmse, 0, 1e-6);
+  EXPECT_NEAR(a.heading_rad.rmse, 0, 1e-9);
+}
+
 TEST(Rpe, AConstantOffsetHasNoRelativeErrorAndAScaleErrorShowsPerDelta) {
   eval::Trajectory truth, offset, scaled;
   for (int i = 0; i <= 100; ++i) {

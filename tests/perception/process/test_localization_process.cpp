@@ -43,19 +43,25 @@ nlohmann::json run_and_evaluate(const std::string& name, double seconds, std::ve
 // and teammates' messages keeps each own pose close to the truth, and each
 // robot knows where its teammates are.
 TEST(LocalizationProcess, ThreeRobotsLocalizeBetterThanOdometryAndSeeTheirTeammates) {
-  const auto result = run_and_evaluate("team", 10);
+  const auto result = run_and_evaluate("team", 20);
   ASSERT_TRUE(result.contains("robots"));
   ASSERT_EQ(result["robots"].size(), 3u);
   for (const auto& r : result["robots"]) {
     SCOPED_TRACE(r["robot"].get<std::string>());
     const double estimate = r["estimate"]["position_mm"]["rmse"].get<double>();
     const double odometry = r["odometry"]["position_mm"]["rmse"].get<double>();
-    EXPECT_GT(r["estimate"]["position_mm"]["count"].get<int>(), 300);  // a pose every frame
+    EXPECT_GT(r["estimate"]["position_mm"]["count"].get<int>(), 550);  // a pose every frame (at most 600 in 20 s)
     EXPECT_LT(estimate, 100.0);
     EXPECT_LT(estimate, odometry);
     EXPECT_LT(r["estimate"]["heading_deg_rmse"].get<double>(), 3.0);
-    EXPECT_GT(r["teammates_mm"]["count"].get<int>(), 300);  // both teammates, most of the run
+    EXPECT_GT(r["teammates_mm"]["count"].get<int>(), 900);  // both teammates, most of the run
     EXPECT_LT(r["teammates_mm"]["rmse"].get<double>(), 200.0);
+    // Consistency: the estimation error squared, normalised by the filter's
+    // covariance, within its chi-square 99 % bound on at least 90 % of the
+    // frames. (The first 1.5 s are not: the first keyframes pull the start
+    // pose up to 0.2 m off with a small covariance; 20 s keep that below 10 %.)
+    EXPECT_GT(r["nees"]["frames"].get<int>(), 550);
+    EXPECT_GE(r["nees"]["within_99"].get<double>(), 0.9);
   }
 }
 
@@ -63,6 +69,7 @@ TEST(LocalizationProcess, ThreeRobotsLocalizeBetterThanOdometryAndSeeTheirTeamma
 TEST(LocalizationProcess, WithoutTeamCommunicationEachRobotLocalizesAlone) {
   const auto result = run_and_evaluate("alone", 6, {"--without", "net"});
   ASSERT_TRUE(result.contains("robots"));
+  ASSERT_EQ(result["robots"].size(), 3u);
   for (const auto& r : result["robots"]) {
     SCOPED_TRACE(r["robot"].get<std::string>());
     EXPECT_EQ(r["teammates_mm"]["count"].get<int>(), 0);

@@ -244,7 +244,7 @@ void write_report(const std::vector<ReportRun>& runs, const fs::path& page, cons
   md << "\n## Teammates, tracks and the ball (tau = 0.6)\n\n| robot | teammates RMSE | tracks RMSE (matched) | "
         "track samples without a robot within 1 m | ball RMSE (seen < 1 s) |\n|---|---|---|---|---|\n";
   for (const auto& r : robots) {
-    if (!table.count("tau0.6")) break;
+    if (!table.count("tau0.6") || table["tau0.6"][r].empty()) break;
     const auto& e = table["tau0.6"][r].front();
     md << "| " << r << " | " << fmt(e.teammates_mm.rmse) << " mm | " << fmt(e.tracks_mm.rmse) << " mm | "
        << e.tracks_unmatched << " | " << fmt(e.ball_mm.rmse) << " mm |\n";

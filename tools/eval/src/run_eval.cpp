@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <Eigen/Cholesky>
+
 #include <limits>
+#include <numeric>
 #include <map>
 #include <stdexcept>
 
@@ -15,6 +18,7 @@ namespace {
 
 constexpr double kTrackMatchMm = 1000;
 constexpr double kBallRecentS = 1.0;
+constexpr double kChiSquare3Dof99 = 11.345;
 
 std::vector<nlohmann::json> read_jsonl(const fs::path& file) {
   std::ifstream in(file);
@@ -106,13 +110,23 @@ RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignmen
 
   const auto team = robot.substr(0, robot.find('_'));
   const Trajectory ball_truth = read_tum(run / "truth" / "ball.tum");
-  std::vector<double> mates, tracks, balls;
+  std::vector<double> mates, tracks, balls, nees;
   double hypotheses = 0;
   std::size_t records = 0;
   for (const auto& w : read_jsonl(run / "estimate" / ("world_" + robot + ".jsonl"))) {
     const double t = w.at("t").get<double>();
     ++records;
     hypotheses += w.value("hypotheses", 0.0);
+    if (w.contains("own_covariance") && w.contains("own")) {
+      if (const auto q = pose_at(own_truth->second, t)) {
+        Eigen::Matrix3d p;
+        for (int i = 0; i < 9; ++i) p(i / 3, i % 3) = w["own_covariance"][static_cast<std::size_t>(i)].get<double>();
+        const Eigen::Vector3d e(w["own"][0].get<double>() - q->x_mm, w["own"][1].get<double>() - q->y_mm,
+                                std::remainder(w["own"][2].get<double>() - q->theta_rad, 2.0 * M_PI));
+        const Eigen::LDLT<Eigen::Matrix3d> ldlt(p);
+        if (ldlt.info() == Eigen::Success && ldlt.isPositive()) nees.push_back(e.dot(ldlt.solve(e)));
+      }
+    }
     for (const auto& m : w.value("teammates", nlohmann::json::array())) {
       const auto it = truths.find(team + "_" + std::to_string(m.at("player").get<int>()));
       if (it == truths.end()) continue;
@@ -143,6 +157,13 @@ RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignmen
   r.tracks_mm = error_stats(std::move(tracks));
   r.ball_mm = error_stats(std::move(balls));
   r.hypotheses_mean = records ? hypotheses / static_cast<double>(records) : 0;
+  r.nees_frames = nees.size();
+  if (!nees.empty()) {
+    const auto n = static_cast<double>(nees.size());
+    r.nees_mean = std::accumulate(nees.begin(), nees.end(), 0.0) / n;
+    r.nees_within_99 = static_cast<double>(std::count_if(nees.begin(), nees.end(),
+                                                         [](double x) { return x <= kChiSquare3Dof99; })) / n;
+  }
   return r;
 }
 
@@ -167,6 +188,7 @@ nlohmann::json to_json(const RobotEval& r) {
           {"tracks_unmatched", r.tracks_unmatched},
           {"ball_mm", to_json(r.ball_mm)},
           {"hypotheses_mean", r.hypotheses_mean},
+          {"nees", {{"frames", r.nees_frames}, {"mean", r.nees_mean}, {"within_99", r.nees_within_99}}},
           {"perception_ms_per_s", r.perception_ms_per_s},
           {"keyframes_per_minute", r.keyframes_per_minute}};
 }

@@ -46,6 +46,10 @@ Eigen::Isometry3d fit_rigid(const std::vector<Eigen::Vector3d>& from, const std:
       b.col(i) = to[static_cast<std::size_t>(i)];
     }
     out.matrix() = Eigen::umeyama(a, b, false);
+    // Planar data (z = 0 everywhere): Umeyama's sign correction may fall on
+    // the zero singular value and return an in-plane reflection turned over
+    // in z. The plane's own rigid fit is the answer then.
+    if (out.linear().topLeftCorner<2, 2>().determinant() < 0) return fit_rigid(from, to, Alignment::se2);
   }
   return out;
 }

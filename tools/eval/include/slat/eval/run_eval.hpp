@@ -29,6 +29,12 @@ struct RobotEval {
   std::size_t tracks_unmatched = 0;  // track samples with no robot within 1 m
   ErrorStats ball_mm;        // the ball when seen within the last second
   double hypotheses_mean = 0;
+  /// Normalised estimation error squared of the own pose (3 dof) per frame
+  /// against the truth: its mean (3 if consistent) and the share of frames
+  /// below the chi-square 99 % bound (11.34).
+  double nees_mean = 0;
+  double nees_within_99 = 0;
+  std::size_t nees_frames = 0;
   double perception_ms_per_s = 0;  // perception's CPU time per second of sim time
   double keyframes_per_minute = 0; // = team messages per minute (one per keyframe)
 };
