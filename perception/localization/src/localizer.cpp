@@ -163,7 +163,7 @@ void Localizer::reset(const std::vector<PoseGuess>& guesses, core::Nanoseconds s
   started_ = started_ || stamp > 0;
 }
 
-void Localizer::relocalize() {
+void Localizer::relocalize(bool with_mirror) {
   Hypothesis base = hypotheses_.front();
   const Eigen::Matrix3d wide =
       diagonal(params_.association.relocalize_sigma_mm, params_.association.relocalize_sigma_mm,
@@ -172,9 +172,12 @@ void Localizer::relocalize() {
   base.ekf.reset_robot(0, pose, wide);
   base.log_weight = 0.0;
   base.lost_streak = 0;
-  Hypothesis mirror = base;
-  mirror.ekf.reset_robot(0, mirrored(pose), wide);
-  hypotheses_ = {std::move(base), std::move(mirror)};
+  hypotheses_ = {base};
+  if (with_mirror) {
+    Hypothesis mirror = std::move(base);
+    mirror.ekf.reset_robot(0, mirrored(pose), wide);
+    hypotheses_.push_back(std::move(mirror));
+  }
   if (!replaying_) ++stats_.relocalizations;
 }
 
@@ -567,7 +570,9 @@ void Localizer::run_update(core::Nanoseconds stamp, const std::vector<Observatio
       stats_.nis_per_dof_mean += (per_dof - stats_.nis_per_dof_mean) / static_cast<double>(stats_.keyframes);
     }
   }
-  if (best().lost_streak >= ap.lost_keyframes) relocalize();
+  // Lost while walking: the robot is still near where it was believed, not
+  // on the mirrored field (that takes being carried), so no mirror here.
+  if (best().lost_streak >= ap.lost_keyframes) relocalize(false);
 }
 
 void Localizer::associate(Hypothesis& h, const std::vector<Observation>& obs, std::size_t start,

@@ -101,8 +101,9 @@ class Localizer {
   /// Restarts from the given hypotheses (equal weights); with_mirror adds
   /// each one's mirror pose as a hypothesis too.
   void reset(const std::vector<PoseGuess>& guesses, core::Nanoseconds stamp, bool with_mirror = false);
-  /// The robot fell or was moved: the best hypothesis widened, and its mirror.
-  void relocalize();
+  /// The robot fell or was moved: the best hypothesis widened, and (with_mirror)
+  /// its mirror. Losing track while walking (the lost streak) only widens.
+  void relocalize(bool with_mirror = true);
 
   /// Every frame: the odometry since the previous call (robot frame).
   void predict(core::Nanoseconds stamp, const core::OdometryDelta& odometry);
