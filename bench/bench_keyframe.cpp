@@ -51,32 +51,50 @@ struct BenchFrame {
   cv::Mat grey;
 };
 
-std::vector<BenchFrame> walk_frames() {
-  const auto config = core::load_camera_config(kSource + "/config");
-  const auto field = core::FieldModel::load(kSource + "/config");
-  render::Renderer renderer(field);
-  auto preprocessor = pre::Preprocessor::load(kSource + "/config");
-  const auto camera = core::camera_model(config, core::CameraId::upper, core::TorsoState{}, 0.0, 0.2);
-  std::vector<BenchFrame> frames;
-  for (int i = 0; i < 8; ++i) {
-    const core::RobotPose pose(-2500 + 40.0 * i, -200, core::deg_to_rad(5.0 * i));
-    const std::vector<render::RenderRobot> robots{{pose, 1, 1, false},
+/// Renders the bench scene (a still robot, a walker, the ball) from the
+/// watcher's pose and preprocesses it, as slat-perception would.
+class BenchCamera {
+ public:
+  BenchCamera()
+      : config_(core::load_camera_config(kSource + "/config")),
+        field_(core::FieldModel::load(kSource + "/config")),
+        renderer_(field_),
+        preprocessor_(pre::Preprocessor::load(kSource + "/config")),
+        camera_(core::camera_model(config_, core::CameraId::upper, core::TorsoState{}, 0.0, 0.2)) {}
+
+  BenchFrame frame(const core::RobotPose& watcher, double walker_x, const kf::OdometryPose& odometry, int number) {
+    const std::vector<render::RenderRobot> robots{{watcher, 1, 1, false},
                                                   {core::RobotPose(-700, 400, 3.0), 2, 1, true},
-                                                  {core::RobotPose(-1000 + 30.0 * i, -900, 1.5), 2, 2, true}};
+                                                  {core::RobotPose(walker_x, -900, 1.5), 2, 2, true}};
     render::RenderScene scene;
     scene.robots = robots;
     scene.ball = core::Point2<core::FieldFrame>(-1200, 300);
-    scene.frame_number = static_cast<std::uint64_t>(i);
-    std::vector<std::uint8_t> yuyv(render::yuyv_size(camera.width(), camera.height()));
-    renderer.render(scene, render::CameraView::of_robot(pose, camera), yuyv);
+    scene.frame_number = static_cast<std::uint64_t>(number);
+    std::vector<std::uint8_t> yuyv(render::yuyv_size(camera_.width(), camera_.height()));
+    renderer_.render(scene, render::CameraView::of_robot(watcher, camera_), yuyv);
     pre::PreprocessingOutput out;
-    preprocessor.run({yuyv, camera.width(), camera.height()}, camera, out);
+    preprocessor_.run({yuyv, camera_.width(), camera_.height()}, camera_, out);
     BenchFrame f;
-    f.content = {kf::ground_points(out.objects), kf::ground_points(out.lines),
-                 kf::OdometryPose(40.0 * i, 0, core::deg_to_rad(5.0 * i))};
-    const cv::Mat packed(camera.height(), camera.width(), CV_8UC2, yuyv.data());
+    f.content = {kf::ground_points(out.objects), kf::ground_points(out.lines), odometry};
+    const cv::Mat packed(camera_.height(), camera_.width(), CV_8UC2, yuyv.data());
     cv::extractChannel(packed, f.grey, 0);
-    frames.push_back(std::move(f));
+    return f;
+  }
+
+ private:
+  core::CameraConfig config_;
+  core::FieldModel field_;
+  render::Renderer renderer_;
+  pre::Preprocessor preprocessor_;
+  core::CameraModel camera_;
+};
+
+std::vector<BenchFrame> walk_frames() {
+  BenchCamera camera;
+  std::vector<BenchFrame> frames;
+  for (int i = 0; i < 8; ++i) {
+    const core::RobotPose pose(-2500 + 40.0 * i, -200, core::deg_to_rad(5.0 * i));
+    frames.push_back(camera.frame(pose, -1000 + 30.0 * i, kf::OdometryPose(40.0 * i, 0, core::deg_to_rad(5.0 * i)), i));
   }
   return frames;
 }
@@ -90,34 +108,14 @@ struct Sequence {
 };
 
 Sequence walk_sequence() {
-  const auto config = core::load_camera_config(kSource + "/config");
-  const auto field = core::FieldModel::load(kSource + "/config");
-  render::Renderer renderer(field);
-  auto preprocessor = pre::Preprocessor::load(kSource + "/config");
-  const auto camera = core::camera_model(config, core::CameraId::upper, core::TorsoState{}, 0.0, 0.2);
+  BenchCamera camera;
   constexpr int kFrames = 60;
   constexpr double kDt = 1.0 / 30, kSpeed = 150, kTurn = 0.2;
   Sequence seq;
   for (int i = 0; i < kFrames; ++i) {
     const double t = kDt * i, heading = kTurn * t;
     const core::RobotPose pose(-2500 + kSpeed * t, -200, heading);
-    const std::vector<render::RenderRobot> robots{{pose, 1, 1, false},
-                                                  {core::RobotPose(-700, 400, 3.0), 2, 1, true},
-                                                  {core::RobotPose(-1000 + 200 * t, -900, 1.5), 2, 2, true}};
-    render::RenderScene scene;
-    scene.robots = robots;
-    scene.ball = core::Point2<core::FieldFrame>(-1200, 300);
-    scene.frame_number = static_cast<std::uint64_t>(i);
-    std::vector<std::uint8_t> yuyv(render::yuyv_size(camera.width(), camera.height()));
-    renderer.render(scene, render::CameraView::of_robot(pose, camera), yuyv);
-    pre::PreprocessingOutput out;
-    preprocessor.run({yuyv, camera.width(), camera.height()}, camera, out);
-    BenchFrame f;
-    f.content = {kf::ground_points(out.objects), kf::ground_points(out.lines),
-                 kf::OdometryPose(kSpeed * t, 0, heading)};
-    const cv::Mat packed(camera.height(), camera.width(), CV_8UC2, yuyv.data());
-    cv::extractChannel(packed, f.grey, 0);
-    seq.frames.push_back(std::move(f));
+    seq.frames.push_back(camera.frame(pose, -1000 + 200 * t, kf::OdometryPose(kSpeed * t, 0, heading), i));
     seq.self_velocity.push_back(Eigen::Rotation2Dd(-heading) * Eigen::Vector2d(kSpeed, 0));
   }
   return seq;
