@@ -32,8 +32,10 @@ tracks:                       # log-odds track management
   max_position_sigma_mm: 1500 # lost: marginalised out
   max_tracks: 10
   new_track_min_distance_mm: 500  # no new track this close to an existing one
-  goal_post_exclusion_mm: 400     # robot detections this close to a goal (posts to net) start no track
-  field_margin_mm: 400            # nor those further than this beyond the field lines
+  clutter:                    # robot detections here are the goal (post, net) or beyond the field
+    post_radius_mm: 400
+    behind_goal_line_mm: 0    # inside a goal
+    beyond_field_mm: 400
   view_half_angle_rad: 0.5    # the camera's view when the caller gives none
   view_max_range_mm: 4500
 
@@ -59,6 +61,10 @@ association:                  # data association and multiple hypothesis trackin
   lost_keyframes: 4
   lost_min_measurements: 3
   lost_association_ratio: 0.34
+  map_clutter:                # lines and corners here are the goal's frame on the ground:
+    post_radius_mm: 200       # not on the map, so neither used nor counted as unassociated
+    behind_goal_line_mm: 150
+    beyond_field_mm: 300
   relocalize_sigma_mm: 800
   relocalize_sigma_rad: 0.6
 

@@ -84,6 +84,7 @@ struct StackRobot {
   std::optional<shm::EntryReader<perception::KeyframeStatus>> gate_status;
   std::optional<shm::EntryReader<perception::LineCandidates>> gate_lines;
   std::optional<shm::EntryReader<perception::MovingObjectCandidates>> gate_moving;
+  std::optional<shm::EntryReader<perception::Detections>> detections;
   std::uint64_t perception_seen = 0;
   std::ofstream keyframes;
 };
@@ -269,6 +270,7 @@ class Simulation {
         s.gate_moving = s.perception_reader->latest<perception::MovingObjectCandidates>("moving");
         s.world = s.perception_reader->latest<perception::WorldModel>("world");
         s.timing = s.perception_reader->latest<perception::StageTiming>("timing");
+        s.detections = s.perception_reader->latest<perception::Detections>("detections");
       }
       if (s.perception_frame->version() > s.perception_seen) {
         if (const auto frame = s.perception_frame->read()) {
@@ -310,7 +312,34 @@ class Simulation {
         out.push_back(round_mm(lines->value.points[i].ground));
       }
     }
+    if (const auto found = s.detections->read(); frame.keyframe && same_frame(found)) {
+      record["detections"] = detections_record(found->value);
+    }
     return record;
+  }
+
+  /// A keyframe's detections, robot-relative mm, for tracing what the
+  /// filter was given: lines [ax, ay, bx, by], landmarks [kind, x, y],
+  /// robots [x, y, team], the ball [x, y].
+  static nlohmann::json detections_record(const perception::Detections& d) {
+    const auto mm = [](float v) { return std::round(v); };
+    nlohmann::json out{{"lines", nlohmann::json::array()},
+                       {"landmarks", nlohmann::json::array()},
+                       {"robots", nlohmann::json::array()}};
+    for (std::size_t i = 0; i < std::min<std::size_t>(d.line_count, d.lines.size()); ++i) {
+      const auto& l = d.lines[i];
+      out["lines"].push_back({mm(l.a.x), mm(l.a.y), mm(l.b.x), mm(l.b.y)});
+    }
+    for (std::size_t i = 0; i < std::min<std::size_t>(d.landmark_count, d.landmarks.size()); ++i) {
+      const auto& l = d.landmarks[i];
+      out["landmarks"].push_back({static_cast<int>(l.kind), mm(l.position.x), mm(l.position.y)});
+    }
+    for (std::size_t i = 0; i < std::min<std::size_t>(d.robot_count, d.robots.size()); ++i) {
+      const auto& r = d.robots[i];
+      out["robots"].push_back({mm(r.position.x), mm(r.position.y), r.team});
+    }
+    if (d.ball.valid) out["ball"] = {mm(d.ball.position.x), mm(d.ball.position.y)};
+    return out;
   }
 
   /// The own pose's covariance (x, y, theta; row major) in the sim's field

@@ -72,6 +72,10 @@ double gaussian_log_likelihood(const Eigen::Vector2d& y, const Eigen::Matrix2d& 
   return -0.5 * (y.dot(llt.solve(y)) + std::log(S.determinant()));
 }
 
+bool is_corner(LandmarkKind k) {
+  return k == LandmarkKind::l_corner || k == LandmarkKind::t_corner || k == LandmarkKind::x_corner;
+}
+
 }  // namespace
 
 // --- what a measurement is, before association ------------------------------
@@ -402,8 +406,7 @@ std::vector<Localizer::Observation> Localizer::own_observations(const Detections
     Observation o;
     o.kind = Observation::Kind::landmark;
     o.landmark = l.kind;
-    o.has_direction = l.kind == LandmarkKind::l_corner || l.kind == LandmarkKind::t_corner ||
-                      l.kind == LandmarkKind::x_corner;
+    o.has_direction = is_corner(l.kind);
     o.direction = l.direction;
     o.points[0] = polar(l.measurement);
     if (usable(o.points[0])) out.push_back(o);
@@ -584,7 +587,7 @@ void Localizer::associate(Hypothesis& h, const std::vector<Observation>& obs, st
       associate_robots(h, obs, k, stamp, branches, branch_budget, std::nullopt);
       return;
     }
-    if (o.observer >= h.ekf.robot_count()) continue;
+    if (o.observer >= h.ekf.robot_count() || !on_the_map(h, o)) continue;
     const auto cands = candidates(h, o);
     if (cands.empty()) {
       unassociated(h, o, stamp);
@@ -795,22 +798,35 @@ void Localizer::apply(Hypothesis& h, const Observation& o, const Candidate& c, c
 }
 
 /// A goal (its posts, and the net behind them) looks like robots to
-/// detection: upright and not green. The world beyond the field border has
-/// no robots in play.
-bool Localizer::may_be_a_robot(const Eigen::Vector2d& at) const {
-  const auto& tp = params_.tracks;
+/// detection: upright and not green; its frame on the ground looks like
+/// lines. The world beyond the field border has no robots in play and no
+/// field lines.
+bool Localizer::in_clutter(const Eigen::Vector2d& at, const GoalClutterZone& zone) const {
   const auto area = field_->field_area();
-  if (at.x() < area.x_min - tp.field_margin_mm || at.x() > area.x_max + tp.field_margin_mm ||
-      at.y() < area.y_min - tp.field_margin_mm || at.y() > area.y_max + tp.field_margin_mm) {
-    return false;
+  const double m = zone.beyond_field_mm;
+  if (at.x() < area.x_min - m || at.x() > area.x_max + m || at.y() < area.y_min - m || at.y() > area.y_max + m) {
+    return true;
   }
-  // Near a post, or in a goal behind its line (a keeper in front of it stays).
   const auto& posts = field_->goal_posts();
   for (const auto& post : posts) {
-    if (std::hypot(at.x() - post.position.x, at.y() - post.position.y) < tp.goal_post_exclusion_mm) return false;
+    if (std::hypot(at.x() - post.position.x, at.y() - post.position.y) < zone.post_radius_mm) return true;
   }
-  const bool in_a_goal = std::abs(at.x()) > area.x_max && std::abs(at.y()) < std::abs(posts[0].position.y);
-  return !in_a_goal;
+  // In a goal behind its line (a keeper in front of it stays).
+  return std::abs(at.x()) > area.x_max + zone.behind_goal_line_mm && std::abs(at.y()) < std::abs(posts[0].position.y);
+}
+
+bool Localizer::may_be_a_robot(const Eigen::Vector2d& at) const { return !in_clutter(at, params_.tracks.clutter); }
+
+/// Lines and corners where the goal's frame lies are not the field's lines
+/// (goal posts are measured: they are on the map). A line counts by its
+/// middle: a goal line seen up to a post is still the goal line.
+bool Localizer::on_the_map(const Hypothesis& h, const Observation& o) const {
+  const bool line_or_corner =
+      o.kind == Observation::Kind::line || (o.kind == Observation::Kind::landmark && is_corner(o.landmark));
+  if (!line_or_corner) return true;
+  Eigen::Vector2d at = on_field(h.ekf, o.observer, o.points[0]).position;
+  if (o.point_count == 2) at = 0.5 * (at + on_field(h.ekf, o.observer, o.points[1]).position);
+  return !in_clutter(at, params_.association.map_clutter);
 }
 
 void Localizer::unassociated(Hypothesis& h, const Observation& o, core::Nanoseconds stamp) {

@@ -54,6 +54,12 @@ void read_moving_objects(const ConfigNode& n, MovingObjectParams& p) {
                                           core::in_open(0.0, 0.5));
 }
 
+void read_clutter(const ConfigNode& n, GoalClutterZone& z) {
+  non_negative(n, "post_radius_mm", z.post_radius_mm);
+  non_negative(n, "behind_goal_line_mm", z.behind_goal_line_mm);
+  non_negative(n, "beyond_field_mm", z.beyond_field_mm);
+}
+
 void read_tracks(const ConfigNode& n, TrackParams& p) {
   p.log_odds_initial = n.get<double>("log_odds_initial", p.log_odds_initial);
   positive(n, "log_odds_hit", p.log_odds_hit);
@@ -63,8 +69,7 @@ void read_tracks(const ConfigNode& n, TrackParams& p) {
   positive(n, "max_position_sigma_mm", p.max_position_sigma_mm);
   positive(n, "max_tracks", p.max_tracks);
   non_negative(n, "new_track_min_distance_mm", p.new_track_min_distance_mm);
-  non_negative(n, "goal_post_exclusion_mm", p.goal_post_exclusion_mm);
-  non_negative(n, "field_margin_mm", p.field_margin_mm);
+  if (const auto c = n.optional_child("clutter")) read_clutter(*c, p.clutter);
   p.view_half_angle_rad = n.get<double>("view_half_angle_rad", p.view_half_angle_rad,
                                         core::in_open(0.0, core::kPi));
   positive(n, "view_max_range_mm", p.view_max_range_mm);
@@ -94,6 +99,7 @@ void read_association(const ConfigNode& n, AssociationParams& p) {
   positive(n, "lost_min_measurements", p.lost_min_measurements);
   p.lost_association_ratio = n.get<double>("lost_association_ratio", p.lost_association_ratio,
                                            core::in_open(0.0, 1.0));
+  if (const auto c = n.optional_child("map_clutter")) read_clutter(*c, p.map_clutter);
   positive(n, "relocalize_sigma_mm", p.relocalize_sigma_mm);
   positive(n, "relocalize_sigma_rad", p.relocalize_sigma_rad);
 }

@@ -59,6 +59,16 @@ struct MovingObjectParams {
   double min_model_probability = 0.02;
 };
 
+/// Where a goal stands (its posts, the frame and net behind its line) and
+/// beyond the field's lines: detection finds things there (the net looks
+/// like a robot, the frame on the ground like lines) that the field model
+/// does not have.
+struct GoalClutterZone {
+  double post_radius_mm = 400.0;     ///< around each post
+  double behind_goal_line_mm = 0.0;  ///< inside the goal, this far behind its line
+  double beyond_field_mm = 400.0;    ///< beyond the outer lines
+};
+
 /// Log-odds track management.
 struct TrackParams {
   double log_odds_initial = 0.6;
@@ -69,10 +79,9 @@ struct TrackParams {
   double max_position_sigma_mm = 1500.0;  ///< lost track: marginalised out
   std::size_t max_tracks = 10;
   double new_track_min_distance_mm = 500.0;  ///< no new track this close to an existing one
-  /// Robot detections at a goal post or beyond the field lines by more than
-  /// this are the map or the world beyond the field: they start no track.
-  double goal_post_exclusion_mm = 400.0;
-  double field_margin_mm = 400.0;
+  /// Robot detections there are the goal or the world beyond the field:
+  /// they neither update a track nor start one.
+  GoalClutterZone clutter{400.0, 0.0, 400.0};
   double view_half_angle_rad = 0.5;   ///< default view cone (a NAO camera is ~61 deg wide)
   double view_max_range_mm = 4500.0;  ///< farther a robot need not be seen
 };
@@ -101,6 +110,10 @@ struct AssociationParams {
   std::size_t lost_keyframes = 4;
   std::size_t lost_min_measurements = 3;
   double lost_association_ratio = 0.34;
+  /// Lines and corners there (the goal's frame on the ground) are not on
+  /// the map: they neither update nor count towards being lost. Goal
+  /// posts themselves are measured.
+  GoalClutterZone map_clutter{200.0, 150.0, 300.0};
   double relocalize_sigma_mm = 800.0;
   double relocalize_sigma_rad = 0.6;
 };
