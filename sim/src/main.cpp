@@ -422,6 +422,7 @@ class Simulation {
     for (auto& s : stack_) {
       if (t + 1e-9 < s.next_frame_s) continue;
       s.next_frame_s += 1.0 / scenario_.camera_rate_hz;
+      if (world_.robots()[s.index].body.stamp_ns == 0) continue;  // no body yet: its motion has not started
       if (robots.empty()) {
         for (const auto& r : world_.robots()) robots.push_back({r.pose, r.config.team, r.config.player, true});
       }
@@ -445,7 +446,7 @@ class Simulation {
                               robot.velocity.omega_rad_s + head_rate};
     const auto start = core::monotonic_ns();
     auto& image = ring.begin();
-    image.stamp_ns = sim_now_;
+    image.stamp_ns = robot.body.stamp_ns;
     image.frame_number = frame_;
     image.camera = static_cast<std::uint8_t>(id);
     image.width = static_cast<std::uint16_t>(model.width());
@@ -457,7 +458,7 @@ class Simulation {
     image.extrinsics = model.extrinsics();
     render::Visibility visibility;
     renderer_.render(scene, render::CameraView::of_robot(robot.pose, model), image.pixels(), &visibility);
-    ring.commit(sim_now_);
+    ring.commit(image.stamp_ns);
     render_ns_ += core::monotonic_ns() - start;
     if (options_.record_frames && id == core::CameraId::upper) record_frame(robot.config, image);
     ++rendered_;

@@ -59,7 +59,7 @@ void World::step_stack_robot(SimRobot& r, const std::optional<motion::MotionStat
   if (!state) return;
   r.velocity = {state->vx_mm_s, state->vy_mm_s, state->omega_rad_s};
   const auto& s = state->sample;
-  r.body = {s.head_yaw, s.head_pitch, s.torso_height_mm, s.torso_roll, s.torso_pitch};
+  r.body = {s.head_yaw, s.head_pitch, s.torso_height_mm, s.torso_roll, s.torso_pitch, s.stamp_ns};
   if (r.velocity.is_zero()) return;
   r.pose = r.pose * true_motion(r.velocity, dt_s, r.config.error, r.rng);
   keep_on_carpet(r.pose);
@@ -74,7 +74,7 @@ void World::step_scripted_robot(SimRobot& r, double dt_s) {
   motion::MotionSample sample;
   r.walk.fill_body(r.last_request, time_s_, sample);
   r.body = {sample.head_yaw, sample.head_pitch, sample.torso_height_mm, sample.torso_roll,
-            sample.torso_pitch};
+            sample.torso_pitch, 0};
 }
 
 void World::step_ball(double dt_s) {

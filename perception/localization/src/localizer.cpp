@@ -811,22 +811,30 @@ bool Localizer::in_clutter(const Eigen::Vector2d& at, const GoalClutterZone& zon
   for (const auto& post : posts) {
     if (std::hypot(at.x() - post.position.x, at.y() - post.position.y) < zone.post_radius_mm) return true;
   }
-  // In a goal behind its line (a keeper in front of it stays).
-  return std::abs(at.x()) > area.x_max + zone.behind_goal_line_mm && std::abs(at.y()) < std::abs(posts[0].position.y);
+  // In a goal behind its line, its frame included (a keeper in front of it stays).
+  const double goal_half_width = std::abs(posts[0].position.y) + field_->dimensions().goal_post_diameter;
+  return std::abs(at.x()) > area.x_max + zone.behind_goal_line_mm && std::abs(at.y()) < goal_half_width;
 }
 
 bool Localizer::may_be_a_robot(const Eigen::Vector2d& at) const { return !in_clutter(at, params_.tracks.clutter); }
 
 /// Lines and corners where the goal's frame lies are not the field's lines
-/// (goal posts are measured: they are on the map). A line counts by its
-/// middle: a goal line seen up to a post is still the goal line.
+/// (goal posts are measured: they are on the map). Nor is a line with an
+/// end in a goal or beyond the field: detection joined a field line with the
+/// net behind it (the net's white, projected to the ground, lies farther
+/// out along the ray). Only its middle is checked against the posts: a goal
+/// line seen up to a post is still the goal line.
 bool Localizer::on_the_map(const Hypothesis& h, const Observation& o) const {
   const bool line_or_corner =
       o.kind == Observation::Kind::line || (o.kind == Observation::Kind::landmark && is_corner(o.landmark));
   if (!line_or_corner) return true;
-  Eigen::Vector2d at = on_field(h.ekf, o.observer, o.points[0]).position;
-  if (o.point_count == 2) at = 0.5 * (at + on_field(h.ekf, o.observer, o.points[1]).position);
-  return !in_clutter(at, params_.association.map_clutter);
+  const GoalClutterZone& zone = params_.association.map_clutter;
+  const Eigen::Vector2d a = on_field(h.ekf, o.observer, o.points[0]).position;
+  if (o.point_count < 2) return !in_clutter(a, zone);
+  const Eigen::Vector2d b = on_field(h.ekf, o.observer, o.points[1]).position;
+  GoalClutterZone ends = zone;
+  ends.post_radius_mm = 0.0;
+  return !in_clutter(0.5 * (a + b), zone) && !in_clutter(a, ends) && !in_clutter(b, ends);
 }
 
 void Localizer::unassociated(Hypothesis& h, const Observation& o, core::Nanoseconds stamp) {

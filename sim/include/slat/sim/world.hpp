@@ -2,6 +2,7 @@
 // The simulated world: the true poses of all robots and the ball. Stack-run
 // robots move by what their motion process executed, through the error
 // model; scripted robots walk their script exactly.
+#include <cstdint>
 #include <optional>
 #include <random>
 #include <vector>
@@ -20,6 +21,12 @@ struct BodyState {
   double torso_height_mm = 335;
   double torso_roll = 0;
   double torso_pitch = 0;
+  /// Stack robots: the time of the motion sample the body is from (0: none
+  /// yet). A camera frame rendered with this body is stamped with it, so
+  /// that perception, reading the motion board at the frame's stamp, sees
+  /// the body the frame was taken with (motion writes one tick before the
+  /// sim reads it; at the stand-up the body changes fast).
+  std::int64_t stamp_ns = 0;
 };
 
 struct SimRobot {
