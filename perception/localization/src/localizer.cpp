@@ -3,6 +3,7 @@
 #include "slat/core/angle.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -387,7 +388,8 @@ void Localizer::manage_tracks(Hypothesis& h, double dt) {
     const double sigma = std::sqrt(std::max(P(0, 0), P(1, 1)));
     // No robot stands beyond the carpet: a track predicted there has left.
     const core::Point2<core::FieldFrame> at(h.ekf.object_state(static_cast<int>(j)).head<2>());
-    if (t.below_zero_s >= tp.removal_time_s || sigma > tp.max_position_sigma_mm || !carpet_.contains(at)) {
+    if (t.below_zero_s >= tp.removal_time_s || t.since_hit_s >= tp.forget_after_s ||
+        sigma > tp.max_position_sigma_mm || !carpet_.contains(at)) {
       h.ekf.remove_object(static_cast<int>(j));
       h.tracks.erase(h.tracks.begin() + static_cast<std::ptrdiff_t>(j));
       if (!replaying_ && &h == &hypotheses_.front()) ++stats_.tracks_removed;
@@ -625,7 +627,7 @@ void Localizer::associate_robots(Hypothesis& h, const std::vector<Observation>& 
     const Observation& o = obs[first + i];
     if (o.observer >= h.ekf.robot_count()) continue;
     // Detections at a goal are the goal: they neither update a track nor start one.
-    if (!may_be_a_robot(on_field(h.ekf, o.observer, o.points[0]).position)) continue;
+    if (!may_be_a_robot(on_field(h.ekf, o.observer, o.points[0]))) continue;
     cands[i] = candidates(h, o);
     for (std::size_t c = 0; c < cands[i].size(); ++c) pairs.push_back({cands[i][c].innovation.log_likelihood(), i, c});
   }
@@ -816,7 +818,16 @@ bool Localizer::in_clutter(const Eigen::Vector2d& at, const GoalClutterZone& zon
   return std::abs(at.x()) > area.x_max + zone.behind_goal_line_mm && std::abs(at.y()) < goal_half_width;
 }
 
-bool Localizer::may_be_a_robot(const Eigen::Vector2d& at) const { return !in_clutter(at, params_.tracks.clutter); }
+/// A far detection's foot point is uncertain along the ray (a goal's net
+/// seen from the other half lands half a metre in front of the goal line):
+/// the goal's zone grows by twice its spread.
+bool Localizer::may_be_a_robot(const BallMeasurement& at) const {
+  const double spread = 2.0 * std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(at.covariance).eigenvalues().maxCoeff());
+  GoalClutterZone zone = params_.tracks.clutter;
+  zone.post_radius_mm += spread;
+  zone.behind_goal_line_mm -= spread;
+  return !in_clutter(at.position, zone);
+}
 
 /// Lines and corners where the goal's frame lies are not the field's lines
 /// (goal posts are measured: they are on the map). Nor is a line with an
@@ -838,7 +849,7 @@ bool Localizer::on_the_map(const Hypothesis& h, const Observation& o) const {
 }
 
 void Localizer::unassociated(Hypothesis& h, const Observation& o, core::Nanoseconds stamp) {
-  if (o.kind == Observation::Kind::robot && !may_be_a_robot(on_field(h.ekf, o.observer, o.points[0]).position)) {
+  if (o.kind == Observation::Kind::robot && !may_be_a_robot(on_field(h.ekf, o.observer, o.points[0]))) {
     return;  // the goal, not a robot
   }
   if (o.kind == Observation::Kind::robot && o.team != own_jersey_) {

@@ -194,6 +194,86 @@ TEST(Localizer, RelocalizesWhenItsPoseIsLost) {
   EXPECT_LT(run.heading_error(), core::deg_to_rad(6.0));
 }
 
+/// What detection also reports in front of a goal: its frame on the ground
+/// (the back bar 500 mm behind the line, the side bars, their corners) and
+/// goal-area lines that run on into the net behind the goal line.
+void add_goal_clutter(SyntheticWorld& world, const core::RobotPose& truth, const ViewCone& view, Detections& d) {
+  using P = core::Point2<core::FieldFrame>;
+  const auto to_robot = truth.inverse();
+  const auto add_line = [&](const P& a, const P& b) {
+    const auto la = to_robot * a, lb = to_robot * b;
+    if (!SyntheticWorld::in_view(la, view) || !SyntheticWorld::in_view(lb, view) || d.line_count >= Detections::kMaxLines) {
+      return;
+    }
+    auto& l = d.lines[d.line_count++];
+    l.a = SyntheticWorld::point(world.measure(la, world.landmark_noise));
+    l.b = SyntheticWorld::point(world.measure(lb, world.landmark_noise));
+    l.closest = world.measure(core::Segment2<core::RobotFrame>{la, lb}.closest_point({0.0, 0.0}), world.landmark_noise);
+    l.support = 20;
+  };
+  const auto add_corner = [&](LandmarkKind kind, const P& at) {
+    const auto local = to_robot * at;
+    if (!SyntheticWorld::in_view(local, view) || d.landmark_count >= Detections::kMaxLandmarks) return;
+    auto& l = d.landmarks[d.landmark_count++];
+    l.kind = kind;
+    l.measurement = world.measure(local, world.landmark_noise);
+    l.position = SyntheticWorld::point(l.measurement);
+    l.score = 1.0f;
+  };
+  add_line({5000.0, -750.0}, {5000.0, 750.0});
+  for (const double side : {-1.0, 1.0}) {
+    add_line({4550.0, side * 800.0}, {4980.0, side * 800.0});
+    add_line({4000.0, side * 1100.0}, {5150.0, side * 1240.0});
+    add_corner(LandmarkKind::l_corner, {5000.0, side * 800.0});
+    add_corner(LandmarkKind::t_corner, {4500.0, side * 790.0});
+  }
+}
+
+struct GoalWalk {
+  double worst_error_mm = 0.0;
+  std::size_t unassociated = 0;  // measurements, over all keyframes
+  std::size_t keyframes = 0;
+};
+
+/// Walks sideways in front of the opponent goal, looking at it.
+GoalWalk walk_past_the_goal(Walk& run, const GoalClutterZone& map_clutter) {
+  run.params.association.map_clutter = map_clutter;
+  run.localizer = Localizer(run.params, run.world.field(), 1, kOwnJersey);
+  run.localizer.reset({{run.truth, diag(30.0, 30.0, 0.02)}}, run.stamp);
+  GoalWalk out;
+  for (std::size_t i = 0; i < 300; ++i) {  // 10 s, 900 mm
+    const core::OdometryDelta motion{0.0, 3.0, 0.0};
+    run.truth = run.truth * motion;
+    run.stamp += kFrame;
+    ++run.frame;
+    run.localizer.predict(run.stamp, run.world.odometry(motion, core::to_seconds(kFrame)));
+    if (run.frame % 3 != 0) continue;
+    ViewCone v = run.view();
+    v.max_range_mm = 2000.0;  // close to the goal the camera sees little of the field's lines
+    Detections d = run.world.see(run.truth, v);
+    add_goal_clutter(run.world, run.truth, v, d);
+    run.localizer.update_keyframe(run.stamp, d, v);
+    out.worst_error_mm = std::max(out.worst_error_mm, run.position_error());
+    out.unassociated += run.localizer.statistics().last_keyframe_unassociated;
+    ++out.keyframes;
+  }
+  return out;
+}
+
+TEST(Localizer, TheGoalsFrameOnTheGroundIsNotTakenForFieldLines) {
+  const core::RobotPose start(3500.0, -450.0, 0.0);
+  Walk run(31, start);
+  const GoalWalk walk = walk_past_the_goal(run, LocalizationParams{}.association.map_clutter);
+  EXPECT_LT(walk.worst_error_mm, 100.0);
+  EXPECT_EQ(run.localizer.statistics().relocalizations, 0u);
+  // Unassociated measurements are what makes a filter believe it is lost;
+  // the goal's frame gives about three per keyframe unless it is excluded.
+  Walk blind(31, start);
+  const GoalWalk counted = walk_past_the_goal(blind, GoalClutterZone{0.0, 1e9, 1e9});
+  EXPECT_GE(counted.unassociated, 2 * counted.keyframes);
+  EXPECT_LE(walk.unassociated, walk.keyframes / 10);
+}
+
 TEST(Localizer, KeepsTheMirrorAsAHypothesisUntilATeammateBreaksTheSymmetry) {
   const core::RobotPose start(-2200.0, 900.0, -0.3);
   Walk run(7, start);
@@ -258,6 +338,26 @@ TEST(Tracks, ARobotWalkingThroughTheViewGetsOneTrackThatIsDeletedAfterItLeaves) 
                                  << end.tracks[0].log_odds << " p_cv " << end.tracks[0].moving_probability;
   EXPECT_EQ(run.localizer.statistics().tracks_created, 1u);
   EXPECT_GE(run.localizer.statistics().tracks_removed, 1u);
+}
+
+TEST(Tracks, ARobotNoOneSeesAnyMoreIsForgotten) {
+  // Seen for 2 s, then the robot turns its back on it: no miss lowers the
+  // track's log-odds out of view, so only the time since anyone saw it can.
+  Walk run(6, core::RobotPose(0.0, 0.0, 0.0));
+  run.head_scans = false;
+  run.localizer.reset({{run.truth, diag(30.0, 30.0, 0.02)}}, run.stamp);
+  const core::Point2<core::FieldFrame> opponent(1500.0, 300.0);
+  for (std::size_t i = 0; i < 60; ++i) run.step({}, 2, {{opponent, kOpponentJersey}});
+  ASSERT_EQ(run.localizer.world_model().track_count, 1u);
+  for (std::size_t i = 0; i < 30; ++i) run.step({0.0, 0.0, core::kPi / 30.0}, 2, {{opponent, kOpponentJersey}});
+  const double forget_s = run.params.tracks.forget_after_s;
+  std::size_t frames = 0;
+  for (; frames < 300 && run.localizer.world_model().track_count > 0; ++frames) {
+    run.step({}, 2, {{opponent, kOpponentJersey}});
+  }
+  const double gone_after_s = static_cast<double>(frames) / 30.0 + 1.0;  // + the turn
+  EXPECT_EQ(run.localizer.world_model().track_count, 0u);
+  EXPECT_NEAR(gone_after_s, forget_s, 0.5);
 }
 
 TEST(Tracks, AFalseDetectionSeenOnceIsRemoved) {

@@ -93,6 +93,44 @@ TEST(PerceptionProcess, CameraModelAtFrameTimeMatchesTheRenderingCamera) {
   fs::remove_all(out);
 }
 
+// A scanning head turns up to 60 degrees a second: perception, reading the
+// motion board's history at a frame's stamp, must get the head the sim
+// rendered that frame with, not the next tick's.
+TEST(PerceptionProcess, CameraModelFollowsAScanningHeadFrameByFrame) {
+  test::ScopedNamespace ns;
+  const auto out = fs::temp_directory_path() / ("slat-test-perception-scan-" + std::to_string(getpid()));
+  test::ChildProcess team({test::program("slat-team"), "--scenario", kSource + "/config/scenarios/default.yaml",
+                           "--config-dir", kSource + "/config", "--ns", ns.name(), "--out", out.string(),
+                           "--duration", "60", "--log-level", "warn"});
+  std::optional<shm::BoardReader> board, camera;
+  ASSERT_TRUE(wait_until([&] {
+    board = shm::BoardReader::wait_open(ns.board("perception"), perception::board_layout(), 0);
+    camera = shm::BoardReader::wait_open(ns.board("camera"), shm::camera_board_layout(), 0);
+    return board && camera;
+  }, 90)) << "no perception or camera board";
+  const auto matrices = board->latest<perception::CameraMatrix>("camera_matrix");
+  const auto images = camera->ring<shm::CameraImage>("upper");
+  shm::CameraImage image;
+  int compared = 0;
+  double worst_rad = 0.0, worst_mm = 0.0;
+  ASSERT_TRUE(wait_until([&] {
+    const auto matrix = matrices.read();
+    const auto sample = images.copy_latest(image);
+    if (matrix && sample && matrix->info.stamp_ns == image.stamp_ns) {
+      const auto& e = matrix->value.extrinsics;
+      worst_rad = std::max(worst_rad, e.rotation().angularDistance(image.extrinsics.rotation()));
+      worst_mm = std::max(worst_mm, (e.position() - image.extrinsics.position()).norm());
+      ++compared;
+    }
+    return compared >= 30;
+  }, 60)) << "only " << compared << " frames compared";
+  EXPECT_LT(worst_rad, 1e-4);
+  EXPECT_LT(worst_mm, 0.1);
+  team.kill(SIGTERM);
+  EXPECT_EQ(team.wait(), 0) << team.err();
+  fs::remove_all(out);
+}
+
 TEST(PerceptionProcess, ImageFolderWithoutImagesIsAClearError) {
   const auto dir = fs::temp_directory_path() / ("slat-test-empty-" + std::to_string(getpid()));
   fs::create_directories(dir);

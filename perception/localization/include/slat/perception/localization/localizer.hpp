@@ -190,7 +190,7 @@ class Localizer {
   void apply(Hypothesis& h, const Observation& o, const Candidate& c, core::Nanoseconds stamp);
   void unassociated(Hypothesis& h, const Observation& o, core::Nanoseconds stamp);
   bool in_clutter(const Eigen::Vector2d& at, const GoalClutterZone& zone) const;
-  bool may_be_a_robot(const Eigen::Vector2d& at) const;
+  bool may_be_a_robot(const BallMeasurement& at) const;
   bool on_the_map(const Hypothesis& h, const Observation& o) const;
   void manage_tracks(Hypothesis& h, double dt);
   void miss_unseen_tracks(Hypothesis& h, const ViewCone& view);
