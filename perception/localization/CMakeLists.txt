@@ -7,4 +7,5 @@ slat_library(perception_localization
     src/ball_tracker.cpp
     src/initial_poses.cpp
     src/localizer.cpp
+    src/pose_from_one_frame.cpp
   DEPS slat::perception_representations slat::net_types slat::core)

@@ -322,7 +322,7 @@ class Simulation {
   /// filter was given: lines [ax, ay, bx, by], landmarks [kind, x, y],
   /// robots [x, y, team], the ball [x, y].
   static nlohmann::json detections_record(const perception::Detections& d) {
-    const auto mm = [](float v) { return std::round(v); };
+    const auto mm = [](double v) { return std::round(v); };
     nlohmann::json out{{"lines", nlohmann::json::array()},
                        {"landmarks", nlohmann::json::array()},
                        {"robots", nlohmann::json::array()}};

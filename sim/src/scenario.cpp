@@ -68,6 +68,14 @@ ScenarioRobot parse_robot(const ConfigNode& n, const core::FieldModel& field,
       n.fail("script", "a go_to target lies outside the carpet");
     }
   }
+  if (n.has("teleports")) {
+    for (const auto& t : n.sequence("teleports")) {
+      Teleport teleport{t.require<double>("at_s", core::at_least(0.0)), behavior::parse_pose(t)};
+      if (!inside(field, teleport.pose.position())) t.fail("pose", "lies outside the carpet");
+      if (!r.teleports.empty() && teleport.at_s < r.teleports.back().at_s) t.fail("at_s", "teleports must be in time order");
+      r.teleports.push_back(teleport);
+    }
+  }
   return r;
 }
 

@@ -77,6 +77,13 @@ void World::step_scripted_robot(SimRobot& r, double dt_s) {
             sample.torso_pitch, 0};
 }
 
+void World::carry_if_due(SimRobot& r) const {
+  const auto& teleports = r.config.teleports;
+  while (r.next_teleport < teleports.size() && teleports[r.next_teleport].at_s <= time_s_ + 1e-9) {
+    r.pose = teleports[r.next_teleport++].pose;
+  }
+}
+
 void World::step_ball(double dt_s) {
   const auto& script = scenario_.ball;
   while (next_kick_ < script.kicks.size() && script.kicks[next_kick_].at_s <= time_s_) {

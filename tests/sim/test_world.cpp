@@ -100,6 +100,14 @@ TEST(Scenario, BadFilesNameFileLineAndKey) {
   EXPECT_NE(load_error("robots:\n  - team: 1\n    player: 1\n    pose: [0, 0, 0]\n    script:\n      - fly: 3\n")
                 .find("expected one of go_to, pause, turn_to"),
             std::string::npos);
+  EXPECT_NE(load_error("robots:\n  - team: 1\n    player: 1\n    pose: [0, 0, 0]\n    teleports:\n"
+                       "      - {at_s: 5, pose: [0, 0, 0]}\n      - {at_s: 2, pose: [0, 0, 0]}\n")
+                .find("s.yaml:7: robots[0].teleports[1].at_s: teleports must be in time order"),
+            std::string::npos);
+  EXPECT_NE(load_error("robots:\n  - team: 1\n    player: 1\n    pose: [0, 0, 0]\n    teleports:\n"
+                       "      - {at_s: 5, pose: [0, 9000, 0]}\n")
+                .find("lies outside the carpet"),
+            std::string::npos);
   EXPECT_NE(load_error("duration_s: fast\nrobots: []\n").find("s.yaml:1: duration_s: expected a number"),
             std::string::npos);
   EXPECT_NE(load_error("robots: []\nspeed: 3\n").find("a scenario needs at least one robot"), std::string::npos);
@@ -148,6 +156,22 @@ ball: {position: [0, 0], velocity: [600, 0], friction_mm_s2: 300}
   // v^2 / (2 a) = 600 mm: the ball stops there.
   EXPECT_NEAR(world.ball().position.x, 600, 10);
   EXPECT_NEAR(world.ball().velocity_mm_s.norm(), 0, 1e-9);
+}
+
+TEST(World, ARefereeCarriesARobotAtItsTime) {
+  const auto s = sim::load_scenario(write_scenario("carried.yaml", R"(robots:
+  - team: 1
+    player: 1
+    pose: [0, 0, 0]
+    teleports:
+      - {at_s: 0.5, pose: [-2000, 1000, 90]}
+)"),
+                                    field());
+  sim::World world(s, field());
+  for (int i = 0; i < 49; ++i) world.step(0.01, [](const sim::SimRobot&) { return std::nullopt; });
+  EXPECT_TRUE(world.robots()[0].pose.is_approx(core::RobotPose(0, 0, 0), 1e-9));
+  world.step(0.01, [](const sim::SimRobot&) { return std::nullopt; });
+  EXPECT_TRUE(world.robots()[0].pose.is_approx(core::RobotPose(-2000, 1000, core::kPi / 2), 1e-9, 1e-9));
 }
 
 TEST(World, BallBouncesOffTheCarpetEdge) {

@@ -4,7 +4,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 slat_executable(slat-perception-debug
   SOURCES slat_perception_debug.cpp
-  DEPS slat::perception_preprocessing slat::perception_detection slat::sim_render slat::runtime opencv_imgcodecs opencv_imgproc
+  DEPS slat::perception_preprocessing slat::perception_detection slat::perception_localization slat::sim_render slat::runtime opencv_imgcodecs opencv_imgproc
        CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(slat-perception-debug SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 

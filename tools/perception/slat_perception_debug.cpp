@@ -10,6 +10,7 @@
 #include "slat/core/field.hpp"
 #include "slat/core/nao_kinematics.hpp"
 #include "slat/perception/detection/detection.hpp"
+#include "slat/perception/localization/pose_from_one_frame.hpp"
 #include "slat/perception/preprocessing/preprocessing.hpp"
 #include "slat/perception/preprocessing/real_data.hpp"
 #include "slat/sim/render/renderer.hpp"
@@ -186,7 +187,37 @@ struct Frame {
   cv::Mat bgr;
   std::vector<std::uint8_t> yuyv;
   core::CameraModel camera;
+  double head_yaw = 0;
+  std::optional<core::Point2<core::FieldFrame>> truth;  // where the robot stood, if known
 };
+
+/// --localize: the pose found from this frame alone, searched over the field
+/// half the robot stood in (the only prior), against where it stood.
+nlohmann::json localize(const Frame& f, const Detections& d, const std::string& config_dir) {
+  namespace loc = slat::perception::localization;
+  const core::FieldModel field = core::FieldModel::load(config_dir);
+  const auto params = loc::LocalizationParams::load(config_dir);
+  loc::OneFrameSearch search;
+  const auto area = field.field_area();
+  search.area = f.truth && f.truth->x < 0 ? core::FieldRect{area.x_min, 0.0, area.y_min, area.y_max}
+                                          : core::FieldRect{0.0, area.x_max, area.y_min, area.y_max};
+  loc::ViewCone view;
+  view.centre_bearing_rad = f.head_yaw;
+  view.half_angle_rad = std::atan2(0.5 * f.camera.width(), f.camera.intrinsics().fx);
+  const auto found = loc::pose_from_one_frame(params, field, d, view, search);
+  nlohmann::json out{{"found", found.has_value()}};
+  if (!found) return out;
+  const auto& p = found->pose;
+  out["pose"] = {std::round(p.x()), std::round(p.y()), std::round(core::rad_to_deg(p.theta()))};
+  out["sigma_mm"] = std::round(std::sqrt(found->covariance(0, 0) + found->covariance(1, 1)));
+  out["associated"] = found->associated;
+  out["unassociated"] = found->unassociated;
+  if (f.truth) {
+    out["truth"] = {std::round(f.truth->x), std::round(f.truth->y)};
+    out["error_mm"] = std::round(core::distance(p.position(), *f.truth));
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -199,7 +230,7 @@ int main(int argc, char** argv) {
   int real_pose = 0;
   std::string real_dir;
   double head_yaw = 0, head_pitch = 0, torso_roll = 0, torso_pitch = 0;
-  bool json = false, classes = false;
+  bool json = false, classes = false, localize_frame = false;
   std::uint64_t frame_number = 0;
   app.add_option("--config-dir", config_dir, "folder with color_table.yaml, cameras.yaml, field.yaml");
   app.add_option("--image", image, "an image file (JPEG/PNG, BGR) instead of a render");
@@ -217,6 +248,8 @@ int main(int argc, char** argv) {
   app.add_option("-o,--out-dir", out_dir, "folder for the PNGs");
   app.add_flag("--json", json, "print the result as JSON");
   app.add_flag("--classes", classes, "also write the colour classes");
+  app.add_flag("--localize", localize_frame,
+               "upper camera: the pose found from this frame alone (prior: the field half the robot is in)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -233,6 +266,7 @@ int main(int argc, char** argv) {
                                core::CameraId cam, const pre::RealRecord& rec) {
       Frame f;
       f.name = name;
+      f.head_yaw = rec.head_yaw;
       f.bgr = cv::imread(path, cv::IMREAD_COLOR);
       if (f.bgr.empty() || f.bgr.cols % 2 != 0) throw std::runtime_error(path + ": cannot read an even-width image");
       f.camera = pre::real_camera(cameras, cam, rec, f.bgr.cols, f.bgr.rows);
@@ -251,6 +285,7 @@ int main(int argc, char** argv) {
                 core::CameraId::upper, rec);
       from_file((pose_dir / "imagebottom.jpg").string(),
                 "real" + std::to_string(real_pose) + "_lower", core::CameraId::lower, rec);
+      frames.front().truth = pre::read_real_position(pose_dir / "optitrack.csv");
     } else if (!image.empty()) {
       from_file(image, std::filesystem::path(image).stem().string(), id,
                 {head_yaw, head_pitch, torso_roll, torso_pitch});
@@ -263,6 +298,8 @@ int main(int argc, char** argv) {
       const core::RobotPose pose(p[0], p[1], core::deg_to_rad(p[2]));
       Frame f;
       f.name = "render_" + camera_name;
+      f.head_yaw = head_yaw;
+      f.truth = pose.position();
       f.camera = core::camera_model(cameras, id, torso, head_yaw, head_pitch);
       std::vector<render::RenderRobot> robots;
       for (const auto& text : robot_texts) {
@@ -307,6 +344,8 @@ int main(int argc, char** argv) {
       }
       all[f.name] = summary(result);
       all[f.name]["detections"] = detections_json(*detections);
+      const bool upper = f.name.ends_with("upper");
+      if (localize_frame && upper) all[f.name]["localized"] = localize(f, *detections, config_dir);
       if (!json) {
         std::cout << png.string() << ": boundary " << (result.boundary.valid ? "valid" : "none")
                   << ", " << result.lines.count << " line candidates, " << result.objects.count
@@ -318,6 +357,7 @@ int main(int argc, char** argv) {
           std::cout << "  " << kind_name(l.kind) << " at (" << std::lround(l.position.x) << ", "
                     << std::lround(l.position.y) << ") mm\n";
         }
+        if (all[f.name].contains("localized")) std::cout << "  from this frame alone: " << all[f.name]["localized"].dump() << "\n";
       }
     }
     if (json) std::cout << all.dump(2) << "\n";

@@ -1,5 +1,7 @@
 #include "slat/perception/preprocessing/real_data.hpp"
 
+#include <array>
+#include <cctype>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -35,6 +37,39 @@ RealRecord read_real_record(const std::filesystem::path& csv) {
     throw std::runtime_error(csv.string() + ":2: no value for column '" + name + "'");
   };
   return {column("headyawsens"), column("headpitchsens"), column("anglex"), column("angley")};
+}
+
+core::Point2<core::FieldFrame> read_real_position(const std::filesystem::path& csv) {
+  std::ifstream in(csv);
+  if (!in) throw std::runtime_error(csv.string() + ": cannot open");
+  // Data rows: Frame, Time (s), rotation X/Y/Z (deg), position X/Y/Z (m), error.
+  std::vector<std::array<double, 3>> rows;  // time, x, z
+  std::string line;
+  bool header = false;  // the data follow the "Frame,Time,..." row
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    if (!header) {
+      header = cells.size() >= 2 && cells[0] == "Frame" && cells[1] == "Time";
+      continue;
+    }
+    if (cells.size() < 8 || cells[0].empty() || !std::isdigit(static_cast<unsigned char>(cells[0][0]))) continue;
+    try {
+      rows.push_back({std::stod(cells[1]), std::stod(cells[5]), std::stod(cells[7])});
+    } catch (const std::exception&) {
+      continue;  // a frame the tracker lost (empty cells)
+    }
+  }
+  if (rows.empty()) throw std::runtime_error(csv.string() + ": no position rows after a 'Frame,Time' header");
+  const double from = rows.back()[0] - 2.0;
+  double x = 0, y = 0;
+  int n = 0;
+  for (const auto& r : rows) {
+    if (r[0] < from) continue;
+    x += r[1];
+    y -= r[2];
+    ++n;
+  }
+  return {1000.0 * x / n, 1000.0 * y / n};
 }
 
 std::optional<std::filesystem::path> real_data_dir(const std::filesystem::path& fallback) {

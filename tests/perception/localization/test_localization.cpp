@@ -4,6 +4,7 @@
 #include "synthetic.hpp"
 
 #include "slat/perception/localization/localizer.hpp"
+#include "slat/perception/localization/pose_from_one_frame.hpp"
 #include "slat/perception/team/team_message.hpp"
 #include "slat/perception/world_model.hpp"
 #include "slat/shm/schema.hpp"
@@ -272,6 +273,25 @@ TEST(Localizer, TheGoalsFrameOnTheGroundIsNotTakenForFieldLines) {
   const GoalWalk counted = walk_past_the_goal(blind, GoalClutterZone{0.0, 1e9, 1e9});
   EXPECT_GE(counted.unassociated, 2 * counted.keyframes);
   EXPECT_LE(walk.unassociated, walk.keyframes / 10);
+}
+
+TEST(Localizer, FindsAPoseFromOneFrameWithOnlyTheFieldHalfAsPrior) {
+  SyntheticWorld world(41);
+  const LocalizationParams params;
+  for (const core::RobotPose truth : {core::RobotPose(2000.0, 500.0, core::kPi), core::RobotPose(3000.0, -1000.0, 2.6),
+                                      core::RobotPose(1300.0, 1200.0, -2.36), core::RobotPose(800.0, -2200.0, 1.2)}) {
+    SCOPED_TRACE(std::to_string(truth.x()) + ", " + std::to_string(truth.y()));
+    ViewCone view;
+    view.half_angle_rad = 0.53;  // a NAO camera's
+    const auto found = pose_from_one_frame(params, world.field(), world.see(truth, view), view);
+    ASSERT_TRUE(found);
+    // One frame's noise (about 0.1 m at 3 m) stays in the pose, within its covariance.
+    const double error = core::distance(found->pose.position(), truth.position());
+    const double sigma = std::sqrt(found->covariance(0, 0) + found->covariance(1, 1));
+    EXPECT_LT(error, 300.0);
+    EXPECT_LT(error, 3.0 * sigma);
+    EXPECT_LT(std::abs(core::angle_difference(found->pose.theta(), truth.theta())), 0.15);
+  }
 }
 
 TEST(Localizer, KeepsTheMirrorAsAHypothesisUntilATeammateBreaksTheSymmetry) {

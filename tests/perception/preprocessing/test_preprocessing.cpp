@@ -10,6 +10,8 @@
 #include "slat/sim/render/yuyv.hpp"
 
 #include <gtest/gtest.h>
+
+#include <array>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -486,3 +488,15 @@ TEST(Real, LineCandidatesLieOnWhiteLinePixelsAndBoundaryFollowsTheCarpet) {
 }
 
 }  // namespace
+
+TEST(Real, MotionCapturePositionsAreTheDatasetsPoses) {
+  const auto dir = pre::real_data_dir(SLAT_SOURCE_DIR "/../shared/datasets/nao-v6-field-poses");
+  if (!dir) GTEST_SKIP() << "real NAO v6 images not found (set SLAT_REAL_DATA to nao-v6-field-poses)";
+  // The positions of the dataset's README (m), which its authors read off the same export.
+  const std::array<core::Point2<core::FieldFrame>, 5> table{{{1300, 1220}, {2790, 0}, {2210, -1500}, {-1510, -1300}, {-2100, 900}}};
+  for (int n = 1; n <= 5; ++n) {
+    const auto p = pre::read_real_position(*dir / ("pose" + std::to_string(n)) / "optitrack.csv");
+    EXPECT_LT(core::distance(p, table[static_cast<std::size_t>(n - 1)]), 30.0) << "pose " << n << ": " << p.x << ", " << p.y;
+  }
+  EXPECT_THROW(pre::read_real_position(*dir / "pose1" / "record.csv"), std::runtime_error);
+}

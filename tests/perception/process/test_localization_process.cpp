@@ -4,11 +4,14 @@
 // their messages; judged against the sim's truth by slat-eval.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "slat/eval/trajectory.hpp"
 #include "slat/testing/child_process.hpp"
 #include "slat/testing/unique_ns.hpp"
 
@@ -75,4 +78,32 @@ TEST(LocalizationProcess, WithoutTeamCommunicationEachRobotLocalizesAlone) {
     EXPECT_EQ(r["teammates_mm"]["count"].get<int>(), 0);
     EXPECT_LT(r["estimate"]["position_mm"]["rmse"].get<double>(), 150.0);
   }
+}
+
+// A referee carries player 1 a metre to the side and turns it (at 8 s of the
+// scenario); its odometry does not know. What it sees stops associating, it
+// relocalizes and is back on its true pose within seconds.
+TEST(LocalizationProcess, ARobotCarriedByTheRefereeRelocalizes) {
+  test::ScopedNamespace ns;
+  const auto out = fs::temp_directory_path() / ("slat-test-localization-carried-" + std::to_string(getpid()));
+  fs::remove_all(out);
+  const auto team = test::run_program({test::program("slat-team"), "--scenario",
+                                       kSource + "/config/scenarios/referee-moves-a-robot.yaml", "--config-dir",
+                                       kSource + "/config", "--ns", ns.name(), "--out", out.string(), "--lockstep",
+                                       "--duration", "22", "--log-level", "warn"});
+  ASSERT_EQ(team.status, 0) << team.err;
+  const auto truth = eval::read_tum(out / "truth" / "robot_1_1.tum");
+  const auto estimate = eval::read_tum(out / "estimate" / "robot_1_1.tum");
+  const auto error_at = [&](double t) {
+    const auto e = eval::pose_at(estimate, t, 0.2);
+    const auto q = eval::pose_at(truth, t);
+    EXPECT_TRUE(e && q) << "no pose at " << t << " s";
+    return e && q ? std::hypot(e->x_mm - q->x_mm, e->y_mm - q->y_mm) : 1e9;
+  };
+  EXPECT_LT(error_at(7.5), 150.0);  // before
+  EXPECT_GT(error_at(8.1), 700.0);  // just carried: the estimate is where it was
+  double worst_after = 0.0;
+  for (double t = 16.0; t <= 21.5; t += 0.5) worst_after = std::max(worst_after, error_at(t));
+  EXPECT_LT(worst_after, 150.0);
+  fs::remove_all(out);
 }

@@ -28,6 +28,13 @@ struct ErrorModel {
   double slip_on_turn = 0.08;       // random slip, fraction of the turn step
 };
 
+/// A referee carries the robot: at at_s it stands at pose (field frame),
+/// without its odometry knowing (a penalty, a robot moved for a free kick).
+struct Teleport {
+  double at_s = 0;
+  core::RobotPose pose;
+};
+
 // ErrorModel is declared above; every robot carries its own copy.
 struct ScenarioRobot {
   int team = 1;
@@ -36,6 +43,7 @@ struct ScenarioRobot {
   bool stack = false;  // true: the slat processes run it; false: the sim walks its script
   behavior::Script script;
   ErrorModel error;    // the scenario's, with this robot's own `error_model` keys on top
+  std::vector<Teleport> teleports;  // in time order
 };
 
 struct BallKick {

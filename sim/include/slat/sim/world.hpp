@@ -34,6 +34,7 @@ struct SimRobot {
   core::RobotPose pose;          // the truth
   motion::WalkVelocity velocity; // true velocity in its own frame
   BodyState body;
+  std::size_t next_teleport = 0;  // into config.teleports
   // Scripted robots only:
   std::optional<behavior::ScriptFollower> follower;
   motion::WalkController walk;
@@ -56,6 +57,7 @@ class World {
   void step(double dt_s, MotionOf&& motion_of) {
     time_s_ += dt_s;
     for (auto& r : robots_) {
+      carry_if_due(r);
       if (r.config.stack) {
         step_stack_robot(r, motion_of(r), dt_s);
       } else {
@@ -78,6 +80,7 @@ class World {
   void step_stack_robot(SimRobot& r, const std::optional<motion::MotionState>& state, double dt_s);
   void step_scripted_robot(SimRobot& r, double dt_s);
   void step_ball(double dt_s);
+  void carry_if_due(SimRobot& r) const;
   void keep_on_carpet(core::RobotPose& pose) const;
 
   const Scenario& scenario_;

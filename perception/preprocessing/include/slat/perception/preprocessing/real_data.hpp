@@ -23,6 +23,12 @@ struct RealRecord {
 /// std::runtime_error naming the file and the missing column.
 RealRecord read_real_record(const std::filesystem::path& csv);
 
+/// Where the robot stood (field frame, mm): poseN/optitrack.csv's position,
+/// averaged over the take's last 2 s (the dataset's README: the start has
+/// the operator's hands on the robot), with the field's y the export's -Z.
+/// Throws std::runtime_error naming the file when it has no data rows.
+core::Point2<core::FieldFrame> read_real_position(const std::filesystem::path& optitrack_csv);
+
 /// $SLAT_REAL_DATA, else fallback; nullopt if that folder has no pose1/.
 std::optional<std::filesystem::path> real_data_dir(const std::filesystem::path& fallback);
 

@@ -1,0 +1,71 @@
+#include "slat/perception/localization/pose_from_one_frame.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace slat::perception::localization {
+namespace {
+
+Eigen::Matrix3d diagonal(double sigma_mm, double sigma_rad) {
+  return Eigen::Vector3d(sigma_mm * sigma_mm, sigma_mm * sigma_mm, sigma_rad * sigma_rad).asDiagonal();
+}
+
+/// One update of a fresh filter from `guess`; the own player number and
+/// jersey do not matter for map measurements.
+OneFramePose update_from(const LocalizationParams& params, const core::FieldModel& field, const Detections& d,
+                         const ViewCone& view, const PoseGuess& guess) {
+  Localizer localizer(params, field, 1, 0);
+  constexpr core::Nanoseconds kStamp = 1'000'000;
+  localizer.reset({guess}, kStamp);
+  localizer.update_keyframe(kStamp, d, view);
+  const Hypothesis& h = localizer.best();
+  OneFramePose out;
+  out.pose = h.ekf.robot_pose(0);
+  out.covariance = h.ekf.robot_covariance(0);
+  out.associated = h.tally.associated;
+  out.unassociated = h.tally.unassociated;
+  out.nis_per_dof = h.tally.dof_sum > 0 ? h.tally.nis_sum / h.tally.dof_sum : 0.0;
+  return out;
+}
+
+/// More measurements explained wins; then the better fit.
+bool better(const OneFramePose& a, const OneFramePose& b) {
+  if (a.associated != b.associated) return a.associated > b.associated;
+  return a.nis_per_dof < b.nis_per_dof;
+}
+
+}  // namespace
+
+std::optional<OneFramePose> pose_from_one_frame(const LocalizationParams& params, const core::FieldModel& field,
+                                                const Detections& detections, const ViewCone& view,
+                                                const OneFrameSearch& search) {
+  LocalizationParams p = params;
+  p.association.max_branches_per_update = 0;  // one association per guess: the grid is the search
+  // A guess's spread covers its grid cell, so that a pose between grid
+  // points is still within the gates.
+  const Eigen::Matrix3d cell = diagonal(search.grid_mm, search.grid_rad);
+  std::vector<OneFramePose> found;
+  const auto& a = search.area;
+  for (double x = a.x_min + search.grid_mm / 2; x < a.x_max; x += search.grid_mm) {
+    for (double y = a.y_min + search.grid_mm / 2; y < a.y_max; y += search.grid_mm) {
+      for (double t = -core::kPi; t < core::kPi; t += search.grid_rad) {
+        const OneFramePose f = update_from(p, field, detections, view, {core::RobotPose(x, y, t), cell});
+        if (a.contains(f.pose.position())) found.push_back(f);
+      }
+    }
+  }
+  const std::size_t keep = std::min(search.refined, found.size());
+  std::partial_sort(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(keep), found.end(), better);
+  found.resize(keep);
+  // The second update starts where the first one ended, with a spread of a
+  // few of its sigmas: the associations it makes there are the final ones.
+  std::optional<OneFramePose> best;
+  for (const auto& f : found) {
+    const OneFramePose r = update_from(p, field, detections, view, {f.pose, 4.0 * f.covariance});
+    if (r.associated >= 2 && (!best || better(r, *best))) best = r;
+  }
+  return best;
+}
+
+}  // namespace slat::perception::localization
