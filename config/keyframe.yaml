@@ -12,6 +12,7 @@ entropy:
   epsilon: 0.05            # candidates with p(u) <= epsilon merge into the background (§4.2.2)
   c: 0.02                  # 1/mm in S = exp(-c E) (eq. 4.8), E the ICP mean absolute error
   min_line_points: 3       # fewer line points count as none
+  max_frames_between: 0    # our addition: a keyframe at the latest after this many frames (0: off, the thesis's gate)
   icp:
     max_iterations: 20
     max_correspondence_mm: 500

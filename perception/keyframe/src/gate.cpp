@@ -55,6 +55,8 @@ class EntropyGate final : public FrameGate {
     if (reference_) {
       score = entropy_score(*reference_, frame, params_);
       score.frames_since_keyframe = ++frames_since_;
+      const int cap = params_.max_frames_between;
+      if (cap > 0 && frames_since_ >= cap) score.keyframe = true;
     } else {
       score.keyframe = true;  // the first frame
       score.threshold = threshold_for(params_.threshold, !frame.moving.empty());

@@ -35,6 +35,7 @@ void read_entropy(const ConfigNode& n, EntropyGateParams& p) {
   p.moving.epsilon = n.get<double>("epsilon", p.moving.epsilon, core::in_closed(0.0, 1.0));
   read_positive(n, "c", p.stationary.c);
   p.stationary.min_points = n.get<int>("min_line_points", p.stationary.min_points, core::at_least(1));
+  p.max_frames_between = n.get<int>("max_frames_between", p.max_frames_between, core::at_least(0));
   if (const auto icp = n.optional_child("icp")) {
     read_positive(*icp, "max_iterations", p.stationary.icp.max_iterations);
     read_positive(*icp, "max_correspondence_mm", p.stationary.icp.max_correspondence_mm);

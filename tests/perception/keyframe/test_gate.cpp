@@ -86,6 +86,22 @@ TEST(Gate, FirstFrameIsAKeyframeAndAStillViewIsNot) {
   EXPECT_FALSE(gate->decide(frame_of(two, lines)).keyframe);
 }
 
+TEST(Gate, AtMostMaxFramesBetweenKeyframesWhenAsked) {
+  GateParams params;
+  params.entropy.max_frames_between = 5;
+  auto gate = make_gate(params);
+  const auto lines = a_line(2000);
+  EXPECT_TRUE(gate->decide(frame_of({}, lines)).keyframe);
+  // A still view: the thesis's gate alone passes nothing more (see above).
+  for (int round = 0; round < 3; ++round) {
+    for (int i = 1; i < 5; ++i) EXPECT_FALSE(gate->decide(frame_of({}, lines)).keyframe) << round << "/" << i;
+    const auto s = gate->decide(frame_of({}, lines));
+    EXPECT_TRUE(s.keyframe);
+    EXPECT_EQ(s.utility, 0.0);  // the score is still the view's, only the decision is forced
+    EXPECT_EQ(s.frames_since_keyframe, 5);
+  }
+}
+
 TEST(Gate, WalkingPastNewLinesMakesAKeyframe) {
   auto gate = make_gate({});
   const auto lines = a_line(2000), lines_closer = a_line(1900);
@@ -127,6 +143,11 @@ TEST(GateParams, ReadsAdaptiveAndRefusesBadValues) {
   EXPECT_NE(error_of("entropy:\n  pr: 900\n").find("unknown key"), std::string::npos);
   EXPECT_NE(error_of("method: sift\n").find("method"), std::string::npos);
   EXPECT_NE(error_of("entropy:\n  epsilon: -1\n").find("epsilon"), std::string::npos);
+  EXPECT_NE(error_of("entropy:\n  max_frames_between: -3\n").find("k.yaml:2: entropy.max_frames_between"),
+            std::string::npos);
+  EXPECT_EQ(parse_gate_params(core::ConfigNode::parse("entropy:\n  max_frames_between: 15\n", "k.yaml"))
+                .entropy.max_frames_between,
+            15);
 }
 
 TEST(Baselines, FixedRatePassesEveryNthFrame) {

@@ -28,6 +28,7 @@ const std::vector<std::pair<std::string, std::string>> kSettings{
     {"adaptive", "entropy gate, adaptive tau_a"},
     {"tau0.7", "entropy gate, tau = 0.7"},
     {"tau0.8", "entropy gate, tau = 0.8"},
+    {"tau0.8cap", "entropy gate, tau = 0.8, at most 15 frames (0.5 s) apart (our addition)"},
     {"fixed", "fixed rate at the share of tau = 0.6"},
     {"alone", "tau = 0.6, self-localization alone (no slat-net)"}};
 constexpr double kShareTarget = 0.25;
@@ -60,6 +61,7 @@ std::string fmt_spread(const Spread& s, int digits = 0, double scale = 1.0) {
   return fmt(s.mean * scale, digits) + " (" + fmt(s.min * scale, digits) + "–" + fmt(s.max * scale, digits) + ")";
 }
 
+
 /// evaluations[setting][robot] over seeds.
 using Table = std::map<std::string, std::map<std::string, std::vector<RobotEval>>>;
 
@@ -72,6 +74,42 @@ double ate_of(const RobotEval& r) { return r.estimate.position_mm.rmse; }
 double odometry_of(const RobotEval& r) { return r.odometry.position_mm.rmse; }
 double share_of(const RobotEval& r) { return r.keyframe_share; }
 double heading_of(const RobotEval& r) { return r.estimate.heading_rad.rmse * 180.0 / M_PI; }
+
+/// The thesis's claims (abstract, §5.3) and the gate-against-fixed-rate
+/// target, each said plainly with the numbers of the best setting within the
+/// 25 % share.
+void thesis_claims(std::ostream& md, Table& table, const std::set<std::string>& robots, const std::string& best) {
+  const auto mean = [&](const std::string& setting, const std::string& robot, double (*of)(const RobotEval&)) {
+    return spread(values(table[setting][robot], of)).mean;
+  };
+  double worst_gain = 1e9, worst_share_of_all = 1e9, all_frames_worst = 0;
+  std::string gains, shares;
+  for (const auto& r : robots) {
+    const double gain = mean("all", r, odometry_of) / mean(best, r, ate_of);
+    const double of_all = mean("all", r, ate_of) / mean(best, r, ate_of);
+    worst_gain = std::min(worst_gain, gain);
+    all_frames_worst = std::max(all_frames_worst, mean("all", r, ate_of));
+    worst_share_of_all = std::min(worst_share_of_all, of_all);
+    gains += (gains.empty() ? "" : ", ") + r + " " + fmt(gain, 1) + "x";
+    shares += (shares.empty() ? "" : ", ") + r + " " + fmt(100 * of_all, 0) + " %";
+  }
+  md << "\n## The thesis's claims on our system\n\n"
+     << "- *With keyframes only, the trajectory is up to 3x better than odometry, using about 25 % of the image "
+        "data*: **" << (worst_gain >= 3 ? "reproduced, and beaten" : "not reproduced") << "**. " << best
+     << " is better than odometry by " << gains << ". The thesis measured 1.08x-1.67x.\n"
+     << "- *The best keyframe run reaches about 85 % of the performance of all frames* (performance: all-frames "
+        "ATE / keyframe ATE): **" << (worst_share_of_all >= 0.85 ? "reproduced" : "not reproduced") << "**: "
+     << shares << ". All frames localize every robot within " << fmt(all_frames_worst)
+     << " mm here, so that a few millimetres more with keyframes are a large share.\n";
+  if (table.count("fixed") && table.count("tau0.6")) {
+    bool beats = true;
+    for (const auto& r : robots) beats = beats && mean("tau0.6", r, ate_of) < mean("fixed", r, ate_of);
+    md << "- *The gate beats a fixed rate at the same share* (issue 9's target): **" << (beats ? "yes" : "no")
+       << "** (table below)." << (beats ? "" : " Evenly spaced keyframes bound the odometry's drift between "
+                                             "updates; the gate's come in bursts, with longer gaps between them.")
+       << "\n";
+  }
+}
 
 void keyframe_section(std::ostream& md, const fs::path& results) {
   md << "## The keyframe event experiments (issue 5)\n\n";
@@ -214,6 +252,7 @@ void write_report(const std::vector<ReportRun>& runs, const fs::path& page, cons
     md << "\nNo gate setting stays within a 25 % keyframe share on this scenario.\n";
   }
   trade_off_plot(points, figures / "ate_vs_keyframe_share.png", best);
+  if (best) thesis_claims(md, table, robots, best->series);
 
   if (table.count("fixed") && table.count("tau0.6")) {
     md << "\n## The gate against a fixed rate at the same share\n\n| robot | gate ATE | fixed-rate ATE | gate share | "

@@ -33,6 +33,10 @@ struct EntropyGateParams {
   StationaryObjectParams stationary;
   ThresholdParams threshold;
   StillParams still;
+  /// Our addition, 0 (off) by default: a keyframe at the latest this many
+  /// frames after the last one (ORB-SLAM's rule), so that localization does
+  /// not predict from odometry alone for seconds while the view stays alike.
+  int max_frames_between = 0;
 };
 
 /// Baseline: grey-level histogram entropy (thesis §4, Figures 4.1-4.2); a
