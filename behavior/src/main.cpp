@@ -43,11 +43,8 @@ class LocalizedPose {
 
   std::optional<core::RobotPose> read() {
     if (!perception_) {
-      try {
-        perception_ = shm::BoardReader::open(perception_board_, perception::board_layout());
-      } catch (const shm::BoardNotFound&) {
-        return std::nullopt;  // perception is not (yet) running
-      }
+      perception_ = shm::BoardReader::try_open(perception_board_, perception::board_layout());
+      if (!perception_) return std::nullopt;  // perception is not (yet) running
       world_ = perception_->latest<perception::WorldModel>("world");
     }
     const auto world = world_.read();

@@ -49,12 +49,8 @@ class RequestSource {
  private:
   void connect() {
     reader_.reset();
-    try {
-      reader_ = shm::BoardReader::open_any(name_);
-      entry_ = reader_->latest<motion::MotionRequest>("request");
-    } catch (const shm::BoardNotFound&) {
-      // Behavior has not started yet: stand until it does.
-    }
+    reader_ = shm::BoardReader::try_open_any(name_);  // none: behavior has not started yet, stand until it does
+    if (reader_) entry_ = reader_->latest<motion::MotionRequest>("request");
   }
 
   shm::BoardName name_;

@@ -46,10 +46,8 @@ class OutgoingSource {
     reader_.reset();
     seen_ = 0;
     try {
-      reader_ = shm::BoardReader::open_any(name_);
-      entry_ = reader_->latest<net::TeamMeasurement>(net::kOutgoingEntry);
-    } catch (const shm::BoardNotFound&) {
-      // Perception has not started yet.
+      reader_ = shm::BoardReader::try_open_any(name_);  // none: perception has not started yet
+      if (reader_) entry_ = reader_->latest<net::TeamMeasurement>(net::kOutgoingEntry);
     } catch (const shm::BoardError& e) {
       spdlog::warn("perception board {}: {}", name_.segment(), e.what());
       reader_.reset();

@@ -70,11 +70,8 @@ void LocalizationStage::publish(core::Nanoseconds stamp) {
 
 bool LocalizationStage::open_team_board() {
   if (team_board_) return true;
-  try {
-    team_board_ = shm::BoardReader::open(ctx_.board(std::string(net::kBoard)), net::board_layout());
-  } catch (const shm::BoardNotFound&) {
-    return false;  // slat-net is not (yet) running: localization goes on alone
-  }
+  team_board_ = shm::BoardReader::try_open(ctx_.board(std::string(net::kBoard)), net::board_layout());
+  if (!team_board_) return false;  // slat-net is not (yet) running: localization goes on alone
   teammates_in_ = team_board_->latest<net::TeamStatus>("teammates");
   game_in_ = team_board_->latest<net::GameControllerState>("game");
   return true;

@@ -89,18 +89,6 @@ struct StackRobot {
   std::ofstream keyframes;
 };
 
-/// Opens a board of a robot process once it exists (typed entries checked).
-template <class Open>
-bool ensure_open(std::optional<shm::BoardReader>& reader, const Open& open) {
-  if (reader) return true;
-  try {
-    reader = open();
-  } catch (const shm::BoardNotFound&) {
-    return false;
-  }
-  return true;
-}
-
 struct AckWait {
   runtime::Phase phase;
   std::string process;
@@ -200,12 +188,9 @@ class Simulation {
   /// The latest motion state of a stack robot (its board may not exist yet).
   std::optional<motion::MotionState> motion_of(StackRobot& s) {
     if (!s.motion_reader) {
-      try {
-        s.motion_reader = shm::BoardReader::open(s.motion_board, motion::board_layout());
-        s.motion_state = s.motion_reader->latest<motion::MotionState>("state");
-      } catch (const shm::BoardNotFound&) {
-        return std::nullopt;
-      }
+      s.motion_reader = shm::BoardReader::try_open(s.motion_board, motion::board_layout());
+      if (!s.motion_reader) return std::nullopt;
+      s.motion_state = s.motion_reader->latest<motion::MotionState>("state");
     }
     const auto state = s.motion_state.read();
     if (!state) return std::nullopt;
@@ -259,10 +244,11 @@ class Simulation {
   /// model (the own pose also as TUM, for the trajectory tools).
   void record_robot(StackRobot& s, double t) {
     const auto& robot = world_.robots()[s.index].config;
-    if (ensure_open(s.perception_reader, [&] {
-          return shm::BoardReader::open(ctx_.board(std::string(perception::kBoard), robot.team, robot.player),
-                                        perception::board_layout());
-        })) {
+    if (!s.perception_reader) {
+      s.perception_reader = shm::BoardReader::try_open(
+          ctx_.board(std::string(perception::kBoard), robot.team, robot.player), perception::board_layout());
+    }
+    if (s.perception_reader) {
       if (!s.perception_frame) {
         s.perception_frame = s.perception_reader->latest<perception::FrameInfo>("frame");
         s.gate_status = s.perception_reader->latest<perception::KeyframeStatus>("keyframe");

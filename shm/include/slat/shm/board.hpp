@@ -242,12 +242,19 @@ class BoardReader {
   /// Waits for the board to appear (a reader may start before its writer).
   static std::optional<BoardReader> wait_open(const BoardName& name, const BoardLayout& expected,
                                               core::Nanoseconds timeout);
+  /// nullopt while the board does not exist (its writer has not started):
+  /// for a reader that tries again on its next cycle. Throws like open()
+  /// for a board that exists but does not fit.
+  static std::optional<BoardReader> try_open(const BoardName& name, const BoardLayout& expected) {
+    return wait_open(name, expected, 0);
+  }
   /// Opens any board from the schema stored in it: for tools, and for a
   /// reader that knows only the entries it reads (each typed entry access
   /// still checks that entry's type hash).
   static BoardReader open_any(const BoardName& name);
   static std::optional<BoardReader> wait_open_any(const BoardName& name,
                                                   core::Nanoseconds timeout);
+  static std::optional<BoardReader> try_open_any(const BoardName& name) { return wait_open_any(name, 0); }
 
   template <Representation T>
   EntryReader<T> latest(std::string_view entry) const {
