@@ -122,27 +122,23 @@ void read_ball(const ConfigNode& n, BallParams& p) {
   read(n, "max_range_mm", p.max_range_mm);
 }
 
-template <class Params, class Reader>
-void section(const ConfigNode& root, std::string_view key, Params& params, Reader reader) {
-  if (const auto child = root.optional_child(key)) reader(*child, params);
-}
 
 }  // namespace
 
 DetectionParams DetectionParams::from_config(const ConfigNode& root) {
   DetectionParams p;
-  section(root, "color", p.color, read_color);
-  section(root, "lines", p.lines, read_lines);
-  section(root, "circle", p.circle, read_circle);
-  section(root, "corners", p.corners, read_corners);
-  section(root, "penalty_mark", p.penalty_mark, read_mark);
-  section(root, "goal_post", p.goal_post, read_post);
-  section(root, "robots", p.robots, read_robots);
-  section(root, "ball", p.ball, read_ball);
-  section(root, "line_noise", p.line_noise, read_noise);
-  section(root, "landmark_noise", p.landmark_noise, read_noise);
-  section(root, "robot_noise", p.robot_noise, read_noise);
-  section(root, "ball_noise", p.ball_noise, read_noise);
+  root.read_section("color", p.color, read_color);
+  root.read_section("lines", p.lines, read_lines);
+  root.read_section("circle", p.circle, read_circle);
+  root.read_section("corners", p.corners, read_corners);
+  root.read_section("penalty_mark", p.penalty_mark, read_mark);
+  root.read_section("goal_post", p.goal_post, read_post);
+  root.read_section("robots", p.robots, read_robots);
+  root.read_section("ball", p.ball, read_ball);
+  root.read_section("line_noise", p.line_noise, read_noise);
+  root.read_section("landmark_noise", p.landmark_noise, read_noise);
+  root.read_section("robot_noise", p.robot_noise, read_noise);
+  root.read_section("ball_noise", p.ball_noise, read_noise);
   root.check_no_unknown_keys();
   return p;
 }

@@ -156,23 +156,19 @@ void read_initial_poses(const ConfigNode& n, InitialPoseParams& p) {
   positive(n, "known_start_sigma_rad", p.known_start_sigma_rad);
 }
 
-template <class Params, class Reader>
-void section(const ConfigNode& root, std::string_view key, Params& params, Reader reader) {
-  if (const auto child = root.optional_child(key)) reader(*child, params);
-}
 
 }  // namespace
 
 LocalizationParams LocalizationParams::from_config(const ConfigNode& root) {
   LocalizationParams p;
-  section(root, "odometry", p.odometry, read_odometry);
-  section(root, "teammates", p.teammates, read_teammates);
-  section(root, "moving_objects", p.moving_objects, read_moving_objects);
-  section(root, "tracks", p.tracks, read_tracks);
-  section(root, "association", p.association, read_association);
-  section(root, "history", p.history, read_history);
-  section(root, "ball", p.ball, read_ball);
-  section(root, "initial_poses", p.initial_poses, read_initial_poses);
+  root.read_section("odometry", p.odometry, read_odometry);
+  root.read_section("teammates", p.teammates, read_teammates);
+  root.read_section("moving_objects", p.moving_objects, read_moving_objects);
+  root.read_section("tracks", p.tracks, read_tracks);
+  root.read_section("association", p.association, read_association);
+  root.read_section("history", p.history, read_history);
+  root.read_section("ball", p.ball, read_ball);
+  root.read_section("initial_poses", p.initial_poses, read_initial_poses);
   root.check_no_unknown_keys();
   return p;
 }

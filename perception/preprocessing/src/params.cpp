@@ -49,18 +49,14 @@ void read_objects(const ConfigNode& n, ObjectParams& p) {
   read_positive(n, "max_feet_width_mm", p.max_feet_width_mm);
 }
 
-template <class Params, class Reader>
-void section(const ConfigNode& root, std::string_view key, Params& params, Reader reader) {
-  if (const auto child = root.optional_child(key)) reader(*child, params);
-}
 
 }  // namespace
 
 PreprocessingParams PreprocessingParams::from_config(const core::ConfigNode& root) {
   PreprocessingParams p;
-  section(root, "boundary", p.boundary, read_boundary);
-  section(root, "lines", p.lines, read_lines);
-  section(root, "objects", p.objects, read_objects);
+  root.read_section("boundary", p.boundary, read_boundary);
+  root.read_section("lines", p.lines, read_lines);
+  root.read_section("objects", p.objects, read_objects);
   root.check_no_unknown_keys();
   return p;
 }

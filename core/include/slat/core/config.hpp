@@ -249,6 +249,13 @@ class ConfigNode {
     return read<T>(Entry{node_, path_, line_}, check);
   }
 
+  /// Runs reader(child, params) on the map under key if it is present: a
+  /// parameter struct's section, whose members keep their defaults otherwise.
+  template <class Params, class Reader>
+  void read_section(std::string_view key, Params& params, Reader reader) const {
+    if (const auto c = optional_child(key)) reader(*c, params);
+  }
+
   /// The map under key, which must be present.
   ConfigNode child(std::string_view key) const;
   /// The map under key, if present.
