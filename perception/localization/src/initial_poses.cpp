@@ -6,10 +6,6 @@
 namespace slat::perception::localization {
 namespace {
 
-Eigen::Matrix3d diagonal(double sx, double sy, double st) {
-  return Eigen::Vector3d(sx * sx, sy * sy, st * st).asDiagonal();
-}
-
 /// On a sideline facing into the field: the left one (y > 0) faces -y.
 std::vector<PoseGuess> on_sidelines(double x, double half_width, const Eigen::Matrix3d& cov) {
   return {{core::RobotPose(x, half_width, -core::kPi / 2.0), cov},
@@ -27,7 +23,7 @@ std::vector<PoseGuess> initial_poses(StartSituation situation, int player, const
       // Along x the robot can be anywhere in the own half: one pair of
       // hypotheses per configured x; y and heading are known.
       const Eigen::Matrix3d cov =
-          diagonal(params.sideline_sigma_x_mm, params.sideline_sigma_y_mm, params.sideline_sigma_rad);
+          pose_covariance(params.sideline_sigma_x_mm, params.sideline_sigma_y_mm, params.sideline_sigma_rad);
       for (const double x : params.sideline_x_mm) {
         for (const auto& g : on_sidelines(x, half_width, cov)) out.push_back(g);
       }
@@ -39,12 +35,12 @@ std::vector<PoseGuess> initial_poses(StartSituation situation, int player, const
       }
       const auto& k = params.kickoff[static_cast<std::size_t>(player - 1)];
       out.push_back({core::RobotPose(k[0], k[1], k[2]),
-                     diagonal(params.kickoff_sigma_mm, params.kickoff_sigma_mm, params.kickoff_sigma_rad)});
+                     pose_covariance(params.kickoff_sigma_mm, params.kickoff_sigma_mm, params.kickoff_sigma_rad)});
       break;
     }
     case StartSituation::penalty_return:
       out = on_sidelines(params.penalty_return_x_mm, half_width,
-                         diagonal(params.penalty_return_sigma_mm, params.penalty_return_sigma_mm,
+                         pose_covariance(params.penalty_return_sigma_mm, params.penalty_return_sigma_mm,
                                   params.penalty_return_sigma_rad));
       break;
   }

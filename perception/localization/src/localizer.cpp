@@ -38,10 +38,6 @@ double log_add(double a, double b) {
   return m + std::log(std::exp(a - m) + std::exp(b - m));
 }
 
-Eigen::Matrix3d diagonal(double sx, double sy, double st) {
-  return Eigen::Vector3d(sx * sx, sy * sy, st * st).asDiagonal();
-}
-
 Eigen::Matrix3d matrix3(const std::array<double, 9>& a) {
   Eigen::Matrix3d m;
   m << a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8];
@@ -171,7 +167,7 @@ void Localizer::reset(const std::vector<PoseGuess>& guesses, core::Nanoseconds s
 void Localizer::relocalize(bool with_mirror) {
   Hypothesis base = hypotheses_.front();
   const Eigen::Matrix3d wide =
-      diagonal(params_.association.relocalize_sigma_mm, params_.association.relocalize_sigma_mm,
+      pose_covariance(params_.association.relocalize_sigma_mm, params_.association.relocalize_sigma_mm,
                params_.association.relocalize_sigma_rad);
   const core::RobotPose pose = base.ekf.robot_pose(0);
   base.ekf.reset_robot(0, pose, wide);
@@ -207,7 +203,7 @@ Eigen::Matrix3d Localizer::odometry_noise(const core::OdometryDelta& delta, doub
   const double st = n.translation_ratio * d + n.translation_per_second_mm * root_dt;
   const double sr = n.rotation_ratio * std::abs(delta.theta()) + n.rotation_per_mm * d +
                     n.rotation_per_second_rad * root_dt;
-  return diagonal(st, st, sr);
+  return pose_covariance(st, st, sr);
 }
 
 // --- inputs -----------------------------------------------------------------
@@ -359,7 +355,7 @@ void Localizer::process_odometry(core::Nanoseconds to, const OdometryEvent& e) {
   const auto& mo = params_.moving_objects;
   const auto& tm = params_.teammates;
   const Eigen::Matrix3d Q = odometry_noise(e.delta, dt);
-  const Eigen::Matrix3d walk = diagonal(tm.walk_sigma_mm_per_sqrt_s, tm.walk_sigma_mm_per_sqrt_s,
+  const Eigen::Matrix3d walk = pose_covariance(tm.walk_sigma_mm_per_sqrt_s, tm.walk_sigma_mm_per_sqrt_s,
                                         tm.turn_sigma_rad_per_sqrt_s) * dt;
   const double switch_p = 1.0 - std::exp(-mo.switch_rate_per_s * dt);
   for (auto& h : hypotheses_) {
@@ -518,7 +514,7 @@ void Localizer::process_team(core::Nanoseconds stamp, const TeamEvent& e) {
     h.ekf.predict_odometry(slot, delta, odometry_noise(delta, e.since_previous_s));
     if (e.lost > 0) {
       const double s = tm.lost_message_sigma_mm;
-      h.ekf.add_robot_noise(slot, diagonal(s, s, tm.turn_sigma_rad_per_sqrt_s) * static_cast<double>(e.lost));
+      h.ekf.add_robot_noise(slot, pose_covariance(s, s, tm.turn_sigma_rad_per_sqrt_s) * static_cast<double>(e.lost));
     }
     if (confident) {
       // Moved by a referee, or messages lost: our estimate of it no longer

@@ -156,7 +156,6 @@ void read_initial_poses(const ConfigNode& n, InitialPoseParams& p) {
   positive(n, "known_start_sigma_rad", p.known_start_sigma_rad);
 }
 
-
 }  // namespace
 
 LocalizationParams LocalizationParams::from_config(const ConfigNode& root) {

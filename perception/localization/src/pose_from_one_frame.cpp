@@ -7,10 +7,6 @@
 namespace slat::perception::localization {
 namespace {
 
-Eigen::Matrix3d diagonal(double sigma_mm, double sigma_rad) {
-  return Eigen::Vector3d(sigma_mm * sigma_mm, sigma_mm * sigma_mm, sigma_rad * sigma_rad).asDiagonal();
-}
-
 /// One update of a fresh filter from `guess`; the own player number and
 /// jersey do not matter for map measurements.
 OneFramePose update_from(const LocalizationParams& params, const core::FieldModel& field, const Detections& d,
@@ -44,7 +40,7 @@ std::optional<OneFramePose> pose_from_one_frame(const LocalizationParams& params
   p.association.max_branches_per_update = 0;  // one association per guess: the grid is the search
   // A guess's spread covers its grid cell, so that a pose between grid
   // points is still within the gates.
-  const Eigen::Matrix3d cell = diagonal(search.grid_mm, search.grid_rad);
+  const Eigen::Matrix3d cell = pose_covariance(search.grid_mm, search.grid_mm, search.grid_rad);
   std::vector<OneFramePose> found;
   const auto& a = search.area;
   for (double x = a.x_min + search.grid_mm / 2; x < a.x_max; x += search.grid_mm) {

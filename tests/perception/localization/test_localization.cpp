@@ -23,8 +23,6 @@ using testing::SyntheticWorld;
 constexpr std::uint8_t kOwnJersey = 1;
 constexpr std::uint8_t kOpponentJersey = 2;
 
-Eigen::Matrix3d diag(double sx, double sy, double st) { return Eigen::Vector3d(sx * sx, sy * sy, st * st).asDiagonal(); }
-
 /// A walking robot: the truth, what it perceives, and its filter.
 struct Walk {
   SyntheticWorld world;
@@ -144,7 +142,7 @@ TEST(Localizer, NeesWithinChiSquareBoundsOnASyntheticRun) {
   const core::RobotPose start(-2500.0, -1000.0, 0.2);
   Walk run(11, start);
   // The prior is drawn from the covariance it claims.
-  const Eigen::Matrix3d P0 = diag(100.0, 100.0, 0.05);
+  const Eigen::Matrix3d P0 = pose_covariance(100.0, 100.0, 0.05);
   const core::RobotPose guess(start.x() + run.world.gauss(100.0), start.y() + run.world.gauss(100.0),
                               start.theta() + run.world.gauss(0.05));
   run.localizer.reset({{guess, P0}}, run.stamp);
@@ -175,7 +173,7 @@ TEST(Localizer, ConvergesFromAWrongInitialPose) {
   const core::RobotPose start(-2000.0, 800.0, -0.4);
   Walk run(5, start);
   const core::RobotPose wrong(start.x() + 700.0, start.y() - 500.0, start.theta() + 0.4);
-  run.localizer.reset({{wrong, diag(800.0, 800.0, 0.5)}}, run.stamp);
+  run.localizer.reset({{wrong, pose_covariance(800.0, 800.0, 0.5)}}, run.stamp);
   for (std::size_t i = 0; i < 450; ++i) run.step(walk_motion(i));  // 15 s
   EXPECT_LT(run.position_error(), 150.0);
   EXPECT_LT(run.heading_error(), core::deg_to_rad(5.0));
@@ -186,7 +184,7 @@ TEST(Localizer, RelocalizesWhenItsPoseIsLost) {
   // with a tight covariance: nothing it sees associates any more.
   const core::RobotPose start(-1800.0, -600.0, 0.5);
   Walk run(21, start);
-  run.localizer.reset({{start, diag(50.0, 50.0, 0.03)}}, run.stamp);
+  run.localizer.reset({{start, pose_covariance(50.0, 50.0, 0.03)}}, run.stamp);
   for (std::size_t i = 0; i < 60; ++i) run.step(walk_motion(i));
   run.truth = core::RobotPose(run.truth.x() + 900.0, run.truth.y() + 700.0, run.truth.theta() - 0.4);
   for (std::size_t i = 60; i < 600; ++i) run.step(walk_motion(i));
@@ -240,7 +238,7 @@ struct GoalWalk {
 GoalWalk walk_past_the_goal(Walk& run, const GoalClutterZone& map_clutter) {
   run.params.association.map_clutter = map_clutter;
   run.localizer = Localizer(run.params, run.world.field(), 1, kOwnJersey);
-  run.localizer.reset({{run.truth, diag(30.0, 30.0, 0.02)}}, run.stamp);
+  run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
   GoalWalk out;
   for (std::size_t i = 0; i < 300; ++i) {  // 10 s, 900 mm
     const core::OdometryDelta motion{0.0, 3.0, 0.0};
@@ -298,7 +296,7 @@ TEST(Localizer, KeepsTheMirrorAsAHypothesisUntilATeammateBreaksTheSymmetry) {
   const core::RobotPose start(-2200.0, 900.0, -0.3);
   Walk run(7, start);
   // Only the mirror pose given: the filter keeps both (the field is symmetric).
-  run.localizer.reset({{mirrored(start), diag(100.0, 100.0, 0.05)}}, run.stamp, true);
+  run.localizer.reset({{mirrored(start), pose_covariance(100.0, 100.0, 0.05)}}, run.stamp, true);
   for (std::size_t i = 0; i < 150; ++i) run.step(walk_motion(i));
   ASSERT_GE(run.localizer.hypotheses().size(), 2u) << "landmarks alone cannot tell the mirror";
   auto near = [&](const core::RobotPose& p, const core::RobotPose& q) { return core::distance(p.position(), q.position()) < 300.0; };
@@ -335,7 +333,7 @@ TEST(Localizer, KeepsTheMirrorAsAHypothesisUntilATeammateBreaksTheSymmetry) {
 TEST(Tracks, ARobotWalkingThroughTheViewGetsOneTrackThatIsDeletedAfterItLeaves) {
   Walk run(3, core::RobotPose(0.0, 0.0, 0.0));
   run.head_scans = false;
-  run.localizer.reset({{run.truth, diag(30.0, 30.0, 0.02)}}, run.stamp);
+  run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
   core::Point2<core::FieldFrame> opponent(2000.0, -2000.0);
   std::set<std::uint32_t> ids_while_visible;
   for (std::size_t i = 0; i < 30 * 25; ++i) {  // 25 s: walks 6 m across, then stays away
@@ -365,7 +363,7 @@ TEST(Tracks, ARobotNoOneSeesAnyMoreIsForgotten) {
   // track's log-odds out of view, so only the time since anyone saw it can.
   Walk run(6, core::RobotPose(0.0, 0.0, 0.0));
   run.head_scans = false;
-  run.localizer.reset({{run.truth, diag(30.0, 30.0, 0.02)}}, run.stamp);
+  run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
   const core::Point2<core::FieldFrame> opponent(1500.0, 300.0);
   for (std::size_t i = 0; i < 60; ++i) run.step({}, 2, {{opponent, kOpponentJersey}});
   ASSERT_EQ(run.localizer.world_model().track_count, 1u);
@@ -383,7 +381,7 @@ TEST(Tracks, ARobotNoOneSeesAnyMoreIsForgotten) {
 TEST(Tracks, AFalseDetectionSeenOnceIsRemoved) {
   Walk run(4, core::RobotPose(0.0, 0.0, 0.0));
   run.head_scans = false;
-  run.localizer.reset({{run.truth, diag(30.0, 30.0, 0.02)}}, run.stamp);
+  run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
   run.step({}, 1, {{{2500.0, 300.0}, kOpponentJersey}});
   ASSERT_EQ(run.localizer.world_model().track_count, 1u);
   for (std::size_t i = 0; i < 90; ++i) run.step({}, 1);  // 3 s in view, never seen again
@@ -396,7 +394,7 @@ TEST(Tracks, TwoCrossingRobotsKeepTheirIdentities) {
   for (std::size_t c = 0; c < kCrossings; ++c) {
     Walk run(100 + static_cast<unsigned>(c), core::RobotPose(0.0, 0.0, 0.0));
     run.head_scans = false;
-    run.localizer.reset({{run.truth, diag(30.0, 30.0, 0.02)}}, run.stamp);
+    run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
     // A and B walk at 300 mm/s on crossing paths and meet halfway.
     const double angle = 0.3 + 0.08 * static_cast<double>(c);
     const Eigen::Vector2d centre(2200.0, 0.0);
@@ -441,7 +439,7 @@ struct TeamRun {
   core::RobotPose mate{-500.0, 1500.0, -2.0};
   TeamRun() {
     run.head_scans = false;
-    run.localizer.reset({{run.truth, diag(50.0, 50.0, 0.03)}}, run.stamp);
+    run.localizer.reset({{run.truth, pose_covariance(50.0, 50.0, 0.03)}}, run.stamp);
     for (std::size_t i = 0; i < 3; ++i) run.step({}, 1);
   }
   net::TeamMeasurement message(std::uint32_t seq, core::Nanoseconds stamp) {

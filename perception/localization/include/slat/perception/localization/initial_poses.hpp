@@ -16,6 +16,11 @@ struct PoseGuess {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
 };
 
+/// A pose covariance from independent sigmas of x, y (mm) and theta (rad).
+inline Eigen::Matrix3d pose_covariance(double sigma_x, double sigma_y, double sigma_theta) {
+  return Eigen::Vector3d(sigma_x * sigma_x, sigma_y * sigma_y, sigma_theta * sigma_theta).asDiagonal();
+}
+
 enum class StartSituation {
   ready_sidelines,   ///< READY: robots walk in from the sidelines of their own half
   kickoff_positions, ///< SET after a manual placement: the player's kick-off position
