@@ -29,10 +29,14 @@ add_library(slat::net_types ALIAS slat_net_types)
 target_include_directories(slat_net_types INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(slat_net_types INTERFACE slat::shm)
 
+# The GameController's packets and UDP, without DDS (the sim's GameController uses them).
+slat_library(net_gamecontroller
+  SOURCES src/gamecontroller.cpp src/udp.cpp
+  DEPS slat::net_types slat::runtime)
+
 slat_library(net
   SOURCES src/config.cpp src/validate.cpp src/team_tracker.cpp src/convert.cpp src/transport.cpp
-          src/dds_transport.cpp src/gamecontroller.cpp src/udp.cpp src/compact.cpp src/budget.cpp
-          src/spl_transport.cpp
-  DEPS slat::core slat::shm slat::runtime slat_net_idl)
+          src/dds_transport.cpp src/compact.cpp src/budget.cpp src/spl_transport.cpp
+  DEPS slat::core slat::shm slat::runtime slat::net_gamecontroller slat_net_idl)
 
 slat_executable(slat-net SOURCES src/main.cpp DEPS slat::net slat::runtime)

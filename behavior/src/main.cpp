@@ -1,20 +1,27 @@
-// slat-behavior: the first form of behavior. It runs the scripted role: the
-// robot follows its waypoints from the scenario by dead reckoning (the start
-// pose moved by the odometry), as the walkers of the thesis's experiments
-// walked their paths: so every run of a scenario walks the same path, whatever
-// the keyframe gate and localization do, and runs compare fairly. Its status
-// reports localization's own pose from the perception board as the believed
-// pose (dead reckoning while there is none).
+// slat-behavior: what the robot does. Two behaviors:
+//  - the game (behavior/game_behavior.hpp): the GameController's state, the
+//    planner's roles and the role state machines, from localization's world
+//    model. On a robot, and for a scenario's `control: game` robots.
+//  - the scripted role of a scenario: the robot follows its waypoints by dead
+//    reckoning (the start pose moved by the odometry), as the walkers of the
+//    thesis's experiments walked their paths, so that every run of a scenario
+//    walks the same path whatever the keyframe gate and localization do.
+// Its status reports localization's own pose as the believed pose (dead
+// reckoning while there is none).
 //
-// reads:  motion board (state), perception board (world: the own pose)
+// reads:  motion board (state: odometry, the action being played),
+//         perception board (world), team board (game: the GameController)
 // writes: behavior board (request, status)
 #include <cstring>
 
 #include <spdlog/spdlog.h>
 
 #include "slat/behavior/board.hpp"
+#include "slat/behavior/game_behavior.hpp"
 #include "slat/behavior/scenario_role.hpp"
+#include "slat/core/field.hpp"
 #include "slat/motion/board.hpp"
+#include "slat/net/board.hpp"
 #include "slat/perception/board.hpp"
 #include "slat/runtime/process.hpp"
 
@@ -36,26 +43,31 @@ class DeadReckoning {
   std::optional<core::Pose2D<core::OdometryFrame, core::RobotFrame>> first_;
 };
 
-/// Localization's own pose from the perception board, when it has one.
-class LocalizedPose {
+/// The latest value of an entry on a board another process writes, once that
+/// board exists (its process may start later, or not at all).
+template <class T>
+class LatestFrom {
  public:
-  explicit LocalizedPose(runtime::Context& ctx) : perception_board_(ctx.board(std::string(perception::kBoard))) {}
+  LatestFrom(shm::BoardName board, shm::BoardLayout layout, std::string entry)
+      : board_(std::move(board)), layout_(std::move(layout)), entry_(std::move(entry)) {}
 
-  std::optional<core::RobotPose> read() {
-    if (!perception_) {
-      perception_ = shm::BoardReader::try_open(perception_board_, perception::board_layout());
-      if (!perception_) return std::nullopt;  // perception is not (yet) running
-      world_ = perception_->latest<perception::WorldModel>("world");
+  std::optional<T> read() {
+    if (!reader_) {
+      reader_ = shm::BoardReader::try_open(board_, layout_);
+      if (!reader_) return std::nullopt;
+      value_ = reader_->latest<T>(entry_);
     }
-    const auto world = world_.read();
-    if (!world || !world->value.own.valid) return std::nullopt;
-    return world->value.own.pose;
+    const auto v = value_.read();
+    if (!v) return std::nullopt;
+    return v->value;
   }
 
  private:
-  shm::BoardName perception_board_;
-  std::optional<shm::BoardReader> perception_;
-  shm::EntryReader<perception::WorldModel> world_;
+  shm::BoardName board_;
+  shm::BoardLayout layout_;
+  std::string entry_;
+  std::optional<shm::BoardReader> reader_;
+  shm::EntryReader<T> value_;
 };
 
 void copy_text(char* out, std::size_t size, const char* text) {
@@ -66,21 +78,27 @@ void copy_text(char* out, std::size_t size, const char* text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  runtime::Process process("slat-behavior", "Behavior: the scripted role of a scenario");
+  runtime::Process process("slat-behavior", "Behavior: the game, or the scripted role of a scenario");
   std::filesystem::path scenario;
   double rate_hz = 30;
-  process.cli().add_option("--scenario", scenario, "scenario file with this robot's script")
+  process.cli().add_option("--scenario", scenario, "scenario file with this robot's script (none: play the game)")
       ->check(CLI::ExistingFile);
   process.cli().add_option("--rate", rate_hz, "cycle rate (Hz)")->check(CLI::Range(1.0, 200.0));
 
   return process.run(argc, argv, [&](runtime::Context& ctx) {
-    const auto me = scenario.empty() ? std::nullopt
-                                     : behavior::load_scripted_robot(scenario, ctx.options().team,
-                                                                     ctx.options().player);
-    if (!scenario.empty() && !me) {
-      spdlog::warn("{} has no robot {}.{}: standing", scenario.string(), ctx.options().team,
-                   ctx.options().player);
+    const int team = ctx.options().team, player = ctx.options().player;
+    const auto me = scenario.empty() ? std::nullopt : behavior::load_scripted_robot(scenario, team, player);
+    if (!scenario.empty() && !me) spdlog::warn("{} has no robot {}.{}: standing", scenario.string(), team, player);
+    const bool plays_game = scenario.empty() || (me && me->plays_game);
+
+    const auto field = core::FieldModel::load(ctx.config_dir());
+    std::optional<behavior::GameBehavior> game;
+    std::optional<behavior::GameParams> game_params;
+    if (plays_game) {
+      game_params = behavior::load_game_params(ctx.config_dir(), field.dimensions());
+      game.emplace(field.dimensions(), *game_params);
     }
+
     shm::BoardWriter board(ctx.board(std::string(behavior::kBoard)), behavior::board_layout());
     ctx.attach(board);
     auto request_out = board.latest<motion::MotionRequest>("request");
@@ -94,24 +112,44 @@ int main(int argc, char** argv) {
 
     behavior::ScriptFollower follower(me ? me->script : behavior::Script{});
     DeadReckoning dead_reckoning(me ? me->start : core::RobotPose{});
-    LocalizedPose localized(ctx);
+    LatestFrom<perception::WorldModel> world(ctx.board(std::string(perception::kBoard)),
+                                             perception::board_layout(), "world");
+    LatestFrom<net::GameControllerState> gamecontroller(ctx.board(std::string(net::kBoard)), net::board_layout(),
+                                                        "game");
 
     ctx.run_periodic(rate_hz, runtime::Phase::behavior, [&] {
       const auto state = motion_state.read();
       if (!state) return;  // motion has not written yet
-      const auto pose = dead_reckoning.update(state->value.sample.odometry);
-      const double t = core::to_seconds(ctx.now());
-      const auto request = follower.step(pose, t);
-      request_out.write(request, ctx.now());
-
+      const auto now = ctx.now();
+      const double t = core::to_seconds(now);
+      const auto dead_reckoned = dead_reckoning.update(state->value.sample.odometry);
+      const auto model = world.read();
       behavior::BehaviorStatus status;
-      copy_text(status.role, sizeof status.role, me ? "scripted" : "idle");
-      copy_text(status.state, sizeof status.state, follower.state_name());
-      status.target = follower.target(pose);
-      status.believed_pose = localized.read().value_or(pose);
-      status.waypoint = static_cast<std::uint32_t>(follower.index());
-      status.finished = follower.finished() ? 1 : 0;
-      status_out.write(status, ctx.now());
+      motion::MotionRequest request;
+      if (game) {
+        const auto view = model ? behavior::view_from(*model, player, dead_reckoned, now, game_params->view)
+                                : behavior::TeamView{player, dead_reckoned, {}, std::nullopt, {}};
+        const auto situation =
+            behavior::read_situation(gamecontroller.read().value_or(net::GameControllerState{}), team, player);
+        const auto out = game->step(situation, view, static_cast<motion::Action>(state->value.action), t);
+        request = out.request;
+        copy_text(status.game, sizeof status.game, behavior::to_string(situation.phase));
+        copy_text(status.role, sizeof status.role, out.role.c_str());
+        copy_text(status.state, sizeof status.state, out.state.c_str());
+        status.target = out.target;
+        status.believed_pose = view.own_pose;
+      } else {
+        request = follower.step(dead_reckoned, t);
+        copy_text(status.game, sizeof status.game, "scripted");
+        copy_text(status.role, sizeof status.role, me ? "scripted" : "idle");
+        copy_text(status.state, sizeof status.state, follower.state_name());
+        status.target = follower.target(dead_reckoned);
+        status.believed_pose = model && model->own.valid ? model->own.pose : dead_reckoned;
+        status.waypoint = static_cast<std::uint32_t>(follower.index());
+        status.finished = follower.finished() ? 1 : 0;
+      }
+      request_out.write(request, now);
+      status_out.write(status, now);
     });
   });
 }

@@ -15,7 +15,8 @@ std::optional<ScriptedRobot> load_scripted_robot(const std::filesystem::path& sc
   const auto root = core::ConfigNode::load(scenario);
   for (const auto& robot : root.sequence("robots")) {
     if (robot.require<int>("team") != team || robot.require<int>("player") != player) continue;
-    return ScriptedRobot{parse_pose(robot), parse_script(robot)};
+    const bool plays_game = robot.get<std::string>("control", "scripted") == "game";
+    return ScriptedRobot{parse_pose(robot), parse_script(robot), plays_game};
   }
   return std::nullopt;
 }

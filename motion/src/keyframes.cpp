@@ -45,6 +45,7 @@ void KeyframePlayer::start(const KeyframeMotion& motion, const JointArray& from,
   motion_ = &motion;
   index_ = 0;
   t_ = 0;
+  elapsed_ = 0;
   done_ = false;
   joints_ = from;
   stiffness_ = from_stiffness;
@@ -64,6 +65,7 @@ void KeyframePlayer::begin_keyframe() {
 bool KeyframePlayer::step(double dt_s) {
   if (!playing()) return false;
   t_ += dt_s;
+  elapsed_ += dt_s;
   while (true) {
     const Keyframe& k = motion_->keyframes[index_];
     const double s = std::min(1.0, t_ / k.duration_s);

@@ -80,6 +80,8 @@ class BoardOut {
     state.walking = engine.walk().walking() ? 1 : 0;
     state.behavior_stale = stale ? 1 : 0;
     state.request_version = version;
+    state.action = static_cast<std::uint8_t>(engine.action());
+    state.action_elapsed_s = engine.action_elapsed_s();
     history_buffer_.push(state.sample);
     state_.write(state, now);
     history_.write(history_buffer_, now);

@@ -27,6 +27,22 @@ class ByteReader {
   std::size_t pos_ = 0;
 };
 
+/// Writes little-endian fields in sequence into a buffer of the right size.
+class ByteWriter {
+ public:
+  explicit ByteWriter(std::span<std::byte> bytes) : bytes_(bytes) {}
+  void u8(std::uint8_t v) { bytes_[pos_++] = std::byte{v}; }
+  void u16(std::uint16_t v) {
+    u8(static_cast<std::uint8_t>(v & 0xff));
+    u8(static_cast<std::uint8_t>(v >> 8));
+  }
+  void i16(std::int16_t v) { u16(static_cast<std::uint16_t>(v)); }
+
+ private:
+  std::span<std::byte> bytes_;
+  std::size_t pos_ = 0;
+};
+
 bool header_is(std::span<const std::byte> packet, const char (&magic)[5]) {
   return packet.size() >= 4 && std::memcmp(packet.data(), magic, 4) == 0;
 }
@@ -46,6 +62,21 @@ GcTeam read_team(ByteReader& in) {
     p.secs_till_unpenalised = in.u8();
   }
   return t;
+}
+
+void write_team(ByteWriter& out, const GcTeam& t) {
+  out.u8(t.team_number);
+  out.u8(t.field_player_colour);
+  out.u8(t.goalkeeper_colour);
+  out.u8(t.goalkeeper);
+  out.u8(t.score);
+  out.u8(t.penalty_shot);
+  out.u16(t.single_shots);
+  out.u16(t.message_budget);
+  for (const auto& p : t.players) {
+    out.u8(p.penalty);
+    out.u8(p.secs_till_unpenalised);
+  }
 }
 
 void put_float(std::byte* at, float v) { std::memcpy(at, &v, sizeof v); }
@@ -87,6 +118,27 @@ GcParse parse_game_control(std::span<const std::byte> packet, int team, GameCont
   g.valid = 1;
   s = g;
   return GcParse::ok;
+}
+
+std::array<std::byte, kGcDataSize> encode_game_control(const GameControllerState& g) {
+  std::array<std::byte, kGcDataSize> packet{};
+  ByteWriter out(packet);
+  for (const char c : {'R', 'G', 'm', 'e'}) out.u8(static_cast<std::uint8_t>(c));
+  out.u8(kGcVersion);
+  out.u8(g.packet_number);
+  out.u8(g.players_per_team);
+  out.u8(g.competition_phase);
+  out.u8(g.competition_type);
+  out.u8(g.game_phase);
+  out.u8(g.state);
+  out.u8(g.set_play);
+  out.u8(g.first_half);
+  out.u8(g.kicking_team);
+  out.i16(g.secs_remaining);
+  out.i16(g.secondary_time);
+  write_team(out, g.teams[0]);
+  write_team(out, g.teams[1]);
+  return packet;
 }
 
 void count_parse(GcParse result, GameControllerState& s) {

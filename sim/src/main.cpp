@@ -12,8 +12,11 @@
 #include <fstream>
 #include <map>
 
+#include "slat/behavior/board.hpp"
 #include "slat/core/nao_kinematics.hpp"
 #include "slat/motion/board.hpp"
+#include "slat/net/gamecontroller.hpp"
+#include "slat/net/udp.hpp"
 #include "slat/perception/board.hpp"
 #include "slat/runtime/process.hpp"
 #include "slat/shm/camera_image.hpp"
@@ -35,6 +38,8 @@ constexpr auto kTickNs = static_cast<core::Nanoseconds>(1e9 / kTickHz);
 
 struct Options {
   fs::path scenario;
+  std::string gc_address = "127.255.255.255";  // the sim's GameController broadcasts here
+  int gc_port = 3838;
   fs::path out;
   double duration_s = 0;  // 0: the scenario's
   std::vector<std::string> expect;  // process kinds of each stack robot (lockstep)
@@ -87,6 +92,44 @@ struct StackRobot {
   std::optional<shm::EntryReader<perception::Detections>> detections;
   std::uint64_t perception_seen = 0;
   std::ofstream keyframes;
+  // What its behavior does: behavior/robot_T_P.jsonl.
+  std::optional<shm::BoardReader> behavior_reader;
+  std::optional<shm::EntryReader<behavior::BehaviorStatus>> behavior_status;
+  std::ofstream behavior_log;
+  std::string last_behavior;  // game/role/state of the latest line
+  double next_behavior_s = 0;
+};
+
+/// The sim's GameController on the wire: the scenario's game as the packets
+/// a real one broadcasts, twice a second of sim time and at once when the
+/// state changes.
+class GameControllerSender {
+ public:
+  GameControllerSender(const sim::GameScript& script, std::string address, int port)
+      : script_(script), address_(std::move(address)), port_(port) {
+    if (script_.enabled()) socket_ = std::make_unique<net::UdpSocket>("0.0.0.0", 0);
+  }
+
+  void tick(double t_s) {
+    if (!socket_) return;
+    const auto game = sim::game_at(script_, t_s, packet_number_);
+    if (game.state == last_state_ && t_s < next_send_s_) return;
+    if (!socket_->send_to(net::encode_game_control(game), address_, port_)) {
+      spdlog::warn("GameController packet to {}:{} not sent", address_, port_);
+    }
+    ++packet_number_;
+    last_state_ = game.state;
+    next_send_s_ = t_s + 0.5;
+  }
+
+ private:
+  const sim::GameScript& script_;
+  std::string address_;
+  int port_;
+  std::unique_ptr<net::UdpSocket> socket_;
+  std::uint8_t packet_number_ = 0;
+  int last_state_ = -1;
+  double next_send_s_ = 0;
 };
 
 struct AckWait {
@@ -107,7 +150,8 @@ class Simulation {
         world_(scenario_, field_),
         renderer_(field_, render_options()),
         clock_board_(ctx.board(std::string(runtime::kClockBoard), 0, 0), runtime::clock_layout()),
-        truth_board_(ctx.board(std::string(sim::kTruthBoard), 0, 0), sim::truth_board_layout()) {
+        truth_board_(ctx.board(std::string(sim::kTruthBoard), 0, 0), sim::truth_board_layout()),
+        game_controller_(scenario_.game, options.gc_address, options.gc_port) {
     ctx.attach(clock_board_);
     clock_ = clock_board_.latest<runtime::SimClock>(runtime::kClockEntry);
     truth_ = truth_board_.latest<sim::WorldTruth>("world");
@@ -157,6 +201,7 @@ class Simulation {
     fs::create_directories(options_.out / "odometry");
     fs::create_directories(options_.out / "estimate");
     fs::create_directories(options_.out / "keyframes");
+    fs::create_directories(options_.out / "behavior");
     visibility_.open(options_.out / "truth" / "visibility.jsonl");
     if (!visibility_) throw std::runtime_error("cannot write to " + options_.out.string());
   }
@@ -177,6 +222,7 @@ class Simulation {
     s.estimate_tum = std::make_unique<sim::TumWriter>(options_.out / "estimate" / ("robot_" + id + ".tum"));
     s.keyframes.open(options_.out / "keyframes" / ("robot_" + id + ".jsonl"));
     s.world_log.open(options_.out / "estimate" / ("world_" + id + ".jsonl"));
+    s.behavior_log.open(options_.out / "behavior" / ("robot_" + id + ".jsonl"));
     stack_.push_back(std::move(s));
     for (const auto& kind : options_.expect) {
       AckWait w{phase_of(kind), kind, std::nullopt, {}};
@@ -207,6 +253,7 @@ class Simulation {
       }
       return std::nullopt;
     });
+    game_controller_.tick(world_.time_s());
     write_truth(dt_s);
     render_cameras();
   }
@@ -266,6 +313,33 @@ class Simulation {
         }
       }
     }
+    record_behavior(s, t);
+  }
+
+  /// One line of behavior/robot_T_P.jsonl whenever the game state, the role
+  /// or the role's state changes, and twice a second anyway.
+  void record_behavior(StackRobot& s, double t) {
+    const auto& robot = world_.robots()[s.index].config;
+    if (!s.behavior_reader) {
+      s.behavior_reader = shm::BoardReader::try_open(
+          ctx_.board(std::string(behavior::kBoard), robot.team, robot.player), behavior::board_layout());
+      if (!s.behavior_reader) return;
+      s.behavior_status = s.behavior_reader->latest<behavior::BehaviorStatus>("status");
+    }
+    const auto status = s.behavior_status->read();
+    if (!status) return;
+    const auto& b = status->value;
+    const std::string what = std::string(b.game) + "/" + b.role + "/" + b.state;
+    if (what == s.last_behavior && t < s.next_behavior_s) return;
+    s.last_behavior = what;
+    s.next_behavior_s = t + 0.5;
+    const auto pose = [](const core::RobotPose& p) {
+      return nlohmann::json{std::round(p.x()), std::round(p.y()), std::round(core::rad_to_deg(p.theta()) * 10) / 10};
+    };
+    s.behavior_log << nlohmann::json{{"t", std::round(t * 1000) / 1000}, {"game", b.game}, {"role", b.role},
+                                     {"state", b.state}, {"target", pose(b.target)},
+                                     {"believed", pose(b.believed_pose)}}.dump()
+                   << '\n';
   }
 
   /// One line of keyframes/robot_T_P.jsonl: the gate's decision with every
@@ -568,6 +642,7 @@ class Simulation {
   shm::BoardWriter truth_board_;
   shm::EntryWriter<runtime::SimClock> clock_;
   shm::EntryWriter<sim::WorldTruth> truth_;
+  GameControllerSender game_controller_;
   std::vector<StackRobot> stack_;
   std::vector<AckWait> waits_;
   std::vector<std::size_t> wait_robot_;
@@ -599,6 +674,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"motion", "perception", "behavior", "net"}));
   cli.add_option("--ack-timeout", o.ack_timeout_s, "lockstep: seconds to wait for a process");
   cli.add_flag("--record-frames", o.record_frames, "write the upper cameras' grey frames to RUN/frames/");
+  cli.add_option("--gc-address", o.gc_address, "where the scenario's GameController packets go");
+  cli.add_option("--gc-port", o.gc_port, "their UDP port")->check(CLI::Range(1, 65535));
   return process.run(argc, argv, [&](runtime::Context& ctx) {
     Simulation sim(ctx, o);
     sim.run();

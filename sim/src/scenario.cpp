@@ -43,6 +43,9 @@ BallScript parse_ball(const ConfigNode& n) {
       b.kicks.push_back({k.require<double>("at_s", core::at_least(0.0)), parse_vector2(k, "velocity")});
     }
   }
+  b.kick_speed_mm_s = n.get<double>("kick_speed_mm_s", b.kick_speed_mm_s, core::in_closed(0.0, 10000.0));
+  b.kick_contact_s = n.get<double>("kick_contact_s", b.kick_contact_s, core::in_closed(0.0, 5.0));
+  b.body_radius_mm = n.get<double>("body_radius_mm", b.body_radius_mm, core::in_closed(0.0, 300.0));
   return b;
 }
 
@@ -60,9 +63,11 @@ ScenarioRobot parse_robot(const ConfigNode& n, const core::FieldModel& field,
   r.player = n.require<int>("player", core::in_closed(1, kMaxRobotsPerTeam));
   r.start = behavior::parse_pose(n);
   if (!inside(field, r.start.position())) n.fail("pose", "start position lies outside the carpet");
-  const auto control = n.get<std::string>("control", "scripted", core::one_of({"stack", "scripted"}));
-  r.stack = control == "stack";
+  const auto control = n.get<std::string>("control", "scripted", core::one_of({"stack", "game", "scripted"}));
+  r.stack = control != "scripted";
+  r.plays_game = control == "game";
   r.script = behavior::parse_script(n);
+  if (r.plays_game && !r.script.waypoints.empty()) n.fail("script", "a robot with control: game has no script");
   for (const auto& w : r.script.waypoints) {
     if (w.kind == behavior::Waypoint::Kind::go_to && !inside(field, w.position)) {
       n.fail("script", "a go_to target lies outside the carpet");
@@ -100,6 +105,7 @@ Scenario load_scenario(const std::filesystem::path& file, const core::FieldModel
   s.lower_camera = root.get<bool>("lower_camera", s.lower_camera);
   if (auto e = root.optional_child("error_model")) s.error = parse_error_model(*e, ErrorModel{});
   if (auto b = root.optional_child("ball")) s.ball = parse_ball(*b);
+  if (auto g = root.optional_child("game")) s.game = parse_game_script(*g);
   std::set<std::pair<int, int>> ids;
   for (const auto& n : root.sequence("robots")) {
     auto robot = parse_robot(n, field, s.error);

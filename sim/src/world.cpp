@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slat/core/angle.hpp"
+
 namespace slat::sim {
 
 namespace {
@@ -58,6 +60,9 @@ void World::step_stack_robot(SimRobot& r, const std::optional<motion::MotionStat
                              double dt_s) {
   if (!state) return;
   r.velocity = {state->vx_mm_s, state->vy_mm_s, state->omega_rad_s};
+  r.action = static_cast<motion::Action>(state->action);
+  r.previous_action_elapsed_s = r.action_elapsed_s;
+  r.action_elapsed_s = state->action_elapsed_s;
   const auto& s = state->sample;
   r.body = {s.head_yaw, s.head_pitch, s.torso_height_mm, s.torso_roll, s.torso_pitch, s.stamp_ns};
   if (r.velocity.is_zero()) return;
@@ -77,6 +82,42 @@ void World::step_scripted_robot(SimRobot& r, double dt_s) {
             sample.torso_pitch, 0};
 }
 
+void World::kick_if_swinging(SimRobot& r) {
+  const bool left = r.action == motion::Action::kick_left;
+  if (!left && r.action != motion::Action::kick_right) return;
+  const double contact = scenario_.ball.kick_contact_s;
+  if (!(r.previous_action_elapsed_s < contact && r.action_elapsed_s >= contact)) return;
+  // The swinging foot reaches a ball in front of it: 100-280 mm ahead of
+  // the robot's centre, within 90 mm of the foot's line (feet 50 mm off
+  // the middle).
+  const auto in_robot = r.pose.inverse() * core::Point2<core::FieldFrame>(ball_.position);
+  const double foot_y = left ? 50.0 : -50.0;
+  if (in_robot.x < 100 || in_robot.x > 280 || std::abs(in_robot.y - foot_y) > 90) return;
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double direction = r.pose.theta() + core::deg_to_rad(4.0) * normal(r.rng);
+  const double speed = scenario_.ball.kick_speed_mm_s * (1 + 0.08 * normal(r.rng));
+  ball_.velocity_mm_s = speed * Eigen::Vector2d(std::cos(direction), std::sin(direction));
+}
+
+void World::push_ball(const SimRobot& r) {
+  // A walking body shoves the ball out of its way along the line from its
+  // centre, at its own speed.
+  const double reach = scenario_.ball.body_radius_mm + field_.dimensions().ball_diameter / 2;
+  const Eigen::Vector2d centre(r.pose.x(), r.pose.y());
+  const Eigen::Vector2d ball(ball_.position.x, ball_.position.y);
+  const Eigen::Vector2d away = ball - centre;
+  const double distance = away.norm();
+  if (distance >= reach || distance < 1e-6) return;
+  const Eigen::Vector2d out = away / distance;
+  const auto v = r.velocity;
+  const double c = std::cos(r.pose.theta()), s = std::sin(r.pose.theta());
+  const Eigen::Vector2d body_velocity(c * v.vx_mm_s - s * v.vy_mm_s, s * v.vx_mm_s + c * v.vy_mm_s);
+  const double pushing = std::max(0.0, body_velocity.dot(out));
+  const Eigen::Vector2d placed = centre + out * reach;
+  ball_.position = {placed.x(), placed.y()};
+  if (ball_.velocity_mm_s.dot(out) < pushing) ball_.velocity_mm_s += (pushing - ball_.velocity_mm_s.dot(out)) * out;
+}
+
 void World::carry_if_due(SimRobot& r) const {
   const auto& teleports = r.config.teleports;
   while (r.next_teleport < teleports.size() && teleports[r.next_teleport].at_s <= time_s_ + 1e-9) {
@@ -88,6 +129,11 @@ void World::step_ball(double dt_s) {
   const auto& script = scenario_.ball;
   while (next_kick_ < script.kicks.size() && script.kicks[next_kick_].at_s <= time_s_) {
     ball_.velocity_mm_s = script.kicks[next_kick_++].velocity_mm_s;
+  }
+  for (auto& r : robots_) {
+    if (!r.config.stack) continue;
+    kick_if_swinging(r);
+    push_ball(r);
   }
   const double speed = ball_.velocity_mm_s.norm();
   if (speed > 0) {

@@ -75,6 +75,17 @@ TEST(GameController, ParsesEveryField) {
   EXPECT_EQ(s.own_team().players[3].penalty, 0);
 }
 
+TEST(GameController, EncodingGivesTheHandBuiltBytesBack) {
+  GameControllerState s;
+  const auto packet = game_packet();
+  ASSERT_EQ(parse_game_control(packet, 12, s), GcParse::ok);
+  const auto encoded = encode_game_control(s);
+  ASSERT_EQ(encoded.size(), packet.size());
+  for (std::size_t i = 0; i < packet.size(); ++i) {
+    EXPECT_EQ(encoded[i], packet[i]) << "byte " << i;
+  }
+}
+
 TEST(GameController, RejectsOtherVersionSizeHeaderTeam) {
   GameControllerState s;
   EXPECT_EQ(parse_game_control(game_packet(17), 34, s), GcParse::bad_version);

@@ -11,8 +11,8 @@ slat_test(test_blackboard_processes
 add_dependencies(test_blackboard_processes shm-probe)
 
 slat_test(test_team
-  SOURCES test_team.cpp
-  DEPS slat::motion slat::net
+  SOURCES test_team.cpp test_game.cpp
+  DEPS slat::motion slat::net slat::behavior slat::eval nlohmann_json::nlohmann_json
   LABELS process
   TIMEOUT 600)
 add_dependencies(test_team slat-team slat-sim slat-motion slat-behavior slat-perception slat-net)

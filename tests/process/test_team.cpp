@@ -16,40 +16,19 @@
 #include "slat/testing/child_process.hpp"
 #include "slat/testing/unique_ns.hpp"
 #include "slat/testing/wait.hpp"
+#include "team_run.hpp"
 
 using namespace slat;
 namespace fs = std::filesystem;
 using test::program;
+using test::fresh_dir;
+using test::read_file;
+using test::team_args;
 using test::wait_until;
 
 namespace {
 
 const std::string kSource = SLAT_SOURCE_DIR;
-
-fs::path fresh_dir(const std::string& name) {
-  const auto dir = fs::temp_directory_path() / ("slat-test-" + std::to_string(getpid()) + "-" + name);
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::vector<std::string> team_args(const std::string& scenario, const std::string& ns,
-                                   const fs::path& out, std::vector<std::string> extra) {
-  std::vector<std::string> argv{program("slat-team"),
-                                "--scenario", kSource + "/config/scenarios/" + scenario,
-                                "--config-dir", kSource + "/config",
-                                "--ns", ns,
-                                "--out", out.string(),
-                                "--log-level", "warn"};
-  argv.insert(argv.end(), extra.begin(), extra.end());
-  return argv;
-}
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// Processes whose command line mentions the namespace.
 int processes_in_namespace(const std::string& ns) {

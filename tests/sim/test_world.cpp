@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "slat/behavior/script.hpp"
+#include "slat/core/angle.hpp"
 #include "slat/motion/walk.hpp"
 #include "slat/sim/run_output.hpp"
 #include "slat/sim/scenario.hpp"
@@ -183,6 +184,101 @@ TEST(World, BallBouncesOffTheCarpetEdge) {
   for (int i = 0; i < 50; ++i) world.step(0.01, [](const sim::SimRobot&) { return std::nullopt; });
   EXPECT_LT(world.ball().velocity_mm_s.x(), 0);
   EXPECT_LE(world.ball().position.x, field().carpet_area().x_max);
+}
+
+namespace {
+
+/// A stack robot's motion state: standing, or d seconds into a keyframe motion.
+motion::MotionState playing(motion::Action action, double elapsed_s) {
+  motion::MotionState m;
+  m.action = static_cast<std::uint8_t>(action);
+  m.action_elapsed_s = elapsed_s;
+  return m;
+}
+
+const char* kStackRobotAndBall = R"(robots:
+  - {team: 1, player: 1, control: game, pose: [0, 0, 0]}
+ball: {position: [180, 50], friction_mm_s2: 0}
+)";
+
+}  // namespace
+
+TEST(World, AKicksSwingSendsABallAtTheFootOffAlongTheRobotsHeading) {
+  const auto s = sim::load_scenario(write_scenario("kick.yaml", kStackRobotAndBall), field());
+  sim::World world(s, field());
+  double elapsed = 0;
+  while (elapsed < s.ball.kick_contact_s + 0.05) {
+    elapsed += 0.01;
+    world.step(0.01, [&](const sim::SimRobot&) { return playing(motion::Action::kick_left, elapsed); });
+  }
+  const auto v = world.ball().velocity_mm_s;
+  EXPECT_NEAR(v.norm(), s.ball.kick_speed_mm_s, 0.3 * s.ball.kick_speed_mm_s);
+  EXPECT_LT(std::abs(std::atan2(v.y(), v.x())), core::deg_to_rad(15));
+}
+
+TEST(World, TheWrongFootOrABallOutOfReachIsNotKicked) {
+  const auto s = sim::load_scenario(write_scenario("nokick.yaml", kStackRobotAndBall), field());
+  for (const auto action : {motion::Action::kick_right, motion::Action::sit}) {
+    sim::World world(s, field());
+    double elapsed = 0;
+    for (int i = 0; i < 150; ++i) {
+      elapsed += 0.01;
+      world.step(0.01, [&](const sim::SimRobot&) { return playing(action, elapsed); });
+    }
+    EXPECT_EQ(world.ball().velocity_mm_s.norm(), 0.0) << motion::to_string(action);
+  }
+}
+
+TEST(World, AWalkingRobotPushesTheBallOutOfItsWay) {
+  const auto s = sim::load_scenario(write_scenario("push.yaml", R"(robots:
+  - {team: 1, player: 1, control: game, pose: [0, 0, 0]}
+ball: {position: [400, 0], friction_mm_s2: 300}
+)"),
+                                    field());
+  sim::World world(s, field());
+  motion::MotionState walking;
+  walking.vx_mm_s = 200;
+  for (int i = 0; i < 200; ++i) world.step(0.01, [&](const sim::SimRobot&) { return walking; });
+  const double gap = world.ball().position.x - world.robots()[0].pose.x();
+  EXPECT_GE(gap, s.ball.body_radius_mm + field().dimensions().ball_diameter / 2 - 1.0);
+  EXPECT_GT(world.ball().position.x, 400.0);
+}
+
+TEST(GameScript, StatesAndPenaltiesAtTheirTimes) {
+  const auto s = sim::load_scenario(write_scenario("game.yaml", R"(robots:
+  - {team: 1, player: 1, control: game, pose: [0, 0, 0]}
+game:
+  kicking_team: 2
+  states: [{at_s: 0, state: initial}, {at_s: 1, state: ready}, {at_s: 5, state: playing}]
+  penalties: [{at_s: 6, duration_s: 4, team: 1, player: 3}]
+)"),
+                                    field());
+  ASSERT_TRUE(s.game.enabled());
+  EXPECT_EQ(sim::game_at(s.game, 0.5, 0).state, 0);
+  EXPECT_EQ(sim::game_at(s.game, 1.0, 0).state, 1);
+  const auto playing = sim::game_at(s.game, 7.5, 9);
+  EXPECT_EQ(playing.state, 3);
+  EXPECT_EQ(playing.packet_number, 9);
+  EXPECT_EQ(playing.kicking_team, 2);
+  EXPECT_EQ(playing.teams[0].team_number, 1);
+  EXPECT_EQ(playing.teams[0].players[2].penalty, 2);
+  EXPECT_EQ(playing.teams[0].players[2].secs_till_unpenalised, 3);
+  EXPECT_EQ(playing.teams[1].players[2].penalty, 0);
+  EXPECT_EQ(sim::game_at(s.game, 10.0, 0).teams[0].players[2].penalty, 0);
+  EXPECT_EQ(sim::game_at(s.game, 8.0, 0).secs_remaining, 600 - 3);
+}
+
+TEST(GameScript, BadGamesNameFileLineAndKey) {
+  const std::string robot = "robots:\n  - {team: 1, player: 1, control: game, pose: [0, 0, 0]}\n";
+  EXPECT_NE(load_error(robot + "game:\n  states: [{at_s: 3, state: ready}, {at_s: 1, state: set}]\n")
+                .find("states must be in time order"),
+            std::string::npos);
+  EXPECT_NE(load_error(robot + "game:\n  states:\n    - {at_s: 0, state: kickoff}\n")
+                .find("s.yaml:5: game.states[0].state: expected one of"),
+            std::string::npos);
+  EXPECT_NE(load_error("robots:\n  - {team: 1, player: 1, control: game, pose: [0, 0, 0], script: [{pause: 1}]}\n")
+                .find("a robot with control: game has no script"),
+            std::string::npos);
 }
 
 TEST(Walk, RespectsSpeedAndAccelerationLimitsAndIntegratesOdometry) {

@@ -39,11 +39,28 @@ std::optional<BallHypothesis> ball_from(const MovingObjectCandidate& c, const co
                                         const DetectionParams& params) {
   const auto& bp = params.ball;
   if (static_cast<double>(c.black_share) < bp.min_black_share || static_cast<double>(c.white_share) < bp.min_white_share) return std::nullopt;
-  const double aspect = box_width(c) / box_height(c);
-  if (aspect < 0.6 || aspect > 1.6) return std::nullopt;
-  const double u = 0.5 * (c.u0 + c.u1);
-  const double v = 0.5 * (c.v0 + c.v1);
-  const double radius_px = 0.25 * (box_width(c) + box_height(c));
+  // A ball cut off by the image's edge (at the feet: the bottom edge) has
+  // its box centre in the wrong place; its full extent across the edge
+  // gives the radius, and the centre lies one radius in from the far side.
+  const auto& image = camera.intrinsics();
+  constexpr int kEdge = 2;  // px
+  const bool cut_v = c.v0 < kEdge || c.v1 >= image.height - kEdge;
+  const bool cut_u = c.u0 < kEdge || c.u1 >= image.width - kEdge;
+  if (cut_u && cut_v) return std::nullopt;  // a corner: too little of it is seen
+  const double box_w = box_width(c), box_h = box_height(c);
+  double u = 0.5 * (c.u0 + c.u1), v = 0.5 * (c.v0 + c.v1), radius_px = 0.25 * (box_w + box_h);
+  if (cut_v) {
+    if (box_h < 0.4 * box_w) return std::nullopt;
+    radius_px = 0.5 * box_w;
+    v = c.v0 < kEdge ? c.v1 - radius_px : c.v0 + radius_px;
+  } else if (cut_u) {
+    if (box_w < 0.4 * box_h) return std::nullopt;
+    radius_px = 0.5 * box_h;
+    u = c.u0 < kEdge ? c.u1 - radius_px : c.u0 + radius_px;
+  } else {
+    const double aspect = box_w / box_h;
+    if (aspect < 0.6 || aspect > 1.6) return std::nullopt;
+  }
   // The ball's centre is radius_mm above the ground on the ray through the
   // box centre: more exact than the foot point, whose ground is the ball's
   // touching point seen from the side.

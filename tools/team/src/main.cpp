@@ -22,6 +22,7 @@
 
 #include "slat/core/config.hpp"
 #include "slat/core/field.hpp"
+#include "slat/net/udp.hpp"
 #include "slat/shm/board.hpp"
 #include "slat/shm/naming.hpp"
 #include "slat/sim/scenario.hpp"
@@ -48,7 +49,15 @@ struct Options {
   std::string log_level = "info";
   bool record_frames = false;
   std::vector<std::string> without;  // robot processes not to start (net: self-localization alone)
+  int gc_port = 0;  // the scenario's GameController (sim to net); 0: a free port of this host
 };
+
+/// A UDP port nothing on this host is bound to now, so that parallel runs
+/// (tests) do not hear each other's GameController.
+int free_udp_port() {
+  net::UdpSocket probe("0.0.0.0", 0);
+  return probe.port();
+}
 
 fs::path own_bin_dir() { return fs::canonical("/proc/self/exe").parent_path(); }
 
@@ -101,8 +110,11 @@ Team plan(const sim::Scenario& scenario, const Options& o, const fs::path& bin) 
     const bool left_out = std::find(o.without.begin(), o.without.end(), kind) != o.without.end();
     if (!left_out && fs::exists(bin / ("slat-" + kind))) t.robot_processes.push_back(kind);
   }
+  const bool game = scenario.game.enabled();
+  const int gc_port = !game ? 0 : (o.gc_port > 0 ? o.gc_port : free_udp_port());
   auto sim_args = common_args(bin / "slat-sim", o);
   sim_args.insert(sim_args.end(), {"--scenario", o.scenario.string(), "--out", o.out.string()});
+  if (game) sim_args.insert(sim_args.end(), {"--gc-port", std::to_string(gc_port)});
   if (o.duration_s > 0) sim_args.insert(sim_args.end(), {"--duration", std::to_string(o.duration_s)});
   if (o.record_frames) sim_args.emplace_back("--record-frames");
   std::string expect;
@@ -115,6 +127,7 @@ Team plan(const sim::Scenario& scenario, const Options& o, const fs::path& bin) 
       args.insert(args.end(), {"--team", std::to_string(robot->team), "--player",
                                std::to_string(robot->player)});
       if (kind == "behavior") args.insert(args.end(), {"--scenario", o.scenario.string()});
+      if (kind == "net" && game) args.insert(args.end(), {"--gc-port", std::to_string(gc_port)});
       if (kind == "perception") {
         // Localization starts from the scenario's known start pose, as the
         // thesis's experiments did, in the robot's own team's field frame
@@ -213,6 +226,8 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error")->capture_default_str();
   app.add_option("--without", o.without, "robot processes not to start (e.g. net: no team communication)")
       ->check(CLI::IsMember({"perception", "behavior", "net"}));
+  app.add_option("--gc-port", o.gc_port, "UDP port of the scenario's GameController (default: a free one)")
+      ->check(CLI::Range(1, 65535));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

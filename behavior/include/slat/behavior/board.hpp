@@ -1,8 +1,8 @@
 #pragma once
 // The behavior board, <ns>.<team>.<player>.behavior, written by slat-behavior:
 //   request - motion::MotionRequest: what motion is asked to do now
-//   status  - BehaviorStatus: role, state, target, and where behavior
-//             believes the robot is
+//   status  - BehaviorStatus: game state, role, state, target, and where
+//             behavior believes the robot is
 #include <cstdint>
 #include <string_view>
 #include <tuple>
@@ -19,8 +19,9 @@ inline constexpr std::string_view kBoard = "behavior";
 
 struct BehaviorStatus {
   static constexpr std::string_view kTypeName = "BehaviorStatus";
-  static constexpr std::uint32_t kSchemaVersion = 1;
+  static constexpr std::uint32_t kSchemaVersion = 2;
 
+  char game[12]{};  // the GameController's state as behavior reads it ("playing" without one)
   char role[16]{};
   char state[24]{};
   core::RobotPose target;       // the waypoint it heads for
@@ -30,7 +31,8 @@ struct BehaviorStatus {
 
   static constexpr auto fields() {
     using S = BehaviorStatus;
-    return std::tuple{shm::field("role", &S::role),
+    return std::tuple{shm::field("game", &S::game),
+                      shm::field("role", &S::role),
                       shm::field("state", &S::state),
                       shm::field("target", &S::target),
                       shm::field("believed_pose", &S::believed_pose),

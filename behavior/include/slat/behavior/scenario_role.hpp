@@ -13,6 +13,7 @@ namespace slat::behavior {
 struct ScriptedRobot {
   core::RobotPose start;
   Script script;
+  bool plays_game = false;  // `control: game`: the game behavior, no script
 };
 
 /// The robot (team, player) of a scenario file; nullopt if it has none.

@@ -50,7 +50,7 @@ struct MotionSample {
 
 struct MotionState {
   static constexpr std::string_view kTypeName = "MotionState";
-  static constexpr std::uint32_t kSchemaVersion = 1;
+  static constexpr std::uint32_t kSchemaVersion = 2;
 
   MotionSample sample;
   double vx_mm_s = 0;  // the walk as executed (after limits), robot frame
@@ -59,6 +59,8 @@ struct MotionState {
   std::uint8_t walking = 0;
   std::uint8_t behavior_stale = 0;  // 1: behavior's board is stale, motion stands
   std::uint64_t request_version = 0;  // the behavior request it executes
+  std::uint8_t action = 0;            // motion::Action (engine.hpp), as in status
+  double action_elapsed_s = 0;        // seconds into a keyframe motion (a kick's swing: the sim's ball)
 
   static constexpr auto fields() {
     using S = MotionState;
@@ -68,7 +70,9 @@ struct MotionState {
                       shm::field("omega_rad_s", &S::omega_rad_s),
                       shm::field("walking", &S::walking),
                       shm::field("behavior_stale", &S::behavior_stale),
-                      shm::field("request_version", &S::request_version)};
+                      shm::field("request_version", &S::request_version),
+                      shm::field("action", &S::action),
+                      shm::field("action_elapsed_s", &S::action_elapsed_s)};
   }
 };
 

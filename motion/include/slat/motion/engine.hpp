@@ -66,6 +66,8 @@ class MotionEngine {
   const JointArray& joints() const { return joints_; }
   double stiffness() const { return stiffness_; }
   Action action() const { return action_; }
+  /// Seconds into the keyframe motion being played (0 while walking or standing).
+  double action_elapsed_s() const { return player_.playing() ? player_.elapsed_s() : 0.0; }
   FallState fall_state() const { return fall_.state(); }
   const LipmWalk& walk() const { return walk_; }
   LipmWalk& walk() { return walk_; }

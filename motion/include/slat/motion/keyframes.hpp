@@ -45,6 +45,8 @@ class KeyframePlayer {
   /// Advances by dt; returns false once the motion is over (it holds its last pose).
   bool step(double dt_s);
   bool playing() const { return motion_ != nullptr && !done_; }
+  /// Time since start (s): where in the motion the body is.
+  double elapsed_s() const { return elapsed_; }
   const std::string& name() const;
   const JointArray& joints() const { return joints_; }
   double stiffness() const { return stiffness_; }
@@ -53,6 +55,7 @@ class KeyframePlayer {
   const KeyframeMotion* motion_ = nullptr;
   std::size_t index_ = 0;
   double t_ = 0;
+  double elapsed_ = 0;
   bool done_ = true;
   JointArray from_{}, to_{}, joints_{};
   double from_stiffness_ = 0, stiffness_ = 0;

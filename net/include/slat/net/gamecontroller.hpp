@@ -23,6 +23,9 @@ enum class GcParse { ok, bad_header, bad_version, bad_size, other_team };
 /// Parses a packet into the game fields of `state` (counts untouched) when it
 /// is a version-18 packet of the right size that names `team`.
 GcParse parse_game_control(std::span<const std::byte> packet, int team, GameControllerState& state);
+/// The packet a GameController sends for the game fields of `state` (the
+/// inverse of parse_game_control; the sim's GameController uses it).
+std::array<std::byte, kGcDataSize> encode_game_control(const GameControllerState& state);
 /// Counts the outcome in `state`.
 void count_parse(GcParse result, GameControllerState& state);
 

@@ -5,6 +5,8 @@
 //   odometry/robot_T_P.tum              each stack robot's odometry placed at its start pose
 //   truth/visibility.jsonl              per camera frame: what the camera sees
 //   events.json                         view events derived from it (keyframe experiments)
+//   behavior/robot_T_P.jsonl            what each stack robot's behavior does (game state, role,
+//                                        state, target), at each change and twice a second
 #include <filesystem>
 #include <fstream>
 #include <map>

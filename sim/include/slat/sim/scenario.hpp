@@ -9,6 +9,7 @@
 #include "slat/behavior/script.hpp"
 #include "slat/core/field.hpp"
 #include "slat/core/pose2d.hpp"
+#include "slat/sim/game_controller.hpp"
 
 namespace slat::sim {
 
@@ -41,6 +42,7 @@ struct ScenarioRobot {
   int player = 1;
   core::RobotPose start;
   bool stack = false;  // true: the slat processes run it; false: the sim walks its script
+  bool plays_game = false;  // stack robots: behavior plays the game (`control: game`), no script
   behavior::Script script;
   ErrorModel error;    // the scenario's, with this robot's own `error_model` keys on top
   std::vector<Teleport> teleports;  // in time order
@@ -56,6 +58,10 @@ struct BallScript {
   Eigen::Vector2d velocity_mm_s = Eigen::Vector2d::Zero();
   double friction_mm_s2 = 300;  // rolling deceleration on carpet
   std::vector<BallKick> kicks;
+  // Stack robots touch it: a kick's swing sends it off, a walking body pushes it.
+  double kick_speed_mm_s = 1800;  // the ball's speed after a kick (about 5 m on carpet)
+  double kick_contact_s = 0.95;   // the swing's time in config/motions/kick_*.yaml
+  double body_radius_mm = 90;     // feet and shins, about the robot's centre
 };
 
 struct Scenario {
@@ -67,6 +73,7 @@ struct Scenario {
   bool lower_camera = false;  // render the lower camera too
   ErrorModel error;
   BallScript ball;
+  GameScript game;  // the sim's GameController (disabled without `game:`)
   std::vector<ScenarioRobot> robots;
 
   std::vector<const ScenarioRobot*> stack_robots() const;

@@ -10,6 +10,7 @@
 #include "slat/behavior/script.hpp"
 #include "slat/core/field.hpp"
 #include "slat/motion/board.hpp"
+#include "slat/motion/engine.hpp"
 #include "slat/motion/walk.hpp"
 #include "slat/sim/scenario.hpp"
 
@@ -35,6 +36,11 @@ struct SimRobot {
   motion::WalkVelocity velocity; // true velocity in its own frame
   BodyState body;
   std::size_t next_teleport = 0;  // into config.teleports
+  // Stack robots: the keyframe motion motion plays, and how far into it
+  // (the previous tick's too, to see a kick's swing pass its contact time).
+  motion::Action action = motion::Action::stand;
+  double action_elapsed_s = 0;
+  double previous_action_elapsed_s = 0;
   // Scripted robots only:
   std::optional<behavior::ScriptFollower> follower;
   motion::WalkController walk;
@@ -80,6 +86,8 @@ class World {
   void step_stack_robot(SimRobot& r, const std::optional<motion::MotionState>& state, double dt_s);
   void step_scripted_robot(SimRobot& r, double dt_s);
   void step_ball(double dt_s);
+  void kick_if_swinging(SimRobot& r);
+  void push_ball(const SimRobot& r);
   void carry_if_due(SimRobot& r) const;
   void keep_on_carpet(core::RobotPose& pose) const;
 

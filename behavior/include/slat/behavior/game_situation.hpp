@@ -1,0 +1,28 @@
+#pragma once
+// What the GameController's latest packet means for one robot: the game's
+// phase, whether this robot is penalised, whose kick-off it is. Plain data,
+// read from net's GameControllerState (the net board's "game" entry).
+#include <bitset>
+#include <cstdint>
+
+#include "slat/net/board.hpp"
+
+namespace slat::behavior {
+
+enum class GamePhase : std::uint8_t { initial, ready, set, playing, finished, standby };
+const char* to_string(GamePhase phase);
+
+struct GameSituation {
+  GamePhase phase = GamePhase::playing;
+  bool penalised = false;
+  bool own_kickoff = true;         // also true while no team has the kick-off
+  bool from_gamecontroller = false;
+  int goalkeeper = 1;              // the own team's goalkeeper (player number)
+  std::bitset<net::kGcMaxPlayers + 1> penalised_players;  // of the own team, by player number
+};
+
+/// The situation for (team, player). Without a packet (state.valid == 0) the
+/// robot plays: there is no GameController on a training field.
+GameSituation read_situation(const net::GameControllerState& state, int team, int player);
+
+}  // namespace slat::behavior

@@ -1,0 +1,34 @@
+#include "slat/behavior/game_situation.hpp"
+
+namespace slat::behavior {
+
+const char* to_string(GamePhase phase) {
+  switch (phase) {
+    case GamePhase::initial: return "initial";
+    case GamePhase::ready: return "ready";
+    case GamePhase::set: return "set";
+    case GamePhase::playing: return "playing";
+    case GamePhase::finished: return "finished";
+    case GamePhase::standby: return "standby";
+  }
+  return "?";
+}
+
+GameSituation read_situation(const net::GameControllerState& state, int team, int player) {
+  GameSituation s;
+  if (!state.valid) return s;
+  s.from_gamecontroller = true;
+  // STATE_* of RoboCupGameControlData: 0 initial .. 4 finished, 5 standby.
+  s.phase = state.state <= 5 ? static_cast<GamePhase>(state.state) : GamePhase::initial;
+  const auto& own = state.own_team();
+  for (std::size_t i = 0; i < net::kGcMaxPlayers; ++i) s.penalised_players[i + 1] = own.players[i].penalty != 0;
+  if (player >= 1 && player <= static_cast<int>(net::kGcMaxPlayers)) {
+    s.penalised = s.penalised_players[static_cast<std::size_t>(player)];
+  }
+  constexpr std::uint8_t kNoTeam = 255;  // "dropped ball": no one has the kick-off
+  s.own_kickoff = state.kicking_team == team || state.kicking_team == kNoTeam;
+  if (own.goalkeeper != 0) s.goalkeeper = own.goalkeeper;
+  return s;
+}
+
+}  // namespace slat::behavior

@@ -1,0 +1,4 @@
+slat_test(test_game_behavior
+  SOURCES test_game_behavior.cpp
+  DEPS slat::behavior
+  LABELS unit)
