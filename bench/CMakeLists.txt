@@ -62,3 +62,10 @@ slat_warnings(bench_keyframe)
 add_executable(bench_motion bench_motion.cpp)
 target_link_libraries(bench_motion PRIVATE slat::motion slat::motion_lola benchmark::benchmark)
 slat_warnings(bench_motion)
+
+# bench_team_timing: motion's cycle jitter with the whole team running on this
+# host against motion alone, and the time from a walk request to steps.
+slat_executable(bench_team_timing SOURCES bench_team_timing.cpp
+  DEPS slat::motion slat::behavior slat_test_support benchmark::benchmark)
+target_compile_definitions(bench_team_timing PRIVATE SLAT_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bench_team_timing slat-motion slat-team slat-sim slat-perception slat-behavior slat-net)

@@ -18,3 +18,8 @@ slat_test(test_eval
   DEPS slat::eval nlohmann_json::nlohmann_json
   LABELS process)
 add_dependencies(test_eval slat-eval)
+
+# scripts/deploy --dry-run with this build's binaries (a shell test: the script is one).
+add_test(NAME Deploy.DryRunBuildsACompleteSelfContainedBundle
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_deploy.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(Deploy.DryRunBuildsACompleteSelfContainedBundle PROPERTIES LABELS process TIMEOUT 300)

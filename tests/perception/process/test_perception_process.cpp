@@ -93,13 +93,13 @@ TEST(PerceptionProcess, CameraModelAtFrameTimeMatchesTheRenderingCamera) {
   fs::remove_all(out);
 }
 
-// A scanning head turns up to 60 degrees a second: perception, reading the
+// A scanning head turns up to 47 degrees a second: perception, reading the
 // motion board's history at a frame's stamp, must get the head the sim
 // rendered that frame with, not the next tick's.
 TEST(PerceptionProcess, CameraModelFollowsAScanningHeadFrameByFrame) {
   test::ScopedNamespace ns;
   const auto out = fs::temp_directory_path() / ("slat-test-perception-scan-" + std::to_string(getpid()));
-  test::ChildProcess team({test::program("slat-team"), "--scenario", kSource + "/config/scenarios/default.yaml",
+  test::ChildProcess team({test::program("slat-team"), "--scenario", kSource + "/config/scenarios/three-robot-localization.yaml",
                            "--config-dir", kSource + "/config", "--ns", ns.name(), "--out", out.string(),
                            "--duration", "60", "--log-level", "warn"});
   std::optional<shm::BoardReader> board, camera;
