@@ -125,7 +125,14 @@ BehaviorOutput GameBehavior::play(const GameSituation& game, const TeamView& vie
   if (role != Role::striker) striker_.reset();
   Intent intent;
   switch (role) {
-    case Role::striker: intent = striker_.step(view, action, time_s); break;
+    case Role::striker:
+      if (game.set_play != 0 && !game.set_play_ours) {
+        striker_.reset();
+        intent = wait_for_set_play(view, field_, params_.walk);
+      } else {
+        intent = striker_.step(view, action, time_s);
+      }
+      break;
     case Role::keeper: intent = keep_goal(view, field_, params_.walk); break;
     case Role::defender: intent = defend(view, field_, params_.walk); break;
     case Role::supporter: intent = support(view, field_, params_.walk); break;

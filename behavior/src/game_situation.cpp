@@ -28,6 +28,8 @@ GameSituation read_situation(const net::GameControllerState& state, int team, in
   constexpr std::uint8_t kNoTeam = 255;  // "dropped ball": no one has the kick-off
   s.own_kickoff = state.kicking_team == team || state.kicking_team == kNoTeam;
   if (own.goalkeeper != 0) s.goalkeeper = own.goalkeeper;
+  s.set_play = state.set_play;
+  s.set_play_ours = state.set_play != 0 && state.kicking_team == team;
   return s;
 }
 

@@ -27,6 +27,11 @@ Intent walk_intent(const TeamView& view, const core::RobotPose& target, const Wa
   return i;
 }
 
+/// A positioning role's state: "return" while far from its place.
+const char* positioning(const TeamView& view, const core::RobotPose& target, const char* near_state) {
+  return (target.position() - view.own_pose.position()).norm() > kReturnBeyondMm ? "return" : near_state;
+}
+
 /// Inside the field lines by margin_mm.
 Eigen::Vector2d on_field(Eigen::Vector2d p, const core::FieldDimensions& f, double margin_mm) {
   p.x() = std::clamp(p.x(), -f.length / 2 + margin_mm, f.length / 2 - margin_mm);
@@ -152,29 +157,45 @@ Intent keep_goal(const TeamView& view, const core::FieldDimensions& f, const Wal
     at.y() = std::clamp(0.5 * view.ball->position.y, -half_mouth, half_mouth);
     target = facing(at, vec(view.ball->position));
   }
-  return walk_intent(view, target, walk, "keep_goal", view.obstacles());
+  return walk_intent(view, target, walk, positioning(view, target, "keep_goal"), view.obstacles());
+}
+
+Intent wait_for_set_play(const TeamView& view, const core::FieldDimensions& f, const WalkToParams& walk) {
+  if (!view.ball) return walk_intent(view, view.own_pose, walk, "wait_set_play", view.obstacles());
+  const Eigen::Vector2d b = vec(view.ball->position);
+  const Eigen::Vector2d goal(-f.length / 2, 0);
+  const Eigen::Vector2d at = on_field(b + (goal - b).normalized() * kSetPlayDistanceMm, f, 200);
+  auto obstacles = view.obstacles();
+  obstacles.push_back(view.ball->position);  // not through the ball on the way
+  return walk_intent(view, facing(at, b), walk, "wait_set_play", std::move(obstacles));
 }
 
 Intent defend(const TeamView& view, const core::FieldDimensions& f, const WalkToParams& walk) {
   const Eigen::Vector2d goal(-f.length / 2, 0);
-  if (!view.ball) return walk_intent(view, core::RobotPose(-f.length / 4, 0, 0), walk, "position", view.obstacles());
+  if (!view.ball) {
+    const core::RobotPose target(-f.length / 4, 0, 0);
+    return walk_intent(view, target, walk, positioning(view, target, "position"), view.obstacles());
+  }
   const Eigen::Vector2d b = vec(view.ball->position);
   Eigen::Vector2d at = goal + 0.45 * (b - goal);
   // In the own half, in front of the penalty area, and not on the striker's way to the ball.
   at.x() = std::clamp(at.x(), -f.length / 2 + f.penalty_area_length + 200, -600.0);
   if ((b - at).norm() < 800) at = b + (goal - b).normalized() * 800;
-  return walk_intent(view, facing(on_field(at, f, 300), b), walk, "position", view.obstacles());
+  const auto target = facing(on_field(at, f, 300), b);
+  return walk_intent(view, target, walk, positioning(view, target, "position"), view.obstacles());
 }
 
 Intent support(const TeamView& view, const core::FieldDimensions& f, const WalkToParams& walk) {
   if (!view.ball) {
     const double side = view.own_player % 2 == 0 ? 1.0 : -1.0;
-    return walk_intent(view, core::RobotPose(-1000, side * 1500, 0), walk, "position", view.obstacles());
+    const core::RobotPose target(-1000, side * 1500, 0);
+    return walk_intent(view, target, walk, positioning(view, target, "position"), view.obstacles());
   }
   const Eigen::Vector2d b = vec(view.ball->position);
   const double side = b.y() > 0 ? -1.0 : 1.0;  // where there is more room
   const Eigen::Vector2d at = on_field(b + Eigen::Vector2d(-1200, side * 1200), f, 300);
-  return walk_intent(view, facing(at, b), walk, "position", view.obstacles());
+  const auto target = facing(at, b);
+  return walk_intent(view, target, walk, positioning(view, target, "position"), view.obstacles());
 }
 
 }  // namespace slat::behavior

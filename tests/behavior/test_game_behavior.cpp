@@ -218,3 +218,32 @@ TEST(GameBehavior, AReadyPositionInTheOpponentHalfIsRefusedWithFileAndLine) {
   }
   fs::remove_all(dir);
 }
+
+TEST(GameBehavior, InTheOpponentsSetPlayTheStrikerWaitsOutsideTheRulesDistance) {
+  const auto f = field();
+  GameBehavior game(f, load_game_params(kConfig, f));
+  const FieldPoint ball{1000, 500};
+  const auto view = view_of(2, {0, 0, 0}, {}, ball);
+  auto gc = packet(3);
+  gc.set_play = 4;  // kick-in
+  gc.teams[0].players[2].penalty = 0;
+  const auto theirs = read_situation(gc, 1, 2);  // team 2 kicks
+  ASSERT_EQ(theirs.set_play, 4);
+  ASSERT_FALSE(theirs.set_play_ours);
+  const auto wait = game.step(theirs, view, motion::Action::stand, 0);
+  EXPECT_EQ(wait.role, "striker");
+  EXPECT_EQ(wait.state, "wait_set_play");
+  EXPECT_GE((wait.target.position() - ball).norm(), 750.0);
+  EXPECT_LT(wait.target.x(), ball.x);  // on the own goal's side of it
+  gc.kicking_team = 1;
+  const auto ours = game.step(read_situation(gc, 1, 2), view, motion::Action::stand, 1);
+  EXPECT_EQ(ours.state, "go_to_ball");
+}
+
+TEST(GameBehavior, APositioningRoleFarFromItsPlaceReturns) {
+  const auto f = field();
+  const auto far = keep_goal(view_of(1, {0, 0, 0}), f, {});
+  EXPECT_STREQ(far.state, "return");
+  const auto home = keep_goal(view_of(1, {-4200, 0, 0}), f, {});
+  EXPECT_STREQ(home.state, "keep_goal");
+}

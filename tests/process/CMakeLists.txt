@@ -12,7 +12,7 @@ add_dependencies(test_blackboard_processes shm-probe)
 
 slat_test(test_team
   SOURCES test_team.cpp test_game.cpp
-  DEPS slat::motion slat::net slat::behavior slat::eval nlohmann_json::nlohmann_json
+  DEPS slat::motion slat::net slat::behavior slat::sim slat::eval nlohmann_json::nlohmann_json
   LABELS process
   TIMEOUT 600)
 add_dependencies(test_team slat-team slat-sim slat-motion slat-behavior slat-perception slat-net)

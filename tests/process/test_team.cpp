@@ -13,6 +13,7 @@
 #include "slat/net/board.hpp"
 #include "slat/net/team_measurement.hpp"
 #include "slat/shm/board.hpp"
+#include "slat/sim/truth_board.hpp"
 #include "slat/testing/child_process.hpp"
 #include "slat/testing/unique_ns.hpp"
 #include "slat/testing/wait.hpp"
@@ -119,6 +120,15 @@ TEST(Team, SigkilledRobotProcessIsRestartedAndWritesItsBoardAgain) {
   const auto state = reader->latest<motion::MotionState>("state");
   EXPECT_TRUE(wait_until([&] { return state.version() > versions_before + 20; }, 30));
   EXPECT_EQ(reader->writer_status().generation, 2u);
+  // And the robot walks on: in the sim's truth it keeps going down the field.
+  const auto truth_board = shm::BoardReader::wait_open(ns.board("truth", 0, 0), sim::truth_board_layout(),
+                                                       5 * core::kNanosPerSecond);
+  ASSERT_TRUE(truth_board);
+  const auto truth = truth_board->latest<sim::WorldTruth>("world");
+  const auto x_of_walker = [&] { return truth.read()->value.robots[0].pose.x(); };
+  const double x_after_restart = x_of_walker();
+  EXPECT_TRUE(wait_until([&] { return x_of_walker() > x_after_restart + 150; }, 30))
+      << "the robot did not walk on after motion's restart: x " << x_of_walker();
   team.kill(SIGTERM);
   EXPECT_EQ(team.wait(), 0) << team.err();
   const auto log = read_file(out / "logs" / "supervisor.log");

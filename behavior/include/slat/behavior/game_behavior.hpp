@@ -5,7 +5,8 @@
 //   INITIAL, FINISHED, STANDBY, penalised: stand (head still)
 //   READY:   walk to the own kick-off position (config/behavior.yaml)
 //   SET:     stand, watching the ball
-//   PLAYING: keeper, defender, supporter or striker (roles.hpp)
+//   PLAYING: keeper, defender, supporter or striker (roles.hpp); in the
+//            opponent's set play the striker waits outside the rules' distance
 #include <filesystem>
 #include <optional>
 #include <string>

@@ -18,6 +18,8 @@ struct GameSituation {
   bool own_kickoff = true;         // also true while no team has the kick-off
   bool from_gamecontroller = false;
   int goalkeeper = 1;              // the own team's goalkeeper (player number)
+  std::uint8_t set_play = 0;       // SET_PLAY_*: 0 none, 1 goal kick, 2 pushing free kick, 3 corner, 4 kick-in, 5 penalty kick
+  bool set_play_ours = false;      // the own team takes it
   std::bitset<net::kGcMaxPlayers + 1> penalised_players;  // of the own team, by player number
 };
 

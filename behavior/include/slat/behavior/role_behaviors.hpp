@@ -5,8 +5,10 @@
 //   keeper:    keep goal: on the goal's mouth, between the ball and the goal
 //   defender:  position between the ball and the own goal, in the own half
 //   supporter: position behind the ball, to one side, for the rebound
-// and where a robot stands in READY (the kick-off positions). Each gives an
-// Intent: the motion request, the pose it heads for and its state's name.
+// The positioning roles say "return" while they are far from where they
+// belong. In an opponent's set play the striker waits outside the distance
+// the rules ask for. Each gives an Intent: the motion request, the pose it
+// heads for and its state's name.
 #include <string>
 
 #include "slat/behavior/team_view.hpp"
@@ -66,7 +68,14 @@ class Striker {
 
 const char* to_string(Striker::State state);
 
+/// Farther than this from its position, a positioning role is returning.
+inline constexpr double kReturnBeyondMm = 1500;
+/// SPL rules: the opponents of a set play keep 0.75 m from the ball; with a margin.
+inline constexpr double kSetPlayDistanceMm = 1000;
+
 Intent keep_goal(const TeamView& view, const core::FieldDimensions& field, const WalkToParams& walk);
+/// An opponent's set play: wait kSetPlayDistanceMm from the ball on the way to the own goal, facing it.
+Intent wait_for_set_play(const TeamView& view, const core::FieldDimensions& field, const WalkToParams& walk);
 Intent defend(const TeamView& view, const core::FieldDimensions& field, const WalkToParams& walk);
 Intent support(const TeamView& view, const core::FieldDimensions& field, const WalkToParams& walk);
 
