@@ -4,6 +4,7 @@
 // LoLA's silence is reported, and a stale behavior makes motion stand.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -45,6 +46,7 @@ class LolaRig {
     motion_.emplace(motion);
   }
   ~LolaRig() {
+    behavior_process_.reset();
     motion_.reset();
     emulator_.reset();
     fs::remove_all(dir_);
@@ -73,6 +75,14 @@ class LolaRig {
   }
   bool motion_running() { return motion_->running(); }
 
+  /// The real slat-behavior instead of the test: it plays the game (no
+  /// GameController, no perception): player 1 keeps goal, so it walks there.
+  test::ChildProcess& start_behavior() {
+    behavior_process_.emplace(std::vector<std::string>{program("slat-behavior"), "--ns", ns_.name(),
+                                                       "--config-dir", kConfig, "--log-level", "warn"});
+    return *behavior_process_;
+  }
+
  private:
   template <class T>
   std::optional<T> read(const char* entry) {
@@ -94,6 +104,7 @@ class LolaRig {
   fs::path record_;
   std::optional<test::ChildProcess> emulator_;
   std::optional<test::ChildProcess> motion_;
+  std::optional<test::ChildProcess> behavior_process_;
   std::optional<shm::BoardWriter> behavior_;
   shm::EntryWriter<motion::MotionRequest> request_;
   std::optional<shm::BoardReader> reader_;
@@ -173,6 +184,22 @@ TEST(LolaMotion, StaleBehaviorMakesMotionStand) {
     const auto s = rig.state();
     return s && s->behavior_stale && !s->walking;
   }, 30)) << "motion kept walking on a stale request";
+}
+
+TEST(LolaMotion, KilledBehaviorProcessMakesMotionStand) {
+  LolaRig rig({});
+  auto& behavior = rig.start_behavior();
+  ASSERT_TRUE(wait_until([&] {
+    const auto s = rig.state();
+    return s && s->walking && !s->behavior_stale;
+  }, 30)) << "the game behavior did not make motion walk";
+  behavior.kill(SIGKILL);
+  behavior.wait();
+  ASSERT_TRUE(wait_until([&] {
+    const auto s = rig.state();
+    return s && s->behavior_stale && !s->walking;
+  }, 30)) << "motion kept walking after behavior died";
+  EXPECT_TRUE(rig.motion_running());
 }
 
 TEST(LolaMotion, WhenTheCycleHangsTheBridgeSitsTheRobotDownAndGoesLimp) {
