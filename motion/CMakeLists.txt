@@ -7,7 +7,8 @@ slat_library(motion
 # The LoLA bridge's protocol (msgpack over a Unix socket).
 find_package(msgpack REQUIRED CONFIG)
 slat_library(motion_lola
-  SOURCES src/lola.cpp src/lola_bridge.cpp
+  SOURCES src/lola.cpp src/lola_bridge.cpp src/lola_board_link.cpp
   DEPS slat::motion msgpackc-cxx spdlog::spdlog Threads::Threads)
 
 slat_executable(slat-motion SOURCES src/main.cpp DEPS slat::motion slat::motion_lola slat::runtime)
+slat_executable(slat-lola-bridge SOURCES src/lola_bridge_main.cpp DEPS slat::motion slat::motion_lola slat::runtime)

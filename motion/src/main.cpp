@@ -7,6 +7,9 @@
 //   on a NAO:   --lola PATH: one cycle per LoLA packet (83 Hz); the LoLA
 //               bridge thread answers LoLA and sits the robot down if the
 //               cycles stop (lola_bridge.hpp)
+//               --lola-bridge: the same through slat-lola-bridge's board, a
+//               process of its own that sits the robot down even when
+//               motion dies (lola_board.hpp); how a NAO runs it
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -15,6 +18,7 @@
 
 #include "slat/motion/board.hpp"
 #include "slat/motion/engine.hpp"
+#include "slat/motion/lola_board.hpp"
 #include "slat/motion/lola_bridge.hpp"
 #include "slat/motion/request.hpp"
 #include "slat/runtime/process.hpp"
@@ -123,6 +127,9 @@ int main(int argc, char** argv) {
       .add_option("--lola", lola_path, "run on LoLA at this Unix socket (a NAO: /tmp/robocup)")
       ->expected(0, 1)
       ->default_str(motion::lola::kDefaultSocket);
+  bool through_bridge = false;
+  process.cli().add_flag("--lola-bridge", through_bridge,
+                         "on a NAO: LoLA through slat-lola-bridge's board (the bridge sits the robot down if motion dies)");
   process.cli()
       .add_option("--lola-missed-cycles", missed_for_safe_sit,
                   "LoLA packets without a motion cycle before the bridge sits the robot down")
@@ -137,7 +144,7 @@ int main(int argc, char** argv) {
       ->group("");
 
   return process.run(argc, argv, [&](runtime::Context& ctx) {
-    const bool on_lola = process.cli().count("--lola") > 0;
+    const bool on_lola = process.cli().count("--lola") > 0 || through_bridge;
     if (on_lola && lola_path.empty()) lola_path = motion::lola::kDefaultSocket;
     shm::BoardWriter board(ctx.board(std::string(motion::kBoard)), motion::board_layout());
     ctx.attach(board);
@@ -176,8 +183,14 @@ int main(int argc, char** argv) {
       return;
     }
 
-    spdlog::info("on LoLA at {}", lola_path);
-    motion::lola::Bridge bridge(lola_path, sit, missed_for_safe_sit);
+    std::unique_ptr<motion::lola::Link> bridge;
+    if (through_bridge) {
+      spdlog::info("on LoLA through slat-lola-bridge");
+      bridge = std::make_unique<motion::lola::BoardLink>(ctx.board(std::string(motion::lola::kBridgeBoard)));
+    } else {
+      spdlog::info("on LoLA at {}", lola_path);
+      bridge = std::make_unique<motion::lola::Bridge>(lola_path, sit, missed_for_safe_sit);
+    }
     std::optional<motion::lola::Sensors> sensors;
     bool silent_reported = false;
     bool started = false;  // the first packet: stand up from where the joints are
@@ -186,12 +199,12 @@ int main(int argc, char** argv) {
         [&](core::Nanoseconds timeout) {
           // A cycle per LoLA packet; without packets one now and then, so the
           // board says LoLA is silent.
-          sensors = bridge.wait_for_sensors(std::min<core::Nanoseconds>(timeout, 100 * core::kNanosPerMilli));
+          sensors = bridge->wait_for_sensors(std::min<core::Nanoseconds>(timeout, 100 * core::kNanosPerMilli));
           return true;
         },
         [&] {
           const core::Nanoseconds now = ctx.now();
-          const auto stats = bridge.stats();
+          const auto stats = bridge->stats();
           motion::MotionStatus status;
           status.lola = 1;
           status.lola_connected = stats.connected ? 1 : 0;
@@ -229,7 +242,7 @@ int main(int argc, char** argv) {
             engine.step(request, core::to_seconds(now), 1.0 / motion::lola::kCycleHz, imu);
             motion::JointArray stiffness;
             stiffness.fill(engine.stiffness());
-            bridge.set_targets(engine.joints(), stiffness);
+            bridge->set_targets(engine.joints(), stiffness);
           }
           out.write(engine, imu, now, stale, version, sensors ? &sensors->position : nullptr, status);
         });

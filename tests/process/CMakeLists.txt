@@ -22,4 +22,4 @@ slat_test(test_lola_motion
   DEPS slat::motion slat::behavior nlohmann_json::nlohmann_json
   LABELS process
   TIMEOUT 300)
-add_dependencies(test_lola_motion slat-motion slat-lola-emulator slat-behavior)
+add_dependencies(test_lola_motion slat-motion slat-lola-emulator slat-lola-bridge slat-behavior)

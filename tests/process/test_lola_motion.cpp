@@ -27,10 +27,12 @@ namespace {
 
 const std::string kConfig = std::string(SLAT_SOURCE_DIR) + "/config";
 
-/// The emulator, slat-motion on it, and this test as behavior.
+/// The emulator, slat-motion on it (or through slat-lola-bridge), and this test as behavior.
 class LolaRig {
  public:
-  explicit LolaRig(std::vector<std::string> emulator_args, std::vector<std::string> motion_args = {}) {
+  enum class Bridge { in_motion, own_process };
+  explicit LolaRig(std::vector<std::string> emulator_args, std::vector<std::string> motion_args = {},
+                   Bridge bridge = Bridge::in_motion) {
     dir_ = fs::temp_directory_path() / ("slat-lola-" + ns_.name());
     fs::create_directories(dir_);
     socket_ = (dir_ / "robocup").string();
@@ -40,14 +42,22 @@ class LolaRig {
     argv.insert(argv.end(), emulator_args.begin(), emulator_args.end());
     emulator_.emplace(argv);
     wait_until([&] { return fs::exists(socket_); }, 10);
-    std::vector<std::string> motion{program("slat-motion"), "--lola", socket_, "--ns", ns_.name(),
-                                    "--config-dir", kConfig, "--log-level", "warn"};
+    std::vector<std::string> motion{program("slat-motion"), "--ns", ns_.name(), "--config-dir", kConfig,
+                                    "--log-level", "warn"};
+    if (bridge == Bridge::own_process) {
+      bridge_.emplace(std::vector<std::string>{program("slat-lola-bridge"), "--lola", socket_, "--ns", ns_.name(),
+                                               "--config-dir", kConfig, "--log-level", "warn"});
+      motion.emplace_back("--lola-bridge");
+    } else {
+      motion.insert(motion.end(), {"--lola", socket_});
+    }
     motion.insert(motion.end(), motion_args.begin(), motion_args.end());
     motion_.emplace(motion);
   }
   ~LolaRig() {
     behavior_process_.reset();
     motion_.reset();
+    bridge_.reset();
     emulator_.reset();
     fs::remove_all(dir_);
   }
@@ -74,6 +84,10 @@ class LolaRig {
     return lines;
   }
   bool motion_running() { return motion_->running(); }
+  void kill_motion() {
+    motion_->kill(SIGKILL);
+    motion_->wait();
+  }
 
   /// The real slat-behavior instead of the test: it plays the game (no
   /// GameController, no perception): player 1 keeps goal, so it walks there.
@@ -105,6 +119,7 @@ class LolaRig {
   std::optional<test::ChildProcess> emulator_;
   std::optional<test::ChildProcess> motion_;
   std::optional<test::ChildProcess> behavior_process_;
+  std::optional<test::ChildProcess> bridge_;
   std::optional<shm::BoardWriter> behavior_;
   shm::EntryWriter<motion::MotionRequest> request_;
   std::optional<shm::BoardReader> reader_;
@@ -186,6 +201,49 @@ TEST(LolaMotion, StaleBehaviorMakesMotionStand) {
   }, 30)) << "motion kept walking on a stale request";
 }
 
+namespace {
+
+/// Whether the emulator's last recorded command has the robot sitting and limp.
+bool sitting_and_limp(const std::vector<nlohmann::json>& lines) {
+  if (lines.size() < 100) return false;
+  const auto& last = lines.back();
+  for (std::size_t i = 0; i < motion::kJointCount; ++i) {
+    if (last["stiffness"][i].get<double>() != 0.0) return false;
+  }
+  return last["position"][motion::index(motion::Joint::LKneePitch)].get<double>() > 2.0;
+}
+
+}  // namespace
+
+TEST(LolaMotion, ThroughTheBridgeProcessAWalkRequestBecomesJointCommands) {
+  LolaRig rig({}, {}, LolaRig::Bridge::own_process);
+  ASSERT_TRUE(wait_until([&] {
+    rig.request(walk_forward());
+    const auto s = rig.state();
+    const auto st = rig.status();
+    return s && s->walking && st && st->lola_connected && st->lola_packets > 50;
+  }, 30)) << "motion did not walk on LoLA through slat-lola-bridge";
+  const auto knee = motion::index(motion::Joint::LKneePitch);
+  bool stiff = false;
+  for (const auto& l : rig.recorded()) stiff |= l["stiffness"][knee].get<double>() > 0.5;
+  EXPECT_TRUE(stiff) << "LoLA never got motion's stiff joints";
+}
+
+// NaoTH's "the core is dead": motion is killed, the bridge process sits the
+// robot down and takes the stiffness away.
+TEST(LolaMotion, WhenMotionDiesTheBridgeProcessSitsTheRobotDownAndGoesLimp) {
+  LolaRig rig({}, {}, LolaRig::Bridge::own_process);
+  ASSERT_TRUE(wait_until([&] {
+    rig.request(walk_forward());
+    const auto s = rig.state();
+    return s && s->walking;
+  }, 30));
+  EXPECT_FALSE(sitting_and_limp(rig.recorded()));
+  rig.kill_motion();
+  EXPECT_TRUE(wait_until([&] { return sitting_and_limp(rig.recorded()); }, 30))
+      << "the robot was not left sitting and limp after motion died";
+}
+
 TEST(LolaMotion, KilledBehaviorProcessMakesMotionStand) {
   LolaRig rig({});
   auto& behavior = rig.start_behavior();
@@ -205,15 +263,8 @@ TEST(LolaMotion, KilledBehaviorProcessMakesMotionStand) {
 TEST(LolaMotion, WhenTheCycleHangsTheBridgeSitsTheRobotDownAndGoesLimp) {
   LolaRig rig({}, {"--debug-stall-after", "2"});
   const auto knee = motion::index(motion::Joint::LKneePitch);
-  ASSERT_TRUE(wait_until([&] {
-    const auto lines = rig.recorded();
-    if (lines.size() < 100) return false;
-    const auto& last = lines.back();
-    for (std::size_t i = 0; i < motion::kJointCount; ++i) {
-      if (last["stiffness"][i].get<double>() != 0.0) return false;
-    }
-    return last["position"][knee].get<double>() > 2.0;  // sitting
-  }, 30)) << "the robot was not left sitting and limp";
+  ASSERT_TRUE(wait_until([&] { return sitting_and_limp(rig.recorded()); }, 30))
+      << "the robot was not left sitting and limp";
   // Before the hang it stood with stiffness.
   const auto lines = rig.recorded();
   bool stood = false;

@@ -23,3 +23,4 @@ add_dependencies(test_eval slat-eval)
 add_test(NAME Deploy.DryRunBuildsACompleteSelfContainedBundle
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_deploy.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(Deploy.DryRunBuildsACompleteSelfContainedBundle PROPERTIES LABELS process TIMEOUT 300)
+# ctest does not build: the programs the bundle takes must exist when it runs.

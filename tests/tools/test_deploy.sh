@@ -13,7 +13,7 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 plan=$("$source_dir/scripts/deploy" nao-4.local --dry-run --build-dir "$build_dir" --out "$out" 2>&1)
 [[ $? == 0 ]] || fail "dry run exited non-zero: $plan"
 bundle="$out/slat"
-for p in slat-motion slat-perception slat-behavior slat-net; do
+for p in slat-lola-bridge slat-motion slat-perception slat-behavior slat-net; do
   [[ -x "$bundle/bin/$p" ]] || fail "bin/$p missing"
   unit="$bundle/systemd/$p.service"
   [[ -f "$unit" ]] || { fail "$p.service missing"; continue; }
@@ -26,9 +26,10 @@ for p in slat-motion slat-perception slat-behavior slat-net; do
   done < <(LD_LIBRARY_PATH="$bundle/lib" ldd "$bundle/bin/$p" | awk '/=>/{print $1, $3}')
   LD_LIBRARY_PATH="$bundle/lib" "$bundle/bin/$p" --help >/dev/null 2>&1 || fail "$p --help does not run from the bundle"
 done
-grep -q -- "--lola /tmp/robocup" "$bundle/systemd/slat-motion.service" || fail "motion does not run on LoLA"
+grep -q -- "--lola /tmp/robocup" "$bundle/systemd/slat-lola-bridge.service" || fail "the bridge does not talk to LoLA"
+grep -q -- "--lola-bridge" "$bundle/systemd/slat-motion.service" || fail "motion does not run through the bridge"
 grep -q -- "--source v4l2 --device /dev/video0" "$bundle/systemd/slat-perception.service" || fail "perception does not read V4L2"
-grep -q "Wants=slat-motion.service slat-perception.service slat-behavior.service slat-net.service" \
+grep -q "Wants=slat-lola-bridge.service slat-motion.service slat-perception.service slat-behavior.service slat-net.service" \
   "$bundle/systemd/slat.target" || fail "slat.target"
 [[ -f "$bundle/config/field.yaml" && -f "$bundle/config/behavior.yaml" ]] || fail "config missing"
 grep -q "nao@nao-4.local:/home/nao" <<<"$plan" || fail "the plan does not copy to the robot: $plan"
@@ -39,6 +40,6 @@ err=$("$source_dir/scripts/deploy" --dry-run --build-dir "$build_dir" --out "$ou
 err=$("$source_dir/scripts/deploy" nao --player 9 --dry-run --build-dir "$build_dir" --out "$out" 2>&1); status=$?
 [[ $status == 2 && "$err" == *"--player 9"* ]] || fail "player 9: status $status, '$err'"
 err=$("$source_dir/scripts/deploy" nao --dry-run --build-dir "$out/nothing" --out "$out" 2>&1); status=$?
-[[ $status == 1 && "$err" == *"slat-motion is missing"* ]] || fail "no binaries: status $status, '$err'"
+[[ $status == 1 && "$err" == *"slat-lola-bridge is missing"* ]] || fail "no binaries: status $status, '$err'"
 
 [[ $failures == 0 ]] && echo "deploy dry run: bundle complete" || exit 1

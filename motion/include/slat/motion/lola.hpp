@@ -17,8 +17,10 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <tuple>
 
 #include "slat/motion/joints.hpp"
+#include "slat/shm/schema.hpp"
 
 namespace slat::motion::lola {
 
@@ -26,6 +28,9 @@ inline constexpr const char* kDefaultSocket = "/tmp/robocup";
 inline constexpr double kCycleHz = 83.33;  // one packet every 12 ms
 
 struct Sensors {
+  static constexpr std::string_view kTypeName = "LolaSensors";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+
   JointArray position{}, stiffness{}, current{}, temperature{};
   std::array<double, 3> accelerometer{}, gyroscope{};
   std::array<double, 2> angles{};  // AngleX (roll), AngleY (pitch)
@@ -33,6 +38,17 @@ struct Sensors {
   std::array<double, 14> touch{};
   std::array<double, 4> battery{};
   std::array<double, 2> sonar{};
+
+  // Also a board entry (slat-lola-bridge's "sensors", lola_board.hpp).
+  static constexpr auto fields() {
+    using S = Sensors;
+    return std::tuple{shm::field("position", &S::position),         shm::field("stiffness", &S::stiffness),
+                      shm::field("current", &S::current),           shm::field("temperature", &S::temperature),
+                      shm::field("accelerometer", &S::accelerometer), shm::field("gyroscope", &S::gyroscope),
+                      shm::field("angles", &S::angles),             shm::field("fsr", &S::fsr),
+                      shm::field("touch", &S::touch),               shm::field("battery", &S::battery),
+                      shm::field("sonar", &S::sonar)};
+  }
 };
 
 struct Actuators {

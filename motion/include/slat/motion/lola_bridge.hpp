@@ -8,9 +8,10 @@
 // new targets for `missed_cycles_for_safe_sit` packets (it hangs, threw, or
 // is starved), the bridge itself sits the robot down (the sit keyframes,
 // from the last targets) and then takes the stiffness to zero, as NaoTH's
-// LoLA adaptor does when "the core is dead". If the whole process dies the
-// socket closes and no one commands the joints at all: that case needs a
-// bridge process of its own (not built yet).
+// LoLA adaptor does when "the core is dead". So that this holds when the
+// whole motion process dies too, the bridge runs on a NAO as a process of
+// its own, slat-lola-bridge, and motion reaches it through its board
+// (lola_board.hpp); `slat-motion --lola` keeps it in-process (tests, PCs).
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -50,18 +51,27 @@ struct BridgeStats {
   std::string last_error;
 };
 
-class Bridge {
+/// What motion's LoLA cycle needs of a bridge, in the process or beside it.
+class Link {
+ public:
+  virtual ~Link() = default;
+  /// Waits up to timeout for a sensor packet newer than the last one taken.
+  virtual std::optional<Sensors> wait_for_sensors(core::Nanoseconds timeout) = 0;
+  /// The cycle's answer: what to send from the next packet on.
+  virtual void set_targets(const JointArray& position, const JointArray& stiffness) = 0;
+  virtual BridgeStats stats() const = 0;
+};
+
+class Bridge final : public Link {
  public:
   Bridge(std::string socket_path, const KeyframeMotion& sit, int missed_cycles_for_safe_sit = 3);
-  ~Bridge();
+  ~Bridge() override;
   Bridge(const Bridge&) = delete;
   Bridge& operator=(const Bridge&) = delete;
 
-  /// Waits up to timeout for a sensor packet newer than the last one taken.
-  std::optional<Sensors> wait_for_sensors(core::Nanoseconds timeout);
-  /// The cycle's answer: what to send from the next packet on.
-  void set_targets(const JointArray& position, const JointArray& stiffness);
-  BridgeStats stats() const;
+  std::optional<Sensors> wait_for_sensors(core::Nanoseconds timeout) override;
+  void set_targets(const JointArray& position, const JointArray& stiffness) override;
+  BridgeStats stats() const override;
 
  private:
   void run();

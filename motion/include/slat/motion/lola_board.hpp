@@ -1,0 +1,67 @@
+#pragma once
+// The LoLA bridge's board, <ns>.<team>.<player>.lola, written by
+// slat-lola-bridge on a NAO:
+//   sensors - lola::Sensors: the newest sensor packet, stamped on arrival
+//   status  - LolaBridgeStatus: the connection, packets, refusals, safe sit
+// The bridge answers LoLA with motion's joint targets from the motion
+// board's "joints" entry; when they stop coming (motion hangs or died) it
+// sits the robot down and goes limp.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <tuple>
+
+#include "slat/motion/lola.hpp"
+#include "slat/motion/lola_bridge.hpp"
+#include "slat/runtime/process_stats.hpp"
+#include "slat/shm/board.hpp"
+
+namespace slat::motion::lola {
+
+inline constexpr std::string_view kBridgeBoard = "lola";
+
+struct LolaBridgeStatus {
+  static constexpr std::string_view kTypeName = "LolaBridgeStatus";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+  std::uint8_t connected = 0;
+  std::uint64_t packets = 0;
+  std::uint64_t malformed = 0;
+  std::int64_t last_packet_ns = 0;
+  std::uint8_t safe_sit = 0;     // motion's targets stopped: the bridge sits the robot down
+  std::uint64_t safe_sits = 0;
+  std::uint64_t targets_taken = 0;  // new joint targets from the motion board
+  static constexpr auto fields() {
+    using S = LolaBridgeStatus;
+    return std::tuple{shm::field("connected", &S::connected),       shm::field("packets", &S::packets),
+                      shm::field("malformed", &S::malformed),       shm::field("last_packet_ns", &S::last_packet_ns),
+                      shm::field("safe_sit", &S::safe_sit),         shm::field("safe_sits", &S::safe_sits),
+                      shm::field("targets_taken", &S::targets_taken)};
+  }
+};
+
+inline shm::BoardLayout bridge_board_layout() {
+  shm::BoardLayout layout{std::string(kBridgeBoard)};
+  layout.latest<Sensors>("sensors").latest<LolaBridgeStatus>("status");
+  return runtime::with_runtime_entries(std::move(layout));
+}
+
+/// Motion's side of slat-lola-bridge: sensors from its board; the targets go
+/// out on the motion board's "joints" entry, which the bridge reads.
+class BoardLink final : public Link {
+ public:
+  explicit BoardLink(shm::BoardName bridge_board);
+  std::optional<Sensors> wait_for_sensors(core::Nanoseconds timeout) override;
+  void set_targets(const JointArray&, const JointArray&) override {}
+  BridgeStats stats() const override;
+
+ private:
+  bool open();
+  shm::BoardName name_;
+  std::optional<shm::BoardReader> board_;
+  shm::EntryReader<Sensors> sensors_;
+  shm::EntryReader<LolaBridgeStatus> status_;
+  std::uint64_t taken_ = 0;  // version of the last sensors handed out
+};
+
+}  // namespace slat::motion::lola
