@@ -1,5 +1,5 @@
 slat_library(behavior
-  SOURCES src/script.cpp src/scenario_role.cpp src/game_situation.cpp src/team_view.cpp src/walk_to.cpp
+  SOURCES src/board.cpp src/script.cpp src/scenario_role.cpp src/game_situation.cpp src/team_view.cpp src/walk_to.cpp
           src/roles.cpp src/role_behaviors.cpp src/game_behavior.cpp
   DEPS slat::core slat::motion slat::net_types slat::perception_representations)
 

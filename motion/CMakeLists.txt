@@ -1,6 +1,6 @@
 slat_library(motion
   SOURCES src/walk.cpp src/joints.cpp src/leg_kinematics.cpp src/lipm_walk.cpp
-    src/keyframes.cpp src/fall_detector.cpp src/engine.cpp
+    src/keyframes.cpp src/fall_detector.cpp src/engine.cpp src/board.cpp
   DEPS slat::core slat::shm slat::runtime)
 
 

@@ -24,10 +24,11 @@ set_target_properties(slat_net_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The team measurement as a board type, for perception (which writes it)
 # without linking Fast DDS.
-add_library(slat_net_types INTERFACE)
+add_library(slat_net_types STATIC src/board.cpp)
 add_library(slat::net_types ALIAS slat_net_types)
-target_include_directories(slat_net_types INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slat_net_types INTERFACE slat::shm)
+target_include_directories(slat_net_types PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(slat_net_types PUBLIC slat::shm slat::runtime)
+slat_warnings(slat_net_types)
 
 # The GameController's packets and UDP, without DDS (the sim's GameController uses them).
 slat_library(net_gamecontroller

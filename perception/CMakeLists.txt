@@ -1,9 +1,10 @@
 # Perception: the stages are libraries that know no board (tests and
 # benchmarks call them directly); slat-perception wires them to the boards.
-add_library(slat_perception_representations INTERFACE)
+add_library(slat_perception_representations STATIC src/board.cpp)
 add_library(slat::perception_representations ALIAS slat_perception_representations)
-target_include_directories(slat_perception_representations INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slat_perception_representations INTERFACE slat::core slat::shm slat::net_types)
+target_include_directories(slat_perception_representations PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(slat_perception_representations PUBLIC slat::core slat::shm slat::runtime slat::net_types)
+slat_warnings(slat_perception_representations)
 
 add_subdirectory(camera)
 add_subdirectory(frames)

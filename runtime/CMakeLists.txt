@@ -1,3 +1,3 @@
 slat_library(runtime
-  SOURCES src/process.cpp
+  SOURCES src/process.cpp src/boards.cpp
   DEPS slat::core slat::shm CLI11::CLI11 spdlog::spdlog)

@@ -2,7 +2,16 @@
 
 #include "slat/motion/lola_board.hpp"
 
+SLAT_SHM_SCHEMA_HERE(slat::motion::lola::Sensors);
+SLAT_SHM_SCHEMA_HERE(slat::motion::lola::LolaBridgeStatus);
+
 namespace slat::motion::lola {
+
+shm::BoardLayout bridge_board_layout() {
+  shm::BoardLayout layout{std::string(kBridgeBoard)};
+  layout.latest<Sensors>("sensors").latest<LolaBridgeStatus>("status");
+  return runtime::with_runtime_entries(std::move(layout));
+}
 
 BoardLink::BoardLink(shm::BoardName bridge_board) : name_(std::move(bridge_board)) {}
 

@@ -41,10 +41,9 @@ struct BehaviorStatus {
   }
 };
 
-inline shm::BoardLayout board_layout() {
-  shm::BoardLayout layout{std::string(kBoard)};
-  layout.latest<motion::MotionRequest>("request").latest<BehaviorStatus>("status");
-  return runtime::with_runtime_entries(std::move(layout));
-}
+/// The board's entries (the list above), for its writer and every reader.
+shm::BoardLayout board_layout();
 
 }  // namespace slat::behavior
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::behavior::BehaviorStatus);

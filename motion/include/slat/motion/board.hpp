@@ -151,13 +151,12 @@ struct MotionStatus {
   }
 };
 
-inline shm::BoardLayout board_layout() {
-  shm::BoardLayout layout{std::string(kBoard)};
-  layout.latest<MotionState>("state")
-      .latest<MotionHistory>("history")
-      .latest<MotionJoints>("joints")
-      .latest<MotionStatus>("status");
-  return runtime::with_runtime_entries(std::move(layout));
-}
+/// The board's entries (the list above), for its writer and every reader.
+shm::BoardLayout board_layout();
 
 }  // namespace slat::motion
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::motion::MotionState);
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::motion::MotionHistory);
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::motion::MotionJoints);
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::motion::MotionStatus);

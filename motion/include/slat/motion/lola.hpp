@@ -103,3 +103,5 @@ int connect_unix(const std::string& path);
 int listen_unix(const std::string& path);
 
 }  // namespace slat::motion::lola
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::motion::lola::Sensors);

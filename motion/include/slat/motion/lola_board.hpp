@@ -40,11 +40,8 @@ struct LolaBridgeStatus {
   }
 };
 
-inline shm::BoardLayout bridge_board_layout() {
-  shm::BoardLayout layout{std::string(kBridgeBoard)};
-  layout.latest<Sensors>("sensors").latest<LolaBridgeStatus>("status");
-  return runtime::with_runtime_entries(std::move(layout));
-}
+/// The bridge board's entries, for slat-lola-bridge and slat-motion.
+shm::BoardLayout bridge_board_layout();
 
 /// Motion's side of slat-lola-bridge: sensors from its board; the targets go
 /// out on the motion board's "joints" entry, which the bridge reads.
@@ -65,3 +62,5 @@ class BoardLink final : public Link {
 };
 
 }  // namespace slat::motion::lola
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::motion::lola::LolaBridgeStatus);

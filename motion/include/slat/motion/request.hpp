@@ -50,3 +50,5 @@ struct MotionRequest {
 };
 
 }  // namespace slat::motion
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::motion::MotionRequest);

@@ -206,10 +206,10 @@ struct GameControllerState {
   }
 };
 
-inline shm::BoardLayout board_layout() {
-  shm::BoardLayout layout{std::string(kBoard)};
-  layout.latest<TeamStatus>("teammates").latest<GameControllerState>("game");
-  return runtime::with_runtime_entries(std::move(layout));
-}
+/// The board's entries (the list above), for its writer and every reader.
+shm::BoardLayout board_layout();
 
 }  // namespace slat::net
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::net::TeamStatus);
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::net::GameControllerState);

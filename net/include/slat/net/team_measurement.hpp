@@ -112,3 +112,5 @@ struct TeamMeasurement {
 inline constexpr std::string_view kOutgoingEntry = "outgoing";
 
 }  // namespace slat::net
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::net::TeamMeasurement);

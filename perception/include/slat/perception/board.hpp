@@ -148,19 +148,11 @@ struct KeyframeStatus {
   }
 };
 
-inline shm::BoardLayout board_layout() {
-  shm::BoardLayout layout{std::string(kBoard)};
-  layout.latest<FrameInfo>("frame")
-      .latest<CameraMatrix>("camera_matrix")
-      .latest<FieldBoundary>("boundary")
-      .latest<LineCandidates>("lines")
-      .latest<MovingObjectCandidates>("moving")
-      .latest<KeyframeStatus>("keyframe")
-      .latest<Detections>("detections")
-      .latest<WorldModel>("world")
-      .latest<StageTiming>("timing")
-      .latest<net::TeamMeasurement>(std::string(net::kOutgoingEntry));
-  return runtime::with_runtime_entries(std::move(layout));
-}
+/// The board's entries (the list above), for its writer and every reader.
+shm::BoardLayout board_layout();
 
 }  // namespace slat::perception
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::perception::FrameInfo);
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::perception::KeyframeStatus);
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::perception::StageTiming);

@@ -260,3 +260,9 @@ struct Detections {
 };
 
 }  // namespace slat::perception
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::perception::CameraMatrix);
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::perception::FieldBoundary);
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::perception::LineCandidates);
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::perception::MovingObjectCandidates);
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::perception::Detections);

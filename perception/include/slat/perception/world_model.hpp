@@ -180,3 +180,5 @@ struct WorldModel {
 };
 
 }  // namespace slat::perception
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::perception::WorldModel);

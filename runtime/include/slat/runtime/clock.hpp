@@ -60,3 +60,6 @@ struct StepAck {
 };
 
 }  // namespace slat::runtime
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::runtime::SimClock);
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::runtime::StepAck);

@@ -46,17 +46,11 @@ struct ProcessStats {
 /// Adds the entries every process keeps on its own board (process stats,
 /// lockstep acknowledgement). Each board's layout function calls it, so that
 /// writer and readers agree on the whole layout.
-inline shm::BoardLayout with_runtime_entries(shm::BoardLayout layout) {
-  layout.latest<ProcessStats>(std::string(kProcessStatsEntry));
-  layout.latest<StepAck>(std::string(kStepEntry));
-  return layout;
-}
+shm::BoardLayout with_runtime_entries(shm::BoardLayout layout);
 
 /// The sim's own board: its clock, and its process entries.
-inline shm::BoardLayout clock_layout() {
-  shm::BoardLayout layout{std::string(kClockBoard)};
-  layout.latest<SimClock>(std::string(kClockEntry));
-  return with_runtime_entries(std::move(layout));
-}
+shm::BoardLayout clock_layout();
 
 }  // namespace slat::runtime
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::runtime::ProcessStats);

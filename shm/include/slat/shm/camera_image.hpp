@@ -55,11 +55,9 @@ struct CameraImage {
   }
 };
 
-inline BoardLayout camera_board_layout() {
-  BoardLayout layout{std::string(kCameraBoard)};
-  layout.ring<CameraImage>("upper", CameraImage::kRingSlots)
-      .ring<CameraImage>("lower", CameraImage::kRingSlots);
-  return layout;
-}
+/// The camera board: the upper and the lower camera's rings.
+BoardLayout camera_board_layout();
 
 }  // namespace slat::shm
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::shm::CameraImage);

@@ -184,6 +184,13 @@ TypeInfo describe() {
                   detail::describe_fields<T>()};
 }
 
+/// A board entry type's schema is code that takes long to compile (every
+/// field's description, at -O1 with the sanitizers about 1 s per type and
+/// file). Its header declares it compiled elsewhere, SLAT_SHM_SCHEMA_ELSEWHERE(T),
+/// and one source file of its module compiles it, SLAT_SHM_SCHEMA_HERE(T).
+#define SLAT_SHM_SCHEMA_ELSEWHERE(T) extern template ::slat::shm::TypeInfo slat::shm::describe<T>()
+#define SLAT_SHM_SCHEMA_HERE(T) template ::slat::shm::TypeInfo slat::shm::describe<T>()
+
 nlohmann::json to_json(const TypeInfo& type);
 nlohmann::json to_json(const FieldInfo& field);
 TypeInfo type_info_from_json(const nlohmann::json& j);

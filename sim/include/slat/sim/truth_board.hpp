@@ -53,10 +53,9 @@ struct WorldTruth {
   }
 };
 
-inline shm::BoardLayout truth_board_layout() {
-  shm::BoardLayout layout{std::string(kTruthBoard)};
-  layout.latest<WorldTruth>("world");
-  return layout;
-}
+/// The truth board's entries, for the sim and every reader.
+shm::BoardLayout truth_board_layout();
 
 }  // namespace slat::sim
+
+SLAT_SHM_SCHEMA_ELSEWHERE(slat::sim::WorldTruth);

@@ -1,0 +1,17 @@
+// The schemas of this module's board entries, compiled once (schema.hpp).
+#include "slat/net/board.hpp"
+#include "slat/net/team_measurement.hpp"
+
+SLAT_SHM_SCHEMA_HERE(slat::net::TeamStatus);
+SLAT_SHM_SCHEMA_HERE(slat::net::GameControllerState);
+SLAT_SHM_SCHEMA_HERE(slat::net::TeamMeasurement);
+
+namespace slat::net {
+
+shm::BoardLayout board_layout() {
+  shm::BoardLayout layout{std::string(kBoard)};
+  layout.latest<TeamStatus>("teammates").latest<GameControllerState>("game");
+  return runtime::with_runtime_entries(std::move(layout));
+}
+
+}  // namespace slat::net
