@@ -81,6 +81,9 @@ ball:
   reset_after_misses: 3
   max_speed_mm_s: 8000
   history_s: 1.5
+  rest_sigma_mm_per_sqrt_s: 5    # the resting model's random walk
+  min_rolling_speed_mm_s: 100    # it rolls when at least this fast
+  rolling_chi2: 9.21             # and its velocity is significant (2 dof, 99 %)
 
 initial_poses:                # own team's field frame
   sideline_x_mm: [-3500, -2500, -1500, -500]

@@ -31,6 +31,24 @@ double mean_angle(double a, double b) { return a + 0.5 * core::angle_difference(
 
 Side other(Side s) { return s == Side::left ? Side::right : Side::left; }
 
+/// Along one axis, the CoM (offset from the support foot, velocity) at the
+/// end of a step of the periodic gait whose next foot lands `next` from this
+/// support foot and the one after it `after` from that, and so on
+/// alternately. Periodic over two steps: u = M (M (u - next) - after), with M
+/// the pendulum over one step of duration T. For next == after it is
+/// Kajita's symmetric walk primitive (x = s/2, v = (C+1)/(tc S) s/2); for a
+/// side walk the widths alternate (wide step, narrow step) and the symmetric
+/// primitive's velocity would be wrong by half, so the landing correction
+/// would hold every side step back.
+Eigen::Vector2d periodic_step_end(double next, double after, double T, double tc) {
+  const double C = std::cosh(T / tc), S = std::sinh(T / tc);
+  Eigen::Matrix2d M;
+  M << C, tc * S, S / tc, C;
+  const Eigen::Vector2d e(1, 0);
+  const Eigen::Matrix2d M2 = M * M;
+  return (M2 - Eigen::Matrix2d::Identity()).partialPivLu().solve(M2 * e * next + M * e * after);
+}
+
 /// The arms hang beside the body while walking.
 void set_arms(JointArray& j) {
   j[index(Joint::LShoulderPitch)] = 1.5;
@@ -193,17 +211,28 @@ Footprint LipmWalk::plan_landing(const Footprint& support, Side swing,
   const WalkParams& p = params_;
   const WalkVelocity& v = velocity_.velocity();
   const double T = p.step_duration_s;
-  const double forward = std::clamp(v.vx_mm_s * T, -p.max_step_backward_mm, p.max_step_forward_mm);
-  const double turn = std::clamp(v.omega_rad_s * T, -p.max_step_turn_rad, p.max_step_turn_rad);
+  // The step of the commanded velocity, within the ellipsoid of the largest
+  // steps: each alone may reach its limit, combined they share the legs'
+  // reach (a wide side step with a long forward step and a turn is beyond
+  // it). Every step moves sideways by `side` (the leading foot lands that
+  // much wider than the stance, the trailing one that much narrower), so
+  // the trailing foot bounds it.
+  double forward = v.vx_mm_s * T, side = v.vy_mm_s * T, turn = v.omega_rad_s * T;
+  const double max_side = std::min(p.max_step_side_mm, p.foot_separation_mm - p.min_foot_separation_mm);
+  const double extent =
+      std::hypot(forward / (forward >= 0 ? p.max_step_forward_mm : p.max_step_backward_mm),
+                 side / max_side, turn / p.max_step_turn_rad);
+  if (extent > 1) {
+    forward /= extent;
+    side /= extent;
+    turn /= extent;
+  }
   if (stop) {
     // The last step: beside the support foot, where the stop needs it.
     return {support.position + rotated(support.yaw, 0, (swing == Side::left ? 1 : -1) *
                                                            p.foot_separation_mm),
             support.yaw};
   }
-  // Every step moves sideways by the same amount (the trailing foot lands a
-  // little closer to the support foot), so no step of the gait is special.
-  const double side = std::clamp(v.vy_mm_s * T, -p.max_step_side_mm / 2, p.max_step_side_mm / 2);
   auto lateral = [&](Side foot) {
     return (foot == Side::left ? 1 : -1) * p.foot_separation_mm + side;
   };
@@ -218,13 +247,15 @@ Footprint LipmWalk::plan_landing(const Footprint& support, Side swing,
                                   p.max_step_forward_mm + 20);
   nominal.position = support.position + rotated(heading, ahead, lateral(swing));
 
-  // The walk primitive of the step after: the CoM ends halfway to the foot
-  // after next, symmetric in x (same speed at both ends), mirrored in y.
+  // The CoM at the end of the step after, on the periodic gait of the
+  // commanded steps: forwards every step the same, sideways wide and narrow
+  // in turn.
   const double next_heading = nominal.yaw + turn / 2;
-  const double hx = forward / 2, hy = lateral(other(swing)) / 2;
+  const Eigen::Vector2d gait_x = periodic_step_end(forward, forward, T, tc_);
+  const Eigen::Vector2d gait_y = periodic_step_end(lateral(other(swing)), lateral(swing), T, tc_);
   const double C = std::cosh(T / tc_), S = std::sinh(T / tc_);
-  const Eigen::Vector2d x_d = nominal.position + rotated(next_heading, hx, hy);
-  const Eigen::Vector2d v_d = rotated(next_heading, (C + 1) / (tc_ * S) * hx, (C - 1) / (tc_ * S) * hy);
+  const Eigen::Vector2d x_d = nominal.position + rotated(next_heading, gait_x(0), gait_y(0));
+  const Eigen::Vector2d v_d = rotated(next_heading, gait_x(1), gait_y(1));
   // Kajita's modified foot placement, per axis.
   const double a = p.position_weight, b = p.velocity_weight;
   const double D = a * (C - 1) * (C - 1) + b * (S / tc_) * (S / tc_);
@@ -238,12 +269,12 @@ Footprint LipmWalk::plan_landing(const Footprint& support, Side swing,
   Footprint landing = nominal;
   landing.position = nominal.position + correction;
   // Within the legs' reach, and never closer to the support foot sideways
-  // than 70 % of the stance.
+  // than the narrowest stance.
   const Eigen::Vector2d rel = rotated(-heading, (landing.position - support.position).x(),
                                       (landing.position - support.position).y());
   const double sign = swing == Side::left ? 1.0 : -1.0;
   const double reach_x = std::clamp(rel.x(), -p.max_step_backward_mm - 20, p.max_step_forward_mm + 20);
-  const double reach_y = sign * std::clamp(sign * rel.y(), 0.7 * p.foot_separation_mm,
+  const double reach_y = sign * std::clamp(sign * rel.y(), p.min_foot_separation_mm,
                                            p.foot_separation_mm + p.max_step_side_mm + 20);
   landing.position = support.position + rotated(heading, reach_x, reach_y);
   return landing;

@@ -142,30 +142,50 @@ TEST(LipmWalk, OdometryOfAForwardWalkIsWhatWasCommanded) {
   EXPECT_GT(walk.steps_taken(), 15u);
 }
 
-TEST(LipmWalk, OdometryOfATurnAndASideWalk) {
-  // Turning and side steps reach less than the commanded speed (the
-  // pendulum's landing correction holds the leading foot back); what the
-  // odometry must show is the direction, no drift across it, and the stop.
+TEST(LipmWalk, OdometryOfATurnAndASideWalkIsWhatWasCommanded) {
+  // Within 10 % of the commanded turn and distance (the ramps up and down
+  // cancel), no drift across it, and the stop.
   {
     LipmWalk walk;
     for (int i = 0; i < 400; ++i) walk.step({0, 0, 0.5}, 0.01);
     for (int i = 0; i < 300; ++i) walk.step({}, 0.01);
     std::printf("turn 0.5 rad/s for 4 s: %.2f rad\n", walk.odometry().theta());
-    EXPECT_GT(walk.odometry().theta(), 0.5 * 2.0);
-    EXPECT_LT(walk.odometry().theta(), 1.2 * 2.0);
+    EXPECT_NEAR(walk.odometry().theta(), 2.0, 0.2);
     EXPECT_LT(std::hypot(walk.odometry().x(), walk.odometry().y()), 40.0);
     EXPECT_FALSE(walk.walking());
   }
-  {
+  for (const double vy : {100.0, -100.0, 120.0}) {
     LipmWalk walk;
-    for (int i = 0; i < 400; ++i) walk.step({0, 100, 0}, 0.01);
+    for (int i = 0; i < 400; ++i) walk.step({0, vy, 0}, 0.01);
     for (int i = 0; i < 300; ++i) walk.step({}, 0.01);
-    std::printf("side 100 mm/s for 4 s: %.0f mm\n", walk.odometry().y());
-    EXPECT_GT(walk.odometry().y(), 0.5 * 400.0);
-    EXPECT_LT(walk.odometry().y(), 1.2 * 400.0);
+    std::printf("side %.0f mm/s for 4 s: %.0f mm\n", vy, walk.odometry().y());
+    EXPECT_NEAR(walk.odometry().y(), 4 * vy, 0.1 * 4 * std::abs(vy));
     EXPECT_NEAR(walk.odometry().x(), 0.0, 20.0);
+    EXPECT_NEAR(walk.odometry().theta(), 0.0, 0.02);
     EXPECT_FALSE(walk.walking());
   }
+}
+
+TEST(LipmWalk, ASideWalkReversesAndExecutesWhatWasCommanded) {
+  // Left at full speed, then right: the steps follow the commanded velocity
+  // (what the sim and the odometry integrate is what behavior asked for).
+  // Compared after the stop: while walking the CoM (the robot frame's
+  // origin) sways up to a step away from where the steps take it.
+  LipmWalk walk;
+  double y_commanded = 0, y_walked = 0, y_leftmost = 0;
+  for (int i = 0; i < 900; ++i) {
+    walk.step(i < 300 ? WalkVelocity{0, 120, 0} : i < 600 ? WalkVelocity{0, -120, 0} : WalkVelocity{}, 0.01);
+    y_commanded += walk.commanded().vy_mm_s * 0.01;
+    y_walked += walk.executed().vy_mm_s * 0.01;
+    y_leftmost = std::max(y_leftmost, y_walked);
+    EXPECT_TRUE(walk.legs_exact()) << i;
+  }
+  std::printf("left and back: walked %.0f mm, commanded %.0f mm, turned at %.0f mm\n", y_walked,
+              y_commanded, y_leftmost);
+  EXPECT_FALSE(walk.walking());
+  EXPECT_GT(y_leftmost, 300.0);
+  EXPECT_NEAR(y_walked, y_commanded, 40.0);
+  EXPECT_NEAR(walk.odometry().y(), y_walked, 1e-6);
 }
 
 TEST(LipmWalk, ExecutedVelocitiesIntegrateToTheOdometry) {

@@ -55,7 +55,47 @@ void BallTracker::predict_estimate(Estimate& e, core::Nanoseconds to) const {
   }
   e.x = F * e.x;
   e.P = F * e.P * F.transpose() + Q;
+  const double walk = params_.rest_sigma_mm_per_sqrt_s;
+  e.rest_P += Eigen::Matrix2d::Identity() * walk * walk * dt;
+  if (e.rolling) {
+    // Unseen, it rolls on until the friction stops it, and rests there.
+    e.rest = e.x.head<2>();
+    e.rest_P = e.P.topLeftCorner<2, 2>();
+    e.rolling = e.x.tail<2>().norm() >= params_.min_rolling_speed_mm_s;
+  }
 }
+
+namespace {
+
+/// One model's view of a measurement: innovation, its covariance's
+/// factorisation and the squared Mahalanobis distance.
+struct ModelInnovation {
+  Eigen::Vector2d y;
+  Eigen::LLT<Eigen::Matrix2d> llt;
+  double nis = 0.0;
+  bool inside = false;
+
+  ModelInnovation(const Eigen::Vector2d& predicted, const Eigen::Matrix2d& P, const BallMeasurement& m, double gate)
+      : y(m.position - predicted), llt(P + m.covariance) {
+    inside = llt.info() == Eigen::Success;
+    if (inside) {
+      nis = y.dot(llt.solve(y));
+      inside = nis <= gate;
+    }
+  }
+};
+
+/// The Kalman update of a state whose first two entries are measured.
+template <int N>
+void kalman_update(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, const ModelInnovation& in) {
+  const Eigen::Matrix<double, N, 2> PHt = P.template leftCols<2>();
+  const Eigen::Matrix<double, N, 2> K = in.llt.solve(PHt.transpose()).transpose();
+  x += K * in.y;
+  P -= K * PHt.transpose();
+  P = (0.5 * (P + P.transpose())).eval();
+}
+
+}  // namespace
 
 void BallTracker::start(Estimate& e, const BallMeasurement& m) const {
   e.valid = true;
@@ -65,6 +105,9 @@ void BallTracker::start(Estimate& e, const BallMeasurement& m) const {
   e.P.topLeftCorner<2, 2>() = m.covariance;
   const double v = params_.initial_velocity_sigma_mm_s;
   e.P(2, 2) = e.P(3, 3) = v * v;
+  e.rest = m.position;
+  e.rest_P = m.covariance;
+  e.rolling = false;
   e.misses = 0;
   e.last_seen = m.stamp;
   e.last_nis = 0.0;
@@ -76,25 +119,54 @@ void BallTracker::apply(Estimate& e, const BallMeasurement& m) const {
     return;
   }
   predict_estimate(e, m.stamp);
-  const Eigen::Vector2d y = m.position - e.x.head<2>();
-  const Eigen::Matrix2d S = e.P.topLeftCorner<2, 2>() + m.covariance;
-  const Eigen::LLT<Eigen::Matrix2d> llt(S);
-  const double nis = y.dot(llt.solve(y));
-  if (llt.info() != Eigen::Success || nis > params_.gate) {
+  const ModelInnovation rolling_fit(e.x.head<2>(), e.P.topLeftCorner<2, 2>(), m, params_.gate);
+  const ModelInnovation resting_fit(e.rest, e.rest_P, m, params_.gate);
+  if (!rolling_fit.inside && !resting_fit.inside) {
     // Kicked, or a false detection: after a few in a row, the ball is there.
     if (++e.misses >= params_.reset_after_misses) start(e, m);
     return;
   }
-  const Eigen::Matrix<double, 4, 2> PHt = e.P.leftCols<2>();
-  const Eigen::Matrix<double, 4, 2> K = llt.solve(PHt.transpose()).transpose();
-  e.x += K * y;
-  e.P -= K * PHt.transpose();
-  e.P = (0.5 * (e.P + e.P.transpose())).eval();
-  const double speed = e.x.tail<2>().norm();
-  if (speed > params_.max_speed_mm_s) e.x.tail<2>() *= params_.max_speed_mm_s / speed;
+  if (rolling_fit.inside) {
+    kalman_update<4>(e.x, e.P, rolling_fit);
+    const double speed = e.x.tail<2>().norm();
+    if (speed > params_.max_speed_mm_s) e.x.tail<2>() *= params_.max_speed_mm_s / speed;
+  }
+  // While it rolls (or was kicked off the resting estimate) the resting
+  // model goes along, so that it is where the ball stops.
+  e.rolling = rolls(e);
+  if (e.rolling || !resting_fit.inside) {
+    e.rest = e.x.head<2>();
+    e.rest_P = e.P.topLeftCorner<2, 2>();
+  } else {
+    kalman_update<2>(e.rest, e.rest_P, resting_fit);
+  }
   e.misses = 0;
   e.last_seen = std::max(e.last_seen, m.stamp);
-  e.last_nis = nis;
+  e.last_nis = e.rolling ? rolling_fit.nis : resting_fit.nis;
+}
+
+bool BallTracker::rolls(const Estimate& e) const {
+  // After a measurement: the rolling model's velocity differs from zero
+  // beyond its uncertainty, and noticeably.
+  const Eigen::Vector2d v = e.x.tail<2>();
+  if (v.norm() < params_.min_rolling_speed_mm_s) return false;
+  const Eigen::LLT<Eigen::Matrix2d> llt(e.P.bottomRightCorner<2, 2>());
+  return llt.info() != Eigen::Success || v.dot(llt.solve(v)) > params_.rolling_chi2;
+}
+
+Eigen::Vector4d BallTracker::state() const {
+  if (!resting()) return current_.x;
+  Eigen::Vector4d x;
+  x << current_.rest, 0.0, 0.0;
+  return x;
+}
+
+Eigen::Matrix4d BallTracker::covariance() const {
+  if (!resting()) return current_.P;
+  Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
+  P.topLeftCorner<2, 2>() = current_.rest_P;
+  P.bottomRightCorner<2, 2>() = current_.P.bottomRightCorner<2, 2>();
+  return P;
 }
 
 void BallTracker::predict(core::Nanoseconds now) {

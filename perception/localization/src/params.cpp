@@ -121,6 +121,9 @@ void read_ball(const ConfigNode& n, BallParams& p) {
   positive(n, "reset_after_misses", p.reset_after_misses);
   positive(n, "max_speed_mm_s", p.max_speed_mm_s);
   positive(n, "history_s", p.history_s);
+  positive(n, "rest_sigma_mm_per_sqrt_s", p.rest_sigma_mm_per_sqrt_s);
+  non_negative(n, "min_rolling_speed_mm_s", p.min_rolling_speed_mm_s);
+  positive(n, "rolling_chi2", p.rolling_chi2);
 }
 
 void read_initial_poses(const ConfigNode& n, InitialPoseParams& p) {

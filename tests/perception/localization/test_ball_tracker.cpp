@@ -1,5 +1,5 @@
-// The ball tracker: constant velocity with rolling friction, own and
-// teammates' measurements, late ones applied at their stamp.
+// The ball tracker: rolling (constant velocity with friction) and resting
+// models, own and teammates' measurements, late ones applied at their stamp.
 #include "slat/perception/localization/ball_tracker.hpp"
 
 #include <gtest/gtest.h>
@@ -66,6 +66,57 @@ TEST(BallTracker, FollowsARollingBallUntilItStops) {
   EXPECT_DOUBLE_EQ(ball.velocity.norm(), 0.0);
   EXPECT_LT(tracker.state().tail<2>().norm(), 1.0);
   EXPECT_LT((tracker.state().head<2>() - ball.position).norm(), 400.0);
+}
+
+TEST(BallTracker, AStillBallKeepsItsCloseSightingAgainstFarRoughOnes) {
+  // A striker saw the ball lie still 400 mm ahead (10 mm), then walked up
+  // to it and lost it below its camera; after 1.5 s a teammate 2.5 m away
+  // sees it 150 mm off (within its 250 mm), three times a second. The estimate stays at the
+  // close sighting: the kick needs it.
+  RollingBall ball;
+  ball.velocity.setZero();
+  BallTracker tracker(ball.params);
+  core::Nanoseconds t = 0;
+  for (int i = 0; i < 30; ++i) {
+    t += kFrame;
+    tracker.predict(t);
+    ASSERT_TRUE(tracker.update(ball.measure(t, 10.0)));
+  }
+  for (int i = 0; i < 135; ++i) {  // 1.5 s unseen, then 3 s of the teammate
+    t += kFrame;
+    tracker.predict(t);
+    if (i >= 45 && i % 10 == 0) {
+      BallMeasurement far = ball.measure(t, 1.0);
+      far.position += Eigen::Vector2d(-150.0, -50.0);
+      far.covariance = Eigen::Matrix2d::Identity() * 250.0 * 250.0;
+      ASSERT_TRUE(tracker.update(far));
+    }
+  }
+  EXPECT_TRUE(tracker.resting());
+  EXPECT_LT((tracker.state().head<2>() - ball.position).norm(), 50.0);
+  EXPECT_EQ(tracker.state().tail<2>().norm(), 0.0);
+  // Kicked: the rolling model takes over and follows it.
+  ball.velocity = Eigen::Vector2d(1800.0, 0.0);
+  for (int i = 0; i < 30; ++i) {
+    t += kFrame;
+    ball.roll(core::to_seconds(kFrame));
+    tracker.predict(t);
+    tracker.update(ball.measure(t, 30.0));
+  }
+  EXPECT_FALSE(tracker.resting());
+  EXPECT_LT((tracker.state().head<2>() - ball.position).norm(), 100.0);
+  EXPECT_GT(tracker.state()[2], 1000.0);
+  // And when it stops, it rests again where it stopped.
+  for (int i = 0; i < 210; ++i) {
+    t += kFrame;
+    ball.roll(core::to_seconds(kFrame));
+    tracker.predict(t);
+    tracker.update(ball.measure(t, 30.0));
+  }
+  // (Seen every frame, both models fit a still ball alike.)
+  EXPECT_DOUBLE_EQ(ball.velocity.norm(), 0.0);
+  EXPECT_LT(tracker.state().tail<2>().norm(), 50.0);
+  EXPECT_LT((tracker.state().head<2>() - ball.position).norm(), 40.0);
 }
 
 TEST(BallTracker, AppliesLateMeasurementsAtTheirStamp) {

@@ -37,9 +37,10 @@ struct WalkParams {
   double step_height_mm = 20;     // swing foot lift
   double max_step_forward_mm = 70;
   double max_step_backward_mm = 45;
+  double min_foot_separation_mm = 70;  // the trailing foot of a side step, never closer
   double max_step_side_mm = 75;   // of the leading foot, beyond the separation
   double max_step_turn_rad = 0.35;
-  double max_placement_correction_mm = 40;  // of the pendulum's landing correction
+  double max_placement_correction_mm = 60;  // of the pendulum's landing correction
   double position_weight = 10;    // Kajita's a and b
   double velocity_weight = 1;
   double stop_duration_s = 0.4;   // double support that brings the CoM back

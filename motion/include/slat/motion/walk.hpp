@@ -12,10 +12,10 @@ namespace slat::motion {
 struct WalkLimits {
   double max_vx_mm_s = 250;        // forward
   double max_vx_back_mm_s = 150;   // backward
-  double max_vy_mm_s = 150;
+  double max_vy_mm_s = 120;        // the walk's widest side steps (LipmWalk: 30 mm per 0.25 s)
   double max_omega_rad_s = 1.0472;  // 60 deg/s
   double accel_x_mm_s2 = 500;
-  double accel_y_mm_s2 = 400;
+  double accel_y_mm_s2 = 200;      // faster reversals of a side walk outrun the landing correction
   double accel_omega_rad_s2 = 3.0;
 };
 

@@ -1,7 +1,16 @@
 #pragma once
 // The ball: an independent tracker (§3.2.4; the ball moves much faster than
-// the robots), state (x, y, vx, vy) in the field frame, constant velocity
-// with rolling friction (a constant deceleration until it stops). Fed by
+// the robots) in the field frame with two models, as the ball filters of
+// SPL teams have them: rolling, (x, y, vx, vy) at constant velocity with
+// rolling friction (a constant deceleration until it stops), and resting,
+// (x, y) with a small random walk. Each measurement updates both. While
+// the rolling model's velocity is significant the ball rolls and the
+// resting model goes along with it; otherwise the ball rests and the
+// resting model, which has integrated every sighting since it stopped, is
+// the estimate. A ball that lies still so keeps the exactness of a close
+// sighting for as long as it lies there (the robot's upper camera loses it
+// before its feet reach it), where the rolling model alone forgets it
+// within a second and follows a far teammate's rougher measurements. Fed by
 // the own ball measurements and the teammates', each placed on the field
 // with its observer's pose and covariance.
 //
@@ -48,17 +57,24 @@ class BallTracker {
   bool valid() const { return current_.valid; }
   core::Nanoseconds stamp() const { return now_; }
   core::Nanoseconds last_seen() const { return current_.last_seen; }
-  const Eigen::Vector4d& state() const { return current_.x; }
-  const Eigen::Matrix4d& covariance() const { return current_.P; }
-  /// Squared Mahalanobis distance of the last accepted measurement.
+  /// (x, y, vx, vy) of the more probable model (resting: no velocity).
+  Eigen::Vector4d state() const;
+  Eigen::Matrix4d covariance() const;
+  /// Whether the ball lies still (the estimate is the resting model's).
+  bool resting() const { return !current_.rolling; }
+  /// Squared Mahalanobis distance of the last accepted measurement (of the
+  /// more probable model).
   double last_nis() const { return current_.last_nis; }
 
  private:
   struct Estimate {
     core::Nanoseconds stamp = 0;
     bool valid = false;
-    Eigen::Vector4d x = Eigen::Vector4d::Zero();
+    Eigen::Vector4d x = Eigen::Vector4d::Zero();  // rolling
     Eigen::Matrix4d P = Eigen::Matrix4d::Identity();
+    Eigen::Vector2d rest = Eigen::Vector2d::Zero();  // resting
+    Eigen::Matrix2d rest_P = Eigen::Matrix2d::Identity();
+    bool rolling = false;  // which model is the estimate
     std::size_t misses = 0;
     core::Nanoseconds last_seen = 0;
     double last_nis = 0.0;
@@ -68,6 +84,7 @@ class BallTracker {
   void apply(Estimate& e, const BallMeasurement& m) const;
   void start(Estimate& e, const BallMeasurement& m) const;
   void forget_before(core::Nanoseconds stamp);
+  bool rolls(const Estimate& e) const;
 
   BallParams params_;
   Estimate current_;

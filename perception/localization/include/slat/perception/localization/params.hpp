@@ -135,6 +135,13 @@ struct BallParams {
   std::size_t reset_after_misses = 3;  ///< measurements outside the gate in a row: restart there
   double max_speed_mm_s = 8000.0;
   double history_s = 1.5;
+  /// The resting model: a ball that lies still, nudged by a random walk.
+  double rest_sigma_mm_per_sqrt_s = 5.0;
+  /// The ball rolls while the rolling model's speed is at least this and
+  /// its velocity's squared Mahalanobis distance from zero exceeds
+  /// rolling_chi2 (chi-square 2 dof, 99 %).
+  double min_rolling_speed_mm_s = 100.0;
+  double rolling_chi2 = 9.21;
 };
 
 /// Initial poses from the game state (own team's field frame).
