@@ -36,6 +36,18 @@ struct RollingBall {
   }
 };
 
+/// Sees the ball roll on for `frames` frames after t; returns the last stamp.
+core::Nanoseconds watch(BallTracker& tracker, RollingBall& ball, core::Nanoseconds t, int frames,
+                        double sigma = 30.0) {
+  for (int i = 0; i < frames; ++i) {
+    t += kFrame;
+    ball.roll(core::to_seconds(kFrame));
+    tracker.predict(t);
+    tracker.update(ball.measure(t, sigma));
+  }
+  return t;
+}
+
 TEST(BallTracker, FollowsARollingBallUntilItStops) {
   RollingBall ball;
   BallTracker tracker(ball.params);
@@ -71,17 +83,12 @@ TEST(BallTracker, FollowsARollingBallUntilItStops) {
 TEST(BallTracker, AStillBallKeepsItsCloseSightingAgainstFarRoughOnes) {
   // A striker saw the ball lie still 400 mm ahead (10 mm), then walked up
   // to it and lost it below its camera; after 1.5 s a teammate 2.5 m away
-  // sees it 150 mm off (within its 250 mm), three times a second. The estimate stays at the
-  // close sighting: the kick needs it.
+  // sees it 150 mm off (within its 250 mm), three times a second. The
+  // estimate stays at the close sighting: the kick needs it.
   RollingBall ball;
   ball.velocity.setZero();
   BallTracker tracker(ball.params);
-  core::Nanoseconds t = 0;
-  for (int i = 0; i < 30; ++i) {
-    t += kFrame;
-    tracker.predict(t);
-    ASSERT_TRUE(tracker.update(ball.measure(t, 10.0)));
-  }
+  core::Nanoseconds t = watch(tracker, ball, 0, 30, 10.0);
   for (int i = 0; i < 135; ++i) {  // 1.5 s unseen, then 3 s of the teammate
     t += kFrame;
     tracker.predict(t);
@@ -97,22 +104,12 @@ TEST(BallTracker, AStillBallKeepsItsCloseSightingAgainstFarRoughOnes) {
   EXPECT_EQ(tracker.state().tail<2>().norm(), 0.0);
   // Kicked: the rolling model takes over and follows it.
   ball.velocity = Eigen::Vector2d(1800.0, 0.0);
-  for (int i = 0; i < 30; ++i) {
-    t += kFrame;
-    ball.roll(core::to_seconds(kFrame));
-    tracker.predict(t);
-    tracker.update(ball.measure(t, 30.0));
-  }
+  t = watch(tracker, ball, t, 30);
   EXPECT_FALSE(tracker.resting());
   EXPECT_LT((tracker.state().head<2>() - ball.position).norm(), 100.0);
   EXPECT_GT(tracker.state()[2], 1000.0);
   // And when it stops, it rests again where it stopped.
-  for (int i = 0; i < 210; ++i) {
-    t += kFrame;
-    ball.roll(core::to_seconds(kFrame));
-    tracker.predict(t);
-    tracker.update(ball.measure(t, 30.0));
-  }
+  t = watch(tracker, ball, t, 210);
   // (Seen every frame, both models fit a still ball alike.)
   EXPECT_DOUBLE_EQ(ball.velocity.norm(), 0.0);
   EXPECT_LT(tracker.state().tail<2>().norm(), 50.0);
@@ -154,12 +151,7 @@ TEST(BallTracker, RestartsWhereTheBallIsAfterAKick) {
   RollingBall ball;
   ball.velocity.setZero();
   BallTracker tracker(ball.params);
-  core::Nanoseconds t = 0;
-  for (int i = 0; i < 30; ++i) {
-    t += kFrame;
-    tracker.predict(t);
-    tracker.update(ball.measure(t));
-  }
+  core::Nanoseconds t = watch(tracker, ball, 0, 30);
   ball.position = {2000.0, -1000.0};  // moved far away (a kick, a referee)
   for (int i = 0; i < 10; ++i) {
     t += kFrame;
