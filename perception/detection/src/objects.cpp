@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace slat::perception::detection {
 namespace {
@@ -297,6 +298,69 @@ std::optional<DetectedRobot> robot_from(MovingObjectCandidate c, const core::Cam
   return r;
 }
 
+/// The lowest row of column u in the candidate's box where an object stands
+/// on the carpet (every second row: the lowest of three non-carpet samples
+/// in a row, so that noise does not count), or nullopt if the column shows
+/// carpet only.
+std::optional<int> lowest_object_row(const MovingObjectCandidate& c, int u, const YuyvView& image,
+                                     const DetectionParams& params) {
+  int run = 0;
+  for (int v = std::min<int>(c.v1, image.height - 1); v >= c.v0; v -= 2) {
+    run = internal::is_field(image.at(u, v), params.color) ? 0 : run + 1;
+    if (run == 3) return v + 4;
+  }
+  return std::nullopt;
+}
+
+/// A region of several robots, one behind the other, meets the carpet at
+/// different rows: the nearer robot's feet lower in the image. Its columns
+/// grouped by that row, every group as wide as a robot at its own distance
+/// is a candidate of its own (the region's foot column finds only the
+/// nearest robot). Empty when the region stands on one row.
+std::vector<MovingObjectCandidate> split_by_feet(const MovingObjectCandidate& c, const core::CameraModel& camera,
+                                                 const YuyvView& image, const DetectionParams& params) {
+  if (!image.valid() || !c.ground_valid) return {};
+  const double region_mm = box_width(c) * camera_distance(camera, {c.ground.x, c.ground.y, 0.0}) /
+                           camera.intrinsics().fx;
+  if (region_mm < params.robots.split_width_mm) return {};
+  const int step = std::max(2, static_cast<int>(box_width(c)) / 32);
+  // Feet of one robot stand within a few rows; a robot behind another
+  // stands well above (far smaller steps are the carpet's perspective).
+  const int tolerance = std::max(3, static_cast<int>(0.04 * box_height(c)));
+  struct Group {
+    int u0, u1;
+    std::vector<int> rows;
+  };
+  std::vector<Group> groups;
+  for (int u = c.u0; u <= c.u1; u += step) {
+    const auto row = lowest_object_row(c, u, image, params);
+    if (!row) continue;
+    if (!groups.empty() && groups.back().u1 + 2 * step >= u && std::abs(*row - groups.back().rows.back()) <= tolerance) {
+      groups.back().u1 = u;
+      groups.back().rows.push_back(*row);
+    } else {
+      groups.push_back({u, u, {*row}});
+    }
+  }
+  std::vector<MovingObjectCandidate> parts;
+  for (auto& g : groups) {
+    std::nth_element(g.rows.begin(), g.rows.begin() + g.rows.size() / 2, g.rows.end());
+    const int foot_v = g.rows[g.rows.size() / 2];
+    const auto ground = camera.pixel_to_ground(0.5 * (g.u0 + g.u1), foot_v + 0.5);
+    if (!ground) continue;
+    const double dist = camera_distance(camera, {ground->x, ground->y, 0.0});
+    if ((g.u1 - g.u0 + 1) * dist / camera.intrinsics().fx < params.robots.min_width_mm) continue;
+    MovingObjectCandidate part = c;
+    part.u0 = static_cast<std::uint16_t>(g.u0);
+    part.u1 = static_cast<std::uint16_t>(g.u1);
+    part.v1 = static_cast<std::uint16_t>(foot_v);
+    part.foot = {0.5f * static_cast<float>(g.u0 + g.u1), static_cast<float>(foot_v)};
+    parts.push_back(part);
+  }
+  if (parts.size() < 2) return {};
+  return parts;
+}
+
 /// Fragments of one robot (legs, jersey, arms as separate regions) find the
 /// same feet: keep the first.
 bool duplicate(const DetectedRobot& r, const Detections& out) {
@@ -355,8 +419,14 @@ void detect_objects(const MovingObjectCandidates& candidates, const core::Camera
   out.robot_count = 0;
   for (std::size_t i = 0; i < n && out.robot_count < Detections::kMaxRobots; ++i) {
     if (used[i]) continue;
-    const auto r = robot_from(candidates.candidates[i], camera, image, params);
+    const auto& c = candidates.candidates[i];
+    const auto r = robot_from(c, camera, image, params);
     if (r && !duplicate(*r, out)) out.robots[out.robot_count++] = *r;
+    for (const auto& part : split_by_feet(c, camera, image, params)) {
+      if (out.robot_count >= Detections::kMaxRobots) break;
+      const auto behind = robot_from(part, camera, image, params);
+      if (behind && !duplicate(*behind, out)) out.robots[out.robot_count++] = *behind;
+    }
   }
 }
 

@@ -142,10 +142,6 @@ Frame random_frame(std::uint32_t seed) {
   } else {
     pose = core::RobotPose(uniform(rng, -4300, 4300), uniform(rng, -2800, 2800), uniform(rng, -core::kPi, core::kPi));
   }
-  const core::CameraConfig config = core::CameraConfig::nao_v6();
-  Frame f{pose, core::camera_model(config, upper ? core::CameraId::upper : core::CameraId::lower, config.upright(),
-                                   yaw, pitch),
-          {}, {}};
   std::vector<sim::render::RenderRobot> robots;
   const int n = std::uniform_int_distribution<int>(0, 6)(rng);
   for (int i = 0; i < n * 3 && static_cast<int>(robots.size()) < n; ++i) {
@@ -167,6 +163,16 @@ Frame random_frame(std::uint32_t seed) {
     if (on_carpet(b)) scene.ball = b;
   }
   scene.frame_number = seed;
+  return render_frame(pose, upper, yaw, pitch, scene);
+}
+
+Frame render_frame(const core::RobotPose& pose, bool upper, double head_yaw, double head_pitch,
+                   const sim::render::RenderScene& scene) {
+  const core::CameraConfig config = core::CameraConfig::nao_v6();
+  Frame f{pose,
+          core::camera_model(config, upper ? core::CameraId::upper : core::CameraId::lower, config.upright(),
+                             head_yaw, head_pitch),
+          {}, {}};
   f.yuyv.resize(sim::render::yuyv_size(f.camera.width(), f.camera.height()));
   renderer().render(scene, sim::render::CameraView::of_robot(pose, f.camera), f.yuyv, &f.truth);
   return f;

@@ -34,6 +34,9 @@ struct Frame {
 /// A random frame: a robot somewhere on the field looking about with one of
 /// its cameras, other robots and the ball mostly in front of it.
 Frame random_frame(std::uint32_t seed);
+/// The frame of one camera of a robot at pose, with the head turned so.
+Frame render_frame(const core::RobotPose& pose, bool upper, double head_yaw, double head_pitch,
+                   const sim::render::RenderScene& scene);
 
 /// Line candidates from the truth's line points (pixel noise, then projected
 /// with the camera model) plus a few points on the penalty marks and outliers.

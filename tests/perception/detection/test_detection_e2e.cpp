@@ -104,13 +104,40 @@ TEST(DetectionEndToEnd, PreprocessingCandidatesOnRenderedFrames) {
   ASSERT_GT(scores.balls_truth, 15);
   EXPECT_GE(scores.balls_found * 10, scores.balls_truth * 9);
   EXPECT_LE(test::percentile(scores.ball_rel_error, 1.0), 0.10);
-  // Short of the targets (recall 90%, 95% of robots within 10% of their
-  // distance): measured recall 88.9% (56/63) and p95 12.5%. What is left:
-  // robots standing behind others (one region), robots whose feet stand on
-  // a field line (the line counts as their feet) and near robots cut by the
-  // image edge. These bounds keep what was reached.
-  EXPECT_GE(scores.robots_found * 100, scores.robots_truth * 87);
+  // Recall 92.1% (58/63; 92.2% on 500 frames): the 90%.
+  EXPECT_GE(scores.robots_found * 100, scores.robots_truth * 90);
+  // Short of the target (95% of robots within 10% of their distance): p95
+  // 12.5%. What is left: robots whose feet stand on a field line (the line
+  // counts as their feet), robots half hidden behind others and near robots
+  // cut by the image edge. This bound keeps what was reached.
   EXPECT_LE(test::percentile(scores.robot_rel_error, 0.95), 0.13);
+}
+
+TEST(DetectionEndToEnd, ARobotBehindAnotherIsARobotOfItsOwn) {
+  // One region of the image holds both (the nearer one's legs overlap the
+  // other's), but they stand on the carpet at different rows.
+  const std::vector<sim::render::RenderRobot> robots = {{core::RobotPose(1300, 100, 2.5), 1, 1, true},
+                                                        {core::RobotPose(2100, -150, 3.0), 2, 2, true}};
+  sim::render::RenderScene scene;
+  scene.robots = robots;
+  const test::Frame frame = test::render_frame(core::RobotPose(0, 0, 0), true, 0.0, 0.3, scene);
+  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto params = DetectionParams::load(config);
+  preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
+  preprocessing::PreprocessingOutput candidates;
+  pre.run({frame.yuyv, frame.camera.width(), frame.camera.height()}, frame.camera, candidates);
+  Detections det;
+  detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+  if (std::getenv("DETDBG")) debug_image(frame, pre, candidates, det, params, "/tmp/det_e2e_behind.png");
+  ASSERT_EQ(det.robot_count, 2u);
+  for (const auto& robot : robots) {
+    const Eigen::Vector2d truth = frame.to_robot(core::Point2<core::FieldFrame>(robot.pose.translation())).vec();
+    double nearest = 1e9;
+    for (std::uint32_t i = 0; i < det.robot_count; ++i) {
+      nearest = std::min(nearest, (det.robots[i].position.vec() - truth).norm());
+    }
+    EXPECT_LT(nearest, 0.1 * truth.norm()) << "robot at " << truth.transpose();
+  }
 }
 
 /// The five real NAO v6 images (nao-v6-field-poses, read from

@@ -92,6 +92,9 @@ struct RobotParams {
   double max_height_ratio = 1.5;
   double min_width_mm = 100.0;
   double max_width_mm = 650.0;
+  /// A region wider than this on the ground (at its foot) may hold robots
+  /// one behind another: it is split by the rows their feet stand on.
+  double split_width_mm = 350.0;
   /// The shell: pixels at least this bright and as neutral as
   /// color.white_chroma_max, at least this share of the box (measured in
   /// the image; shaded faces are darker than the colour table's white).
