@@ -218,7 +218,8 @@ Footprint LipmWalk::plan_landing(const Footprint& support, Side swing,
   // much wider than the stance, the trailing one that much narrower), so
   // the trailing foot bounds it.
   double forward = v.vx_mm_s * T, side = v.vy_mm_s * T, turn = v.omega_rad_s * T;
-  const double max_side = std::min(p.max_step_side_mm, p.foot_separation_mm - p.min_foot_separation_mm);
+  const double max_side =
+      std::max(1.0, std::min(p.max_step_side_mm, p.foot_separation_mm - p.min_foot_separation_mm));
   const double extent =
       std::hypot(forward / (forward >= 0 ? p.max_step_forward_mm : p.max_step_backward_mm),
                  side / max_side, turn / p.max_step_turn_rad);

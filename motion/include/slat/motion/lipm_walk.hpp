@@ -38,7 +38,7 @@ struct WalkParams {
   double max_step_forward_mm = 70;
   double max_step_backward_mm = 45;
   double min_foot_separation_mm = 70;  // the trailing foot of a side step, never closer
-  double max_step_side_mm = 75;   // of the leading foot, beyond the separation
+  double max_step_side_mm = 75;   // the leading foot's reach beyond the separation (with the correction)
   double max_step_turn_rad = 0.35;
   double max_placement_correction_mm = 60;  // of the pendulum's landing correction
   double position_weight = 10;    // Kajita's a and b
