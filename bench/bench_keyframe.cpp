@@ -136,13 +136,10 @@ kf::GateFrame gate_frame(const BenchFrame& f) {
 }
 
 /// The rendered frames as keyframes, each prepared once (k-d tree, normals).
-const std::vector<kf::KeyframeReference>& references() {
-  static const auto r = [] {
-    std::vector<kf::KeyframeReference> out;
-    for (const auto& f : frames()) out.emplace_back(f.content);
-    return out;
-  }();
-  return r;
+std::vector<kf::KeyframeReference> references(const kf::StationaryObjectParams& params) {
+  std::vector<kf::KeyframeReference> out;
+  for (const auto& f : frames()) out.emplace_back(f.content, params);
+  return out;
 }
 
 void rendered_counters(benchmark::State& state) {
@@ -156,10 +153,19 @@ void rendered_counters(benchmark::State& state) {
   state.counters["line_points"] = lines / static_cast<double>(fs.size());
 }
 
-void BM_EntropyGate(benchmark::State& state) {
+/// The baseline of our two additions to E: the thesis's, one way and over
+/// every line point.
+kf::EntropyGateParams thesis_error() {
+  kf::EntropyGateParams params;
+  params.stationary.symmetric_error = false;
+  params.stationary.max_range_mm = 0;
+  return params;
+}
+
+/// The gate on each rendered frame against the one before, as a keyframe.
+void entropy_gate_on_rendered(benchmark::State& state, const kf::EntropyGateParams& params) {
   const auto& fs = frames();
-  const auto& refs = references();
-  const kf::EntropyGateParams params;
+  const auto refs = references(params.stationary);
   std::size_t i = 1;
   double iterations = 0, scored = 0;
   for (auto _ : state) {
@@ -172,13 +178,18 @@ void BM_EntropyGate(benchmark::State& state) {
   rendered_counters(state);
   state.counters["icp_iterations"] = iterations / scored;
 }
+
+void BM_EntropyGate(benchmark::State& state) { entropy_gate_on_rendered(state, {}); }
 BENCHMARK(BM_EntropyGate)->Unit(benchmark::kMicrosecond);
+
+void BM_EntropyGateThesisError(benchmark::State& state) { entropy_gate_on_rendered(state, thesis_error()); }
+BENCHMARK(BM_EntropyGateThesisError)->Unit(benchmark::kMicrosecond);
 
 void BM_EntropyGateKeyframeTaken(benchmark::State& state) {
   const auto& fs = frames();
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(kf::KeyframeReference(fs[i].content));
+    benchmark::DoNotOptimize(kf::KeyframeReference(fs[i].content, kf::EntropyGateParams{}.stationary));
     i = (i + 1) % fs.size();
   }
   rendered_counters(state);
@@ -211,8 +222,8 @@ BENCHMARK(BM_MovingObjectTerm)->Unit(benchmark::kMicrosecond);
 
 void BM_StationaryObjectTerm(benchmark::State& state) {
   const auto& fs = frames();
-  const auto& refs = references();
   const kf::StationaryObjectParams params;
+  const auto refs = references(params);
   std::size_t i = 1;
   for (auto _ : state) {
     const auto since = fs[i - 1].content.odometry.inverse() * fs[i].content.odometry;
@@ -237,6 +248,9 @@ void BM_DownsampleLines(benchmark::State& state) {
     i = (i + 1) % points.size();
   }
   rendered_counters(state);
+  double kept = 0;
+  for (const auto& p : points) kept += static_cast<double>(kf::downsample(p, cell).size());
+  state.counters["kept"] = kept / static_cast<double>(points.size());
 }
 BENCHMARK(BM_DownsampleLines)->Unit(benchmark::kMicrosecond);
 
@@ -261,11 +275,10 @@ struct WorstCase {
   kf::GateFrame frame() const { return {current.moving, current.lines, current.odometry, {150, 0}, {}}; }
 };
 
-void BM_EntropyGateWorstCase(benchmark::State& state) {
+void entropy_gate_on_worst_case(benchmark::State& state, const kf::EntropyGateParams& params) {
   const WorstCase w;
-  const kf::KeyframeReference reference(w.keyframe);
+  const kf::KeyframeReference reference(w.keyframe, params.stationary);
   const auto frame = w.frame();
-  const kf::EntropyGateParams params;
   int iterations = 0;
   for (auto _ : state) {
     const auto score = kf::entropy_score(reference, frame, params);
@@ -274,11 +287,18 @@ void BM_EntropyGateWorstCase(benchmark::State& state) {
   }
   state.counters["icp_iterations"] = iterations;
 }
+
+void BM_EntropyGateWorstCase(benchmark::State& state) { entropy_gate_on_worst_case(state, {}); }
 BENCHMARK(BM_EntropyGateWorstCase)->Unit(benchmark::kMicrosecond);
+
+void BM_EntropyGateWorstCaseThesisError(benchmark::State& state) {
+  entropy_gate_on_worst_case(state, thesis_error());
+}
+BENCHMARK(BM_EntropyGateWorstCaseThesisError)->Unit(benchmark::kMicrosecond);
 
 void BM_EntropyGateWorstCaseKeyframeTaken(benchmark::State& state) {
   const WorstCase w;
-  for (auto _ : state) benchmark::DoNotOptimize(kf::KeyframeReference(w.keyframe));
+  for (auto _ : state) benchmark::DoNotOptimize(kf::KeyframeReference(w.keyframe, kf::EntropyGateParams{}.stationary));
 }
 BENCHMARK(BM_EntropyGateWorstCaseKeyframeTaken)->Unit(benchmark::kMicrosecond);
 

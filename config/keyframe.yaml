@@ -12,6 +12,8 @@ entropy:
   epsilon: 0.05            # candidates with p(u) <= epsilon merge into the background (§4.2.2)
   c: 0.02                  # 1/mm in S = exp(-c E) (eq. 4.8), E the ICP mean absolute error
   min_line_points: 3       # fewer line points count as none
+  max_line_range_mm: 3500  # our addition: line points further away are left out of both frames (0: none, the thesis)
+  symmetric_error: true    # our addition: E over both directions (keyframe's points against the current's too); false: the thesis's one-way E
   max_frames_between: 0    # our addition: a keyframe at the latest after this many frames (0: off, the thesis's gate)
   icp:
     max_iterations: 20

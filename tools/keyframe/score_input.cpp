@@ -8,6 +8,8 @@ namespace {
 using nlohmann::json;
 using perception::RobotPoint;
 
+json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw InputError(path + ": " + what); }
 
 double number_at(const json& j, const std::string& path) {
@@ -123,7 +125,9 @@ json score_json(const perception::keyframe::GateScore& s) {
             {"candidates", s.moving.candidate_probability},
             {"merged", merged},
             {"outcomes", s.moving.outcomes}}},
-          {"icp_error_mm", s.stationary.icp_error_mm ? json(*s.stationary.icp_error_mm) : json(nullptr)},
+          {"icp_error_mm", optional_json(s.stationary.icp_error_mm)},
+          {"icp_current_to_keyframe_mm", optional_json(s.stationary.current_to_keyframe_mm)},
+          {"icp_keyframe_to_current_mm", optional_json(s.stationary.keyframe_to_current_mm)},
           {"icp_iterations", s.stationary.icp_iterations},
           {"similarity_SO", s.stationary.similarity},
           {"p_SO", s.stationary.p_current}};

@@ -46,7 +46,12 @@ void print_text(const perception::keyframe::GateScore& s) {
   }
   std::cout << "stationary objects: similarity " << s.stationary.similarity << ", ICP error ";
   if (s.stationary.icp_error_mm) {
-    std::cout << *s.stationary.icp_error_mm << " mm\n";
+    std::cout << *s.stationary.icp_error_mm << " mm";
+    if (s.stationary.keyframe_to_current_mm) {
+      std::cout << " (current to keyframe " << *s.stationary.current_to_keyframe_mm << " mm, keyframe to current "
+                << *s.stationary.keyframe_to_current_mm << " mm)";
+    }
+    std::cout << "\n";
   } else {
     std::cout << "none (no line points on a side)\n";
   }

@@ -19,7 +19,8 @@ double threshold_for(const ThresholdParams& params, bool has_moving_candidates) 
   return has_moving_candidates ? params.adaptive_with_moving : params.adaptive_without_moving;
 }
 
-KeyframeReference::KeyframeReference(GateContent keyframe) : content(std::move(keyframe)), lines(content.lines) {}
+KeyframeReference::KeyframeReference(GateContent keyframe, const StationaryObjectParams& params)
+    : content(std::move(keyframe)), lines(content.lines, params) {}
 
 GateScore entropy_score(const KeyframeReference& keyframe, const GateFrame& current, const EntropyGateParams& params) {
   GateScore score;
@@ -39,7 +40,7 @@ GateScore entropy_score(const KeyframeReference& keyframe, const GateFrame& curr
 }
 
 GateScore entropy_score(const GateContent& keyframe, const GateFrame& current, const EntropyGateParams& params) {
-  return entropy_score(KeyframeReference(keyframe), current, params);
+  return entropy_score(KeyframeReference(keyframe, params.stationary), current, params);
 }
 
 namespace {
@@ -64,7 +65,8 @@ class EntropyGate final : public FrameGate {
     if (score.keyframe) {
       reference_.emplace(GateContent{{frame.moving.begin(), frame.moving.end()},
                                      {frame.lines.begin(), frame.lines.end()},
-                                     frame.odometry});
+                                     frame.odometry},
+                         params_.stationary);
       frames_since_ = 0;
     }
     return score;

@@ -256,8 +256,13 @@ double step_size_mm(const Eigen::Isometry2d& step) {
 
 }  // namespace
 
-std::vector<Eigen::Vector2d> downsample(std::span<const Eigen::Vector2d> points, double cell_mm) {
-  if (cell_mm <= 0) return {points.begin(), points.end()};
+std::vector<std::size_t> downsample_indices(std::span<const Eigen::Vector2d> points, double cell_mm) {
+  std::vector<std::size_t> kept;
+  kept.reserve(points.size());
+  if (cell_mm <= 0) {
+    for (std::size_t i = 0; i < points.size(); ++i) kept.push_back(i);
+    return kept;
+  }
   // The occupied cells in one open-addressing table at most half full: one
   // allocation per call instead of a node per cell (std::unordered_set).
   struct Slot {
@@ -268,11 +273,9 @@ std::vector<Eigen::Vector2d> downsample(std::span<const Eigen::Vector2d> points,
   while (capacity < 2 * points.size()) capacity *= 2;
   const std::size_t mask = capacity - 1;
   std::vector<Slot> occupied(capacity);
-  std::vector<Eigen::Vector2d> kept;
-  kept.reserve(points.size());
-  for (const auto& p : points) {
-    const auto ix = static_cast<std::int32_t>(std::floor(p.x() / cell_mm));
-    const auto iy = static_cast<std::int32_t>(std::floor(p.y() / cell_mm));
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto ix = static_cast<std::int32_t>(std::floor(points[i].x() / cell_mm));
+    const auto iy = static_cast<std::int32_t>(std::floor(points[i].y() / cell_mm));
     const std::uint64_t key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(ix)) << 32) |
                               static_cast<std::uint32_t>(iy);
     std::uint64_t h = key;  // splitmix64's finaliser
@@ -283,8 +286,16 @@ std::vector<Eigen::Vector2d> downsample(std::span<const Eigen::Vector2d> points,
     while (occupied[slot].used && occupied[slot].key != key) slot = (slot + 1) & mask;
     if (occupied[slot].used) continue;  // the cell has its point
     occupied[slot] = {key, true};
-    kept.push_back(p);
+    kept.push_back(i);
   }
+  return kept;
+}
+
+std::vector<Eigen::Vector2d> downsample(std::span<const Eigen::Vector2d> points, double cell_mm) {
+  std::vector<Eigen::Vector2d> kept;
+  const auto indices = downsample_indices(points, cell_mm);
+  kept.reserve(indices.size());
+  for (const auto i : indices) kept.push_back(points[i]);
   return kept;
 }
 
@@ -373,6 +384,27 @@ IcpResult register_icp(std::span<const Eigen::Vector2d> source, std::span<const 
                        const Eigen::Isometry2d& initial_guess, const IcpParams& params) {
   if (source.empty() || target.empty()) throw std::invalid_argument("register_icp: an empty point set");
   return register_icp(source, IcpTarget({target.begin(), target.end()}), initial_guess, params);
+}
+
+double target_to_source_error_mm(const IcpTarget& target, std::span<const std::size_t> target_sample,
+                                 std::span<const Eigen::Vector2d> registered_source, const IcpParams& params) {
+  if (target_sample.empty() || registered_source.empty()) {
+    throw std::invalid_argument("target_to_source_error_mm: an empty point set");
+  }
+  const PointCloud cloud{registered_source};
+  const KdTree tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  double error_sum = 0;
+  for (const auto i : target_sample) {
+    const Eigen::Vector2d& point = target.points()[i];
+    std::size_t nearest = 0;
+    double squared = 0;
+    tree.knnSearch(point.data(), 1, &nearest, &squared);
+    const Eigen::Vector2d offset = registered_source[nearest] - point;
+    const auto& normal = target.normal(i);
+    const bool on_line = normal && std::sqrt(squared) <= params.line_neighbourhood_mm;
+    error_sum += on_line ? std::abs(offset.dot(*normal)) : offset.norm();
+  }
+  return error_sum / static_cast<double>(target_sample.size());
 }
 
 }  // namespace slat::perception::keyframe

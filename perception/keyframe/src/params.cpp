@@ -35,6 +35,8 @@ void read_entropy(const ConfigNode& n, EntropyGateParams& p) {
   p.moving.epsilon = n.get<double>("epsilon", p.moving.epsilon, core::in_closed(0.0, 1.0));
   read_positive(n, "c", p.stationary.c);
   p.stationary.min_points = n.get<int>("min_line_points", p.stationary.min_points, core::at_least(1));
+  p.stationary.symmetric_error = n.get<bool>("symmetric_error", p.stationary.symmetric_error);
+  p.stationary.max_range_mm = n.get<double>("max_line_range_mm", p.stationary.max_range_mm, core::at_least(0.0));
   p.max_frames_between = n.get<int>("max_frames_between", p.max_frames_between, core::at_least(0));
   if (const auto icp = n.optional_child("icp")) {
     read_positive(*icp, "max_iterations", p.stationary.icp.max_iterations);

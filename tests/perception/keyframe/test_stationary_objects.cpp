@@ -157,7 +157,7 @@ TEST(Icp, ATargetBuiltOnceRegistersLikeAOneOffRegistration) {
 TEST(StationaryObjects, KeyframeLinesPreparedOnceGiveTheSameTerm) {
   const auto world = field_lines();
   const auto keyframe = as_robot_points(world);
-  const KeyframeLines prepared(keyframe);
+  const KeyframeLines prepared(keyframe, StationaryObjectParams{});
   EXPECT_EQ(prepared.size(), keyframe.size());
   for (const core::OdometryDelta walked : {core::OdometryDelta(300, 50, 0.3), core::OdometryDelta(40, 0, 0.05)}) {
     std::vector<Eigen::Vector2d> seen_now;
@@ -170,9 +170,9 @@ TEST(StationaryObjects, KeyframeLinesPreparedOnceGiveTheSameTerm) {
     EXPECT_EQ(a.icp_iterations, b.icp_iterations);
   }
   const std::vector<RobotPoint> none;
-  EXPECT_EQ(KeyframeLines(none).size(), 0u);
-  EXPECT_FALSE(KeyframeLines(none).target().has_value());
-  EXPECT_EQ(stationary_object_term(KeyframeLines(none), keyframe, {}, {}).similarity, 0.0);
+  EXPECT_EQ(KeyframeLines(none, StationaryObjectParams{}).size(), 0u);
+  EXPECT_FALSE(KeyframeLines(none, StationaryObjectParams{}).target().has_value());
+  EXPECT_EQ(stationary_object_term(KeyframeLines(none, StationaryObjectParams{}), keyframe, {}, {}).similarity, 0.0);
 }
 
 TEST(Icp, ABoundOnlySpeedsTheNearestPointsUp) {
@@ -225,4 +225,71 @@ TEST(Icp, TheNeighboursItReusesAreTheTrees) {
     }
     EXPECT_EQ(result.mean_absolute_error_mm, error_sum / static_cast<double>(source.size()));
   }
+}
+
+TEST(Icp, TheOtherDirectionMeasuresTheTargetAgainstTheSource) {
+  const IcpTarget target(field_lines());
+  std::vector<std::size_t> all(target.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const auto same = field_lines();
+  EXPECT_NEAR(target_to_source_error_mm(target, all, same, {}), 0.0, 1e-9);
+  // The long line seen 10 mm further out: its points are 10 mm off along
+  // their normal, whatever the sampling along the line.
+  std::vector<Eigen::Vector2d> shifted;
+  for (double y = -1500; y <= 1500; y += 35) shifted.emplace_back(2010, y);
+  std::vector<std::size_t> long_line;
+  for (std::size_t i = 0; i < target.size(); ++i) {
+    const auto& p = target.points()[i];  // away from its ends and the T, where it is a line
+    if (p.x() == 2000 && std::abs(p.y()) < 1400 && std::abs(p.y() - 300) > 150) long_line.push_back(i);
+  }
+  EXPECT_NEAR(target_to_source_error_mm(target, long_line, shifted, {}), 10.0, 1e-6);
+  EXPECT_THROW(target_to_source_error_mm(target, {}, same, {}), std::invalid_argument);
+}
+
+TEST(StationaryObjects, ALandmarkThatLeftTheViewIsAChange) {
+  // The L has left the view; all the rest registers exactly.
+  const auto keyframe = as_robot_points(field_lines());
+  std::vector<Eigen::Vector2d> without_l;
+  for (const auto& p : field_lines()) {
+    const bool on_l = p.x() <= 1400 && p.y() <= -400;
+    if (!on_l) without_l.push_back(p);
+  }
+  const auto current = as_robot_points(without_l);
+  StationaryObjectParams thesis;
+  thesis.symmetric_error = false;
+  const auto one_way = stationary_object_term(keyframe, current, {}, thesis);
+  EXPECT_LT(*one_way.icp_error_mm, 1.0);  // the thesis's E sees nothing missing
+  const auto both_ways = stationary_object_term(keyframe, current, {}, StationaryObjectParams{});
+  EXPECT_NEAR(*both_ways.current_to_keyframe_mm, *one_way.icp_error_mm, 1e-9);
+  EXPECT_GT(*both_ways.keyframe_to_current_mm, 50.0);
+  EXPECT_GT(*both_ways.icp_error_mm, 17.0);  // H_SO above tau 0.6
+  EXPECT_GT(both_ways.entropy, 0.6);
+  EXPECT_FALSE(one_way.keyframe_to_current_mm.has_value());
+  // And what is in both frames stays no change.
+  const auto unchanged = stationary_object_term(keyframe, keyframe, {}, StationaryObjectParams{});
+  EXPECT_LT(*unchanged.icp_error_mm, 1.0);
+}
+
+TEST(StationaryObjects, LinePointsBeyondTheRangeAreLeftOut) {
+  auto near = field_lines();
+  auto keyframe = near, current = near;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> jitter(-150, 150);
+  for (double y = -2000; y <= 2000; y += 40) {  // a far line, seen rough in each frame
+    keyframe.emplace_back(4500 + jitter(rng), y);
+    current.emplace_back(4500 + jitter(rng), y);
+  }
+  StationaryObjectParams params;
+  params.max_range_mm = 3500;
+  const auto limited = stationary_object_term(as_robot_points(keyframe), as_robot_points(current), {}, params);
+  EXPECT_LT(*limited.icp_error_mm, 1.0);
+  params.max_range_mm = 0;
+  const auto all = stationary_object_term(as_robot_points(keyframe), as_robot_points(current), {}, params);
+  EXPECT_GT(*all.icp_error_mm, 10.0);
+  // Only far points on one side: that side has none.
+  std::vector<Eigen::Vector2d> far_only(keyframe.begin() + static_cast<std::ptrdiff_t>(near.size()), keyframe.end());
+  params.max_range_mm = 3500;
+  const auto far = stationary_object_term(as_robot_points(far_only), as_robot_points(current), {}, params);
+  EXPECT_EQ(far.similarity, 0.0);
+  EXPECT_FALSE(far.icp_error_mm.has_value());
 }

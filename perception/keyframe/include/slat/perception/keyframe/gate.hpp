@@ -64,7 +64,7 @@ struct GateScore {
 /// points prepared for registration (k-d tree and line normals), built once
 /// when the keyframe is taken and reused for every frame scored against it.
 struct KeyframeReference {
-  explicit KeyframeReference(GateContent keyframe);
+  KeyframeReference(GateContent keyframe, const StationaryObjectParams& params);
   GateContent content;
   KeyframeLines lines;  // of content.lines
 };

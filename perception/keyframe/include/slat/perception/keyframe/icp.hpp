@@ -36,6 +36,8 @@ struct IcpResult {
 
 /// One point per occupied cell (the first one seen), order kept.
 std::vector<Eigen::Vector2d> downsample(std::span<const Eigen::Vector2d> points, double cell_mm);
+/// The same as indices into points.
+std::vector<std::size_t> downsample_indices(std::span<const Eigen::Vector2d> points, double cell_mm);
 
 /// The keyframe's side of the registration: its points, their k-d tree and,
 /// where a point's 6 nearest neighbours form a line, that line's normal.
@@ -81,5 +83,15 @@ IcpResult register_icp(std::span<const Eigen::Vector2d> source, const IcpTarget&
 /// (both sets must hold at least one point).
 IcpResult register_icp(std::span<const Eigen::Vector2d> source, std::span<const Eigen::Vector2d> target,
                        const Eigen::Isometry2d& initial_guess, const IcpParams& params);
+
+/// The registration's other direction: the mean error of the target points
+/// target_sample names against the registered source points (source points
+/// already moved into the target's frame), the error of each as ICP's (to
+/// its nearest source point, along the target point's line normal where the
+/// neighbour lies within line_neighbourhood_mm). ICP's own error is blind to
+/// what the target has and the source lacks: a landmark that left the view.
+/// Both spans must hold at least one element.
+double target_to_source_error_mm(const IcpTarget& target, std::span<const std::size_t> target_sample,
+                                 std::span<const Eigen::Vector2d> registered_source, const IcpParams& params);
 
 }  // namespace slat::perception::keyframe
