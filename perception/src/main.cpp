@@ -257,6 +257,8 @@ class Pipeline {
     }
     out.icp_valid = s.stationary.icp_error_mm ? 1 : 0;
     out.icp_error_mm = static_cast<float>(s.stationary.icp_error_mm.value_or(0.0));
+    out.icp_current_to_keyframe_mm = static_cast<float>(s.stationary.current_to_keyframe_mm.value_or(0.0));
+    out.icp_keyframe_to_current_mm = static_cast<float>(s.stationary.keyframe_to_current_mm.value_or(0.0));
     out.similarity_so = static_cast<float>(s.stationary.similarity);
     out.icp_iterations = static_cast<std::uint16_t>(s.stationary.icp_iterations);
     out.line_points = static_cast<std::uint16_t>(gate_lines_.size());

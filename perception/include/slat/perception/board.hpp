@@ -89,7 +89,7 @@ struct KeyframeMatch {
 /// intermediate value, so the decision can be checked from outside.
 struct KeyframeStatus {
   static constexpr std::string_view kTypeName = "KeyframeStatus";
-  static constexpr std::uint32_t kSchemaVersion = 1;
+  static constexpr std::uint32_t kSchemaVersion = 2;
   static constexpr std::size_t kMaxCandidates = MovingObjectCandidates::kMax;
   std::uint64_t frame_number = 0;       // the frame scored
   std::uint64_t keyframe_number = 0;    // the reference it was scored against
@@ -109,6 +109,10 @@ struct KeyframeStatus {
   // H_SO.
   std::uint8_t icp_valid = 0;           // 0: a side had no line points (icp_error_mm meaningless)
   float icp_error_mm = 0;
+  // E's two halves when it is symmetric (else 0): the current frame's
+  // points against the keyframe's, and the keyframe's against the current's.
+  float icp_current_to_keyframe_mm = 0;
+  float icp_keyframe_to_current_mm = 0;
   float similarity_so = 1;
   std::uint16_t icp_iterations = 0;
   std::uint16_t line_points = 0;        // this frame's
@@ -137,6 +141,8 @@ struct KeyframeStatus {
                       shm::field("matches", &S::matches),
                       shm::field("icp_valid", &S::icp_valid),
                       shm::field("icp_error_mm", &S::icp_error_mm),
+                      shm::field("icp_current_to_keyframe_mm", &S::icp_current_to_keyframe_mm),
+                      shm::field("icp_keyframe_to_current_mm", &S::icp_keyframe_to_current_mm),
                       shm::field("similarity_so", &S::similarity_so),
                       shm::field("icp_iterations", &S::icp_iterations),
                       shm::field("line_points", &S::line_points),
