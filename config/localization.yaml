@@ -16,7 +16,7 @@ teammates:
   lost_message_sigma_mm: 150        # per lost message
 
 moving_objects:               # opponents and unknown robots: constant velocity + stationary
-  accel_sigma_mm_s2: 400
+  accel_sigma_mm_s2: 200     # a walking NAO: sharper than the stationary model can explain after a second of walking
   stationary_sigma_mm_per_sqrt_s: 15
   switch_rate_per_s: 0.5
   initial_moving_probability: 0.5

@@ -15,6 +15,7 @@
 #include "slat/behavior/board.hpp"
 #include "slat/core/nao_kinematics.hpp"
 #include "slat/motion/board.hpp"
+#include "slat/net/board.hpp"
 #include "slat/net/gamecontroller.hpp"
 #include "slat/net/udp.hpp"
 #include "slat/perception/board.hpp"
@@ -601,6 +602,20 @@ class Simulation {
     }
   }
 
+  /// What the robot's slat-net has sent so far; none without one.
+  std::optional<nlohmann::json> team_messages_sent(int team, int player) {
+    try {
+      auto reader = shm::BoardReader::try_open(ctx_.board(std::string(net::kBoard), team, player), net::board_layout());
+      if (!reader) return std::nullopt;
+      const auto status = reader->latest<net::TeamStatus>("teammates").read();
+      if (!status) return std::nullopt;
+      return nlohmann::json{{"messages", status->value.published}, {"bytes", status->value.published_bytes}};
+    } catch (const shm::BoardError& e) {
+      spdlog::warn("team board of robot {}.{}: {}", team, player, e.what());
+      return std::nullopt;
+    }
+  }
+
   void finish() {
     publish_clock(runtime::Phase::world, false);
     const double wall_s = core::to_seconds(core::monotonic_ns() - wall_start_);
@@ -614,6 +629,7 @@ class Simulation {
                         {"path_m", s.path_mm * 1e-3},
                         {"odometry_position_rmse_mm", rmse},
                         {"final_pose_mm", {r.pose.x(), r.pose.y(), r.pose.theta()}}});
+      if (const auto sent = team_messages_sent(r.config.team, r.config.player)) robots.back()["team_sent"] = *sent;
     }
     const nlohmann::json summary{
         {"scenario", scenario_.name},

@@ -179,3 +179,48 @@ TEST_F(EvalProgram, BadInputAndUsageExitWithStatus2AndSayWhere) {
             2);
   EXPECT_EQ(test::run_program({program(), "run", (dir / "no-such-run").string()}).status, 2);
 }
+
+// slat-eval run on a run folder written here: one robot, a teammate and an
+// opponent standing still; the robot's world model holds a track 100 mm off
+// the teammate and one 30 mm off the opponent; its slat-net sent 10 messages
+// of 3000 bytes in all.
+TEST_F(EvalProgram, RunTellsOpponentsTracksApartAndCountsTheTeamBytes) {
+  const fs::path run = dir / "run";
+  std::string own, mate, opponent, keyframes, world;
+  for (int i = 0; i < 40; ++i) {
+    const double t = std::round(0.05 * i * 1e4) / 1e4;  // as the TUM lines write it, within pose_at's 0.1 s gap
+    own += tum_line(t, 0, 0, 0);
+    mate += tum_line(t, 1.0, 0, 0);
+    opponent += tum_line(t, 3.0, 1.0, 0);
+    keyframes += nlohmann::json{{"t", t}, {"keyframe", i % 2}}.dump() + "\n";
+    world += nlohmann::json{{"t", t},
+                            {"teammates", nlohmann::json::array()},
+                            {"tracks",
+                             {{{"id", 1}, {"position", {1100.0, 0.0}}}, {{"id", 2}, {"position", {3030.0, 1000.0}}}}}}
+                 .dump() +
+             "\n";
+  }
+  write(run / "truth" / "robot_1_1.tum", own);
+  write(run / "truth" / "robot_1_2.tum", mate);
+  write(run / "truth" / "robot_2_1.tum", opponent);
+  write(run / "truth" / "ball.tum", "");
+  write(run / "estimate" / "robot_1_1.tum", own);
+  write(run / "odometry" / "robot_1_1.tum", own);
+  write(run / "keyframes" / "robot_1_1.jsonl", keyframes);
+  write(run / "estimate" / "world_1_1.jsonl", world);
+  write(run / "sim-summary.json",
+        R"({"stack_robots": [{"team": 1, "player": 1, "team_sent": {"messages": 10, "bytes": 3000}}]})");
+  const auto result = test::run_program({program(), "run", run.string(), "--json"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  const auto robot = nlohmann::json::parse(result.out)["robots"][0];
+  EXPECT_EQ(robot["tracks_mm"]["count"], 80);
+  EXPECT_EQ(robot["opponent_tracks_mm"]["count"], 40);
+  EXPECT_NEAR(robot["opponent_tracks_mm"]["rmse"].get<double>(), 30, 1e-9);
+  EXPECT_NEAR(robot["team_messages_per_minute"].get<double>(), 60.0 * 10 / 1.95, 1e-6);  // over the 1.95 s recorded
+  EXPECT_NEAR(robot["team_bytes_per_minute"].get<double>(), 60.0 * 3000 / 1.95, 1e-6);
+  // Without slat-net (no team_sent) there is nothing to count.
+  write(run / "sim-summary.json", R"({"stack_robots": [{"team": 1, "player": 1}]})");
+  const auto alone = test::run_program({program(), "run", run.string(), "--json"});
+  ASSERT_EQ(alone.status, 0) << alone.err;
+  EXPECT_TRUE(nlohmann::json::parse(alone.out)["robots"][0]["team_bytes_per_minute"].is_null());
+}

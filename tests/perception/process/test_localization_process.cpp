@@ -8,6 +8,8 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -22,13 +24,15 @@ namespace {
 
 const std::string kSource = SLAT_SOURCE_DIR;
 
-/// Runs the scenario for `seconds` in lockstep and returns slat-eval run --json.
-nlohmann::json run_and_evaluate(const std::string& name, double seconds, std::vector<std::string> extra = {}) {
+/// Runs a scenario of config/scenarios for `seconds` in lockstep and returns
+/// slat-eval run --json.
+nlohmann::json run_scenario_and_evaluate(const std::string& scenario, const std::string& name, double seconds,
+                                         std::vector<std::string> extra = {}) {
   test::ScopedNamespace ns;
   const auto out = fs::temp_directory_path() / ("slat-test-localization-" + name + "-" + std::to_string(getpid()));
   fs::remove_all(out);
   std::vector<std::string> argv{test::program("slat-team"), "--scenario",
-                                kSource + "/config/scenarios/three-robot-localization.yaml", "--config-dir",
+                                kSource + "/config/scenarios/" + scenario + ".yaml", "--config-dir",
                                 kSource + "/config", "--ns", ns.name(), "--out", out.string(), "--lockstep",
                                 "--duration", std::to_string(seconds), "--log-level", "warn"};
   argv.insert(argv.end(), extra.begin(), extra.end());
@@ -38,6 +42,11 @@ nlohmann::json run_and_evaluate(const std::string& name, double seconds, std::ve
   EXPECT_EQ(eval.status, 0) << eval.err;
   fs::remove_all(out);
   return eval.status == 0 ? nlohmann::json::parse(eval.out) : nlohmann::json{};
+}
+
+/// The three-robot scenario.
+nlohmann::json run_and_evaluate(const std::string& name, double seconds, std::vector<std::string> extra = {}) {
+  return run_scenario_and_evaluate("three-robot-localization", name, seconds, std::move(extra));
 }
 
 }  // namespace
@@ -106,4 +115,17 @@ TEST(LocalizationProcess, ARobotCarriedByTheRefereeRelocalizes) {
   for (double t = 16.0; t <= 21.5; t += 0.5) worst_after = std::max(worst_after, error_at(t));
   EXPECT_LT(worst_after, 150.0);
   fs::remove_all(out);
+}
+
+// Figure 5.1(b): the watcher walks towards an opponent that stands, then
+// walks across its view. Its track follows the opponent within the issue's
+// 250 mm (RMSE of the track samples within 1 m of it), through the
+// keyframe gate's gaps, until the opponent leaves the view.
+TEST(LocalizationProcess, AnOpponentWalkingAcrossTheViewIsTrackedWithin250mm) {
+  const auto result = run_scenario_and_evaluate("fig51b-walking-watcher", "opponent", 20);
+  ASSERT_TRUE(result.contains("robots"));
+  ASSERT_EQ(result["robots"].size(), 1u);
+  const auto& r = result["robots"][0];
+  EXPECT_GT(r["opponent_tracks_mm"]["count"].get<int>(), 400);  // most of the 18 s it is in view (30 per s)
+  EXPECT_LT(r["opponent_tracks_mm"]["rmse"].get<double>(), 250.0);
 }

@@ -266,18 +266,21 @@ void write_report(const std::vector<ReportRun>& runs, const fs::path& page, cons
   }
 
   md << "\n## What the gate saves\n\nPerception's CPU time per second of sim time (all stages, on this host, in the build that ran "
-        "the suite, lockstep) and team messages per robot and minute (one per keyframe), mean over robots and seeds:\n\n"
-     << "| setting | perception ms/s | messages per minute |\n|---|---|---|\n";
+        "the suite, lockstep), team messages per robot and minute (one per keyframe) and the bytes of their payload on "
+        "the wire as slat-net counted them (\"–\" without slat-net), mean over robots and seeds:\n\n"
+     << "| setting | perception ms/s | messages per minute | bytes per minute |\n|---|---|---|---|\n";
   for (const auto& [setting, label] : kSettings) {
     if (!table.count(setting)) continue;
-    std::vector<double> ms, messages;
+    std::vector<double> ms, messages, bytes;
     for (const auto& r : robots) {
       for (const auto& e : table[setting][r]) {
         ms.push_back(e.perception_ms_per_s);
         messages.push_back(e.keyframes_per_minute);
+        if (e.team_bytes_per_minute) bytes.push_back(*e.team_bytes_per_minute);
       }
     }
-    md << "| " << label << " | " << fmt(spread(ms).mean, 1) << " | " << fmt(spread(messages).mean) << " |\n";
+    md << "| " << label << " | " << fmt(spread(ms).mean, 1) << " | " << fmt(spread(messages).mean) << " | "
+       << (bytes.empty() ? std::string("–") : fmt(spread(bytes).mean)) << " |\n";
   }
 
   md << "\n## Teammates, tracks, the ball and consistency (tau = 0.6, first seed)\n\n| robot | teammates RMSE | "

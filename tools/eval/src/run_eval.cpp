@@ -7,6 +7,7 @@
 
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <map>
 #include <stdexcept>
 
@@ -48,6 +49,24 @@ std::map<std::string, Trajectory> truth_robots(const fs::path& run) {
     }
   }
   return out;
+}
+
+/// What the robot's slat-net sent over the run ({messages, bytes}), from
+/// sim-summary.json; none in runs without slat-net or without the file.
+std::optional<nlohmann::json> team_sent(const fs::path& run, const std::string& robot) {
+  std::ifstream in(run / "sim-summary.json");
+  if (!in) return std::nullopt;
+  nlohmann::json summary;
+  try {
+    summary = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error((run / "sim-summary.json").string() + ": " + e.what());
+  }
+  for (const auto& s : summary.value("stack_robots", nlohmann::json::array())) {
+    const auto id = std::to_string(s.value("team", 0)) + "_" + std::to_string(s.value("player", 0));
+    if (id == robot && s.contains("team_sent")) return s["team_sent"];
+  }
+  return std::nullopt;
 }
 
 double distance(const StampedPose& p, double x, double y) { return std::hypot(p.x_mm - x, p.y_mm - y); }
@@ -107,10 +126,14 @@ RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignmen
     r.keyframes_per_minute = 60.0 * static_cast<double>(r.keyframes) / duration_s;
   }
   r.keyframe_share = r.frames ? static_cast<double>(r.keyframes) / static_cast<double>(r.frames) : 0;
+  if (const auto sent = team_sent(run, robot); sent && duration_s > 0) {
+    r.team_messages_per_minute = 60.0 * sent->at("messages").get<double>() / duration_s;
+    r.team_bytes_per_minute = 60.0 * sent->at("bytes").get<double>() / duration_s;
+  }
 
   const auto team = robot.substr(0, robot.find('_'));
   const Trajectory ball_truth = read_tum(run / "truth" / "ball.tum");
-  std::vector<double> mates, tracks, balls, nees;
+  std::vector<double> mates, tracks, opponent_tracks, balls, nees;
   double hypotheses = 0;
   std::size_t records = 0;
   for (const auto& w : read_jsonl(run / "estimate" / ("world_" + robot + ".jsonl"))) {
@@ -137,12 +160,18 @@ RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignmen
     for (const auto& k : w.value("tracks", nlohmann::json::array())) {
       const double x = k.at("position")[0].get<double>(), y = k.at("position")[1].get<double>();
       double nearest = std::numeric_limits<double>::infinity();
+      std::string nearest_robot;
       for (const auto& [other, trajectory] : truths) {
         if (other == robot) continue;
-        if (const auto q = pose_at(trajectory, t)) nearest = std::min(nearest, distance(*q, x, y));
+        const auto q = pose_at(trajectory, t);
+        if (q && distance(*q, x, y) < nearest) {
+          nearest = distance(*q, x, y);
+          nearest_robot = other;
+        }
       }
       if (nearest <= kTrackMatchMm) {
         tracks.push_back(nearest);
+        if (nearest_robot.substr(0, nearest_robot.find('_')) != team) opponent_tracks.push_back(nearest);
       } else {
         ++r.tracks_unmatched;
       }
@@ -155,6 +184,7 @@ RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignmen
   }
   r.teammates_mm = error_stats(std::move(mates));
   r.tracks_mm = error_stats(std::move(tracks));
+  r.opponent_tracks_mm = error_stats(std::move(opponent_tracks));
   r.ball_mm = error_stats(std::move(balls));
   r.hypotheses_mean = records ? hypotheses / static_cast<double>(records) : 0;
   r.nees_frames = nees.size();
@@ -185,11 +215,14 @@ nlohmann::json to_json(const RobotEval& r) {
           {"odometry_over_estimate", r.odometry_over_estimate},
           {"teammates_mm", to_json(r.teammates_mm)},
           {"tracks_mm", to_json(r.tracks_mm)},
+          {"opponent_tracks_mm", to_json(r.opponent_tracks_mm)},
           {"tracks_unmatched", r.tracks_unmatched},
           {"ball_mm", to_json(r.ball_mm)},
           {"hypotheses_mean", r.hypotheses_mean},
           {"nees", {{"frames", r.nees_frames}, {"mean", r.nees_mean}, {"within_99", r.nees_within_99}}},
           {"perception_ms_per_s", r.perception_ms_per_s},
+          {"team_messages_per_minute", r.team_messages_per_minute ? nlohmann::json(*r.team_messages_per_minute) : nlohmann::json(nullptr)},
+          {"team_bytes_per_minute", r.team_bytes_per_minute ? nlohmann::json(*r.team_bytes_per_minute) : nlohmann::json(nullptr)},
           {"keyframes_per_minute", r.keyframes_per_minute}};
 }
 

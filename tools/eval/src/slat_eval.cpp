@@ -88,6 +88,7 @@ int run_command(const std::string& run, const Common& c) {
     std::printf("  %-22s %.2fx better than odometry\n", "localization", r.odometry_over_estimate);
     print_stats("teammates", r.teammates_mm);
     print_stats("tracks", r.tracks_mm);
+    print_stats("opponents' tracks", r.opponent_tracks_mm);
     print_stats("ball (seen < 1 s)", r.ball_mm);
     std::printf("  %-22s %.2f mean, %zu track samples with no robot within 1 m\n", "hypotheses", r.hypotheses_mean,
                 r.tracks_unmatched);
@@ -95,6 +96,10 @@ int run_command(const std::string& run, const Common& c) {
                 "own pose NEES (3 dof)", r.nees_mean, 100 * r.nees_within_99, r.nees_frames);
     std::printf("  %-22s %.1f ms per second, %.0f keyframes (team messages) per minute\n", "perception",
                 r.perception_ms_per_s, r.keyframes_per_minute);
+    if (r.team_bytes_per_minute) {
+      std::printf("  %-22s %.0f messages and %.0f bytes per minute sent\n", "team", *r.team_messages_per_minute,
+                  *r.team_bytes_per_minute);
+    }
   }
   if (c.json) std::cout << json{{"run", run}, {"alignment", c.align}, {"robots", robots}}.dump(2) << "\n";
   return 0;

@@ -83,7 +83,7 @@ struct RejectCounts {
 
 struct TeamStatus {
   static constexpr std::string_view kTypeName = "TeamStatus";
-  static constexpr std::uint32_t kSchemaVersion = 2;
+  static constexpr std::uint32_t kSchemaVersion = 3;
 
   std::array<Teammate, kMaxPlayers> teammates{};  // index: player - 1 (own slot stays empty)
   std::uint64_t received = 0;   // accepted from all teammates
@@ -92,6 +92,7 @@ struct TeamStatus {
   std::uint64_t withheld = 0;   // of those, the keyframes the SPL budget governor held back
   std::uint64_t measurements_dropped = 0;  // own measurements that did not fit the compact message
   std::uint32_t last_message_bytes = 0;    // payload of the last own message on the wire
+  std::uint64_t published_bytes = 0;       // payload of all own messages sent
   RejectCounts rejected;
   double latency_mean_ms = 0;   // over all accepted messages
   double latency_max_ms = 0;
@@ -106,6 +107,7 @@ struct TeamStatus {
                       shm::field("withheld", &S::withheld),
                       shm::field("measurements_dropped", &S::measurements_dropped),
                       shm::field("last_message_bytes", &S::last_message_bytes),
+                      shm::field("published_bytes", &S::published_bytes),
                       shm::field("rejected", &S::rejected),
                       shm::field("latency_mean_ms", &S::latency_mean_ms),
                       shm::field("latency_max_ms", &S::latency_max_ms)};

@@ -26,8 +26,10 @@ class TeamTracker {
     ++status_.not_sent;
     ++status_.withheld;
   }
+  /// The wire payload of the message just published.
   void count_wire(std::size_t bytes, std::uint32_t measurements_dropped) {
     status_.last_message_bytes = static_cast<std::uint32_t>(bytes);
+    status_.published_bytes += bytes;
     status_.measurements_dropped += measurements_dropped;
   }
 

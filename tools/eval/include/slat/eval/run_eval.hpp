@@ -26,6 +26,7 @@ struct RobotEval {
   double odometry_over_estimate = 0;  // ATE RMSE ratio: > 1 means localization beats dead reckoning
   ErrorStats teammates_mm;   // teammates' positions in the world model against their truth
   ErrorStats tracks_mm;      // each track against the nearest other robot (within 1 m)
+  ErrorStats opponent_tracks_mm;  // those of them whose nearest robot is of the other team
   std::size_t tracks_unmatched = 0;  // track samples with no robot within 1 m
   ErrorStats ball_mm;        // the ball when seen within the last second
   double hypotheses_mean = 0;
@@ -37,6 +38,9 @@ struct RobotEval {
   std::size_t nees_frames = 0;
   double perception_ms_per_s = 0;  // perception's CPU time per second of sim time
   double keyframes_per_minute = 0; // = team messages per minute (one per keyframe)
+  // What its slat-net sent, from sim-summary.json (none without slat-net).
+  std::optional<double> team_messages_per_minute;
+  std::optional<double> team_bytes_per_minute;
 };
 
 /// One frame's gate decision as slat-sim recorded it.
