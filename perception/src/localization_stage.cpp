@@ -111,12 +111,15 @@ void LocalizationStage::follow_game_state(core::Nanoseconds stamp) {
   last_game_state_ = gc.state;
   last_penalty_ = penalty;
   if (!restart) return;
-  spdlog::info("localization restarts from the game state ({})",
-               *restart == localization::StartSituation::penalty_return ? "back from a penalty"
-               : *restart == localization::StartSituation::ready_sidelines ? "READY: the sidelines"
-                                                                           : "SET: the kick-off position");
+  const char* why = *restart == localization::StartSituation::penalty_return ? "back from a penalty"
+                    : *restart == localization::StartSituation::ready_sidelines ? "READY: the sidelines"
+                                                                                : "SET: the kick-off position";
   try {
-    localizer_.reset(*restart, stamp);
+    if (localizer_.restart_unless_there(*restart, stamp)) {
+      spdlog::info("localization restarts from the game state ({})", why);
+    } else {
+      spdlog::info("localization keeps its estimate: it agrees with the game state ({})", why);
+    }
     started_ = true;
   } catch (const std::invalid_argument& e) {
     spdlog::warn("localization keeps its estimate: {}", e.what());

@@ -146,6 +146,22 @@ void Localizer::reset(StartSituation situation, core::Nanoseconds stamp) {
   reset(initial_poses(situation, own_player_, params_.initial_poses, *field_), stamp, false);
 }
 
+bool Localizer::restart_unless_there(StartSituation situation, core::Nanoseconds stamp) {
+  const auto guesses = initial_poses(situation, own_player_, params_.initial_poses, *field_);
+  const auto& ekf = best().ekf;
+  const core::RobotPose own = ekf.robot_pose(0);
+  const Eigen::Matrix3d own_covariance = ekf.robot_covariance(0);
+  constexpr double kChiSquare3Dof99 = 11.345;
+  for (const auto& g : guesses) {
+    const Eigen::Vector3d error(own.x() - g.pose.x(), own.y() - g.pose.y(),
+                                core::normalize_angle(own.theta() - g.pose.theta()));
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(own_covariance + g.covariance);
+    if (ldlt.info() == Eigen::Success && error.dot(ldlt.solve(error)) <= kChiSquare3Dof99) return false;
+  }
+  reset(guesses, stamp, false);
+  return true;
+}
+
 void Localizer::reset(const std::vector<PoseGuess>& guesses, core::Nanoseconds stamp, bool with_mirror) {
   if (guesses.empty()) throw std::invalid_argument("Localizer::reset: no pose hypotheses");
   hypotheses_.clear();

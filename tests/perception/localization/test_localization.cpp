@@ -136,6 +136,28 @@ TEST(InitialPoses, ComeFromTheGameState) {
   EXPECT_TRUE(mirrored(mirrored(core::RobotPose(1, 2, 0.3))).is_approx(core::RobotPose(1, 2, 0.3)));
 }
 
+// READY after INITIAL: a robot already localized on its sideline keeps its
+// estimate (a restart would report the first keyframe's favourite of the
+// sideline hypotheses); one that is somewhere else restarts from them.
+TEST(Localizer, AGameStateRestartKeepsAnEstimateThatIsAlreadyThere) {
+  const auto field = core::FieldModel::from_dimensions({});
+  const LocalizationParams params;
+  Localizer localizer(params, field, 2, kOwnJersey);
+  const core::RobotPose on_sideline(-2200, -3010, core::kPi / 2 + 0.02);
+  localizer.reset({{on_sideline, pose_covariance(50.0, 50.0, 0.03)}}, kFrame);
+  EXPECT_FALSE(localizer.restart_unless_there(StartSituation::ready_sidelines, 2 * kFrame));
+  EXPECT_EQ(localizer.hypotheses().size(), 1u);
+  EXPECT_TRUE(localizer.best().ekf.robot_pose(0).is_approx(on_sideline));
+  const core::RobotPose mid_field(1500, 200, 0.0);
+  localizer.reset({{mid_field, pose_covariance(50.0, 50.0, 0.03)}}, kFrame);
+  EXPECT_TRUE(localizer.restart_unless_there(StartSituation::ready_sidelines, 2 * kFrame));
+  EXPECT_EQ(localizer.hypotheses().size(), initial_poses(StartSituation::ready_sidelines, 2, params.initial_poses,
+                                                         field).size());
+  // The mirror of a sideline pose (the opponent half) is not there either.
+  localizer.reset({{mirrored(on_sideline), pose_covariance(50.0, 50.0, 0.03)}}, kFrame);
+  EXPECT_TRUE(localizer.restart_unless_there(StartSituation::ready_sidelines, 2 * kFrame));
+}
+
 // --- the filter -------------------------------------------------------------
 
 TEST(Localizer, NeesWithinChiSquareBoundsOnASyntheticRun) {

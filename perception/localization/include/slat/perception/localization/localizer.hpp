@@ -98,6 +98,12 @@ class Localizer {
 
   /// Restarts from the game state's poses (READY, SET, the end of a penalty).
   void reset(StartSituation situation, core::Nanoseconds stamp);
+  /// The same, unless the best estimate already stands where one of the
+  /// situation's poses says (its error within their 99 % bound): then a
+  /// restart would only throw a good estimate away, and for a frame or two
+  /// report whichever of the sideline hypotheses the first keyframe favours.
+  /// Returns whether it restarted.
+  bool restart_unless_there(StartSituation situation, core::Nanoseconds stamp);
   /// Restarts from the given hypotheses (equal weights); with_mirror adds
   /// each one's mirror pose as a hypothesis too.
   void reset(const std::vector<PoseGuess>& guesses, core::Nanoseconds stamp, bool with_mirror = false);
