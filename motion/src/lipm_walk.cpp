@@ -170,8 +170,11 @@ void LipmWalk::step(const WalkVelocity& requested, double dt_s) {
             landed.position + rotated(landed.yaw, 0,
                                       (support_ == Side::left ? -1 : 1) * params_.foot_separation_mm);
         const Footprint& other_foot = support_ == Side::left ? right_ : left_;
-        const bool feet_together = (other_foot.position - beside).norm() < 1.0 &&
-                                   std::abs(core::angle_difference(other_foot.yaw, landed.yaw)) < 0.02;
+        // Stop steps are corrected like any other, so they land near beside
+        // the support foot, not on it.
+        constexpr double kTogetherMm = 15, kTogetherRad = 0.05;
+        const bool feet_together = (other_foot.position - beside).norm() < kTogetherMm &&
+                                   std::abs(core::angle_difference(other_foot.yaw, landed.yaw)) < kTogetherRad;
         if (!wants_to_walk && feet_together) {
           mode_ = Mode::stopping;
           stop_from_ = c;
@@ -217,7 +220,8 @@ Footprint LipmWalk::plan_landing(const Footprint& support, Side swing,
   // it). Every step moves sideways by `side` (the leading foot lands that
   // much wider than the stance, the trailing one that much narrower), so
   // the trailing foot bounds it.
-  double forward = v.vx_mm_s * T, side = v.vy_mm_s * T, turn = v.omega_rad_s * T;
+  double forward = stop ? 0.0 : v.vx_mm_s * T, side = stop ? 0.0 : v.vy_mm_s * T,
+         turn = stop ? 0.0 : v.omega_rad_s * T;
   const double max_side =
       std::max(1.0, std::min(p.max_step_side_mm, p.foot_separation_mm - p.min_foot_separation_mm));
   const double extent =
@@ -228,12 +232,10 @@ Footprint LipmWalk::plan_landing(const Footprint& support, Side swing,
     side /= extent;
     turn /= extent;
   }
-  if (stop) {
-    // The last step: beside the support foot, where the stop needs it.
-    return {support.position + rotated(support.yaw, 0, (swing == Side::left ? 1 : -1) *
-                                                           p.foot_separation_mm),
-            support.yaw};
-  }
+  // A stop is a step of zero velocity: beside the support foot, corrected
+  // like any other step, so that the sway the walk still has is caught (a
+  // stop step placed blindly beside the support foot left the CoM where a
+  // walk resumed right after it could not catch it).
   auto lateral = [&](Side foot) {
     return (foot == Side::left ? 1 : -1) * p.foot_separation_mm + side;
   };

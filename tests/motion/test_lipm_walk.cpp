@@ -229,3 +229,26 @@ TEST(LipmWalk, RandomRequestChangesNeverLetTheCoMLeaveTheFeet) {
     EXPECT_FALSE(walk.walking());
   }
 }
+
+// A keeper's requests: short side steps and turns towards a target a few
+// centimetres away, often stopping in between. A stop step placed blindly
+// beside the support foot once left the CoM where the next step could not
+// catch it, and the walk ran away sideways.
+TEST(LipmWalk, AKeepersShortStartsAndStopsNeverLetTheCoMLeaveTheFeet) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1), duration(0.03, 0.6);
+  for (int trial = 0; trial < 8; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    std::vector<Phase> phases;
+    for (int i = 0; i < 30; ++i) {
+      const bool stop = u(rng) < -0.3;
+      phases.push_back({stop ? WalkVelocity{} : WalkVelocity{40 * u(rng), 120 * u(rng), 0.6 * u(rng)}, duration(rng)});
+    }
+    phases.push_back({{}, 1.5});
+    LipmWalk walk;
+    int checks = 0;
+    walk_and_check(walk, phases, checks);
+    if (::testing::Test::HasFatalFailure()) return;
+    EXPECT_FALSE(walk.walking());
+  }
+}

@@ -40,7 +40,7 @@ struct WalkParams {
   double min_foot_separation_mm = 70;  // the trailing foot of a side step, never closer
   double max_step_side_mm = 75;   // the leading foot's reach beyond the separation (with the correction)
   double max_step_turn_rad = 0.35;
-  double max_placement_correction_mm = 60;  // of the pendulum's landing correction
+  double max_placement_correction_mm = 80;  // of the pendulum's landing correction
   double position_weight = 10;    // Kajita's a and b
   double velocity_weight = 1;
   double stop_duration_s = 0.4;   // double support that brings the CoM back
