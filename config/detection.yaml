@@ -65,7 +65,8 @@ robots:
   max_height_ratio: 1.5
   min_width_mm: 100
   max_width_mm: 650
-  split_width_mm: 350       # a region wider than this may hold robots one behind another
+  split_width_mm: 250       # a region wider than this may hold robots one behind another (a NAO: ~300)
+  on_marking_mm: 45         # feet standing on a line: pixels this near a marking's middle are the line
   shell_y_min: 140          # the shell: Y at least this, chroma <= color.white_chroma_max,
   min_shell_share: 0.3      #   this share of the box (in the image; shaded faces included)
   min_white_share: 0.15     # without an image: the candidate's white share instead

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <span>
 #include <vector>
 
 namespace slat::perception::detection {
@@ -210,6 +213,140 @@ std::optional<int> foot_row(const MovingObjectCandidate& c, const YuyvView& imag
   return v;
 }
 
+// --- feet on a field marking ---------------------------------------------------
+
+/// The field markings this frame's detection found, on the ground: a robot
+/// standing on one reaches down through it in the image (the colour table
+/// calls a line white, as it calls a NAO's feet).
+struct Markings {
+  std::span<const DetectedLine> lines;
+  std::optional<Eigen::Vector2d> circle_centre;
+  double circle_radius_mm = 0.0;
+  bool empty() const { return lines.empty() && !circle_centre; }
+};
+
+Markings markings_of(const Detections& found, const DetectionParams& params) {
+  Markings m;
+  m.lines = std::span<const DetectedLine>(found.lines.data(), std::min<std::size_t>(found.line_count, Detections::kMaxLines));
+  for (std::uint32_t i = 0; i < std::min<std::size_t>(found.landmark_count, Detections::kMaxLandmarks); ++i) {
+    if (found.landmarks[i].kind == LandmarkKind::centre_circle) m.circle_centre = found.landmarks[i].position.vec();
+  }
+  m.circle_radius_mm = params.circle.radius_mm;
+  return m;
+}
+
+/// What a ground point lies on: a marking that crosses the line of sight
+/// (its band passes under the feet in the image and can be looked past),
+/// one that runs along it (it shows in the same columns as the robot above
+/// it, so those columns cannot tell where the feet are), or neither.
+enum class OnMarking { none, crossing, along };
+
+/// Within tolerance_mm of a marking's middle; where two meet (the halfway
+/// line and the circle), a crossing one wins. A line runs on beyond the
+/// points that found it (the robot hides part of it), so its segment counts
+/// as longer by 400 mm at both ends.
+OnMarking on_marking(const Markings& m, const Eigen::Vector2d& p, double tolerance_mm) {
+  constexpr double extend_mm = 400.0;
+  constexpr double min_sin = 0.5;  // crossing: at least 30 degrees from the line of sight
+  const Eigen::Vector2d sight = p.normalized();
+  OnMarking found = OnMarking::none;
+  auto add = [&](const Eigen::Vector2d& tangent) {
+    const bool crossing = std::abs(sight.x() * tangent.y() - sight.y() * tangent.x()) >= min_sin;
+    found = crossing ? OnMarking::crossing : (found == OnMarking::none ? OnMarking::along : found);
+  };
+  for (const auto& line : m.lines) {
+    const Eigen::Vector2d a = line.a.vec(), b = line.b.vec();
+    const double length = (b - a).norm();
+    if (length < 1.0) continue;
+    const Eigen::Vector2d dir = (b - a) / length;
+    const double t = std::clamp(dir.dot(p - a), -extend_mm, length + extend_mm);
+    if ((a + t * dir - p).norm() < tolerance_mm) add(dir);
+  }
+  if (m.circle_centre) {
+    const Eigen::Vector2d radial = p - *m.circle_centre;
+    if (radial.norm() > 1.0 && std::abs(radial.norm() - m.circle_radius_mm) < tolerance_mm) {
+      add(Eigen::Vector2d(-radial.y(), radial.x()).normalized());
+    }
+  }
+  return found;
+}
+
+/// Where the feet are seen, in the image.
+struct Feet {
+  int v;     // the row where the robot meets the carpet
+  double u;  // the foot column
+};
+
+/// The lowest robot row of column u, from foot_v up: the first of two
+/// non-carpet rows in a row. With markings, the rows of a crossing marking
+/// are looked past, and a column whose lowest object stands on a marking
+/// along the line of sight gives nullopt.
+std::optional<int> lowest_robot_row(int u, int foot_v, int top_v, const core::CameraModel& camera,
+                                    const YuyvView& image, const Markings* markings, const DetectionParams& params) {
+  int run = 0;
+  bool at_bottom = true;  // no object below yet: the next one is what the column stands on
+  for (int v = foot_v; v >= top_v; --v) {
+    bool skip = internal::is_field(image.at(u, v), params.color);
+    if (!skip && markings) {
+      const auto here = camera.pixel_to_ground(u, v + 0.5), below = camera.pixel_to_ground(u, v + 1.5);
+      // Far away one pixel is many millimetres of ground.
+      const OnMarking on = here && below ? on_marking(*markings, here->vec(),
+                                                      params.robots.on_marking_mm + (below->vec() - here->vec()).norm())
+                                         : OnMarking::none;
+      if (on == OnMarking::along && at_bottom) return std::nullopt;
+      skip = on == OnMarking::crossing;
+      if (!skip) at_bottom = false;
+    }
+    run = skip ? 0 : run + 1;
+    if (run == 2) return v + 1;
+  }
+  return std::nullopt;
+}
+
+/// The lowest robot row of each middle column of the box, (row, column).
+std::vector<std::pair<int, int>> lowest_rows(const MovingObjectCandidate& c, int foot_v, const core::CameraModel& camera,
+                                             const YuyvView& image, const Markings* markings,
+                                             const DetectionParams& params) {
+  const int margin = (c.u1 - c.u0) / 4;
+  std::vector<std::pair<int, int>> rows;
+  for (int u = c.u0 + margin; u <= c.u1 - margin; u += 2) {
+    if (const auto row = lowest_robot_row(u, foot_v, c.v0, camera, image, markings, params)) rows.emplace_back(*row, u);
+  }
+  return rows;
+}
+
+/// The row that 30 % of the columns reach down to (foot_row's measure: a
+/// row where the middle columns show less than 70 % carpet).
+int row_reached_by_30_percent(std::vector<std::pair<int, int>> rows) {
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  return rows[static_cast<std::size_t>(0.3 * static_cast<double>(rows.size() - 1))].first;
+}
+
+/// The feet of a robot whose region reaches down through a field marking it
+/// stands on: the foot row moves up by as much as the marking took of the
+/// middle columns, the foot column to the middle of the columns that reach
+/// that low. Without a marking there, the region's own foot.
+Feet feet_above_markings(const MovingObjectCandidate& c, int foot_v, const core::CameraModel& camera,
+                         const YuyvView& image, const Markings& markings, const DetectionParams& params) {
+  const double foot_u = c.foot.u >= c.u0 && c.foot.u <= c.u1 ? static_cast<double>(c.foot.u) : 0.5 * (c.u0 + c.u1);
+  const Feet region{foot_v, foot_u};
+  if (!image.valid() || markings.empty()) return region;
+  const auto plain = lowest_rows(c, foot_v, camera, image, nullptr, params);
+  const auto above = lowest_rows(c, foot_v, camera, image, &markings, params);
+  if (plain.empty() || above.empty()) return region;
+  const int reached = row_reached_by_30_percent(above);
+  const int lift = row_reached_by_30_percent(plain) - reached;
+  if (lift <= 0) return region;
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& [row, u] : above) {
+    if (row < reached - 2) continue;
+    sum += u;
+    ++n;
+  }
+  return {foot_v - lift, n > 0 ? sum / n : foot_u};
+}
+
 /// Whether the carpet shows beside the feet (on either side, the other may
 /// be another robot): a robot stands on the field, a region of the room
 /// above it that reaches down to the carpet does not.
@@ -241,22 +378,25 @@ double shell_share(const MovingObjectCandidate& c, const YuyvView& image, const 
 
 /// The robot a candidate shows, or nullopt with why (for tools and tests).
 std::optional<DetectedRobot> robot_from(MovingObjectCandidate c, const core::CameraModel& camera,
-                                        const YuyvView& image, const DetectionParams& params,
-                                        std::string_view* why = nullptr) {
+                                        const YuyvView& image, const Markings& markings,
+                                        const DetectionParams& params, std::string_view* why = nullptr) {
   const auto reject = [&](std::string_view reason) -> std::optional<DetectedRobot> {
     if (why) *why = reason;
     return std::nullopt;
   };
   const auto& rp = params.robots;
-  const auto foot_v = foot_row(c, image, params);
-  if (!foot_v) return reject("no carpet below the region (feet not in view)");
-  c.v1 = static_cast<std::uint16_t>(*foot_v);
+  const auto region_foot_v = foot_row(c, image, params);
+  if (!region_foot_v) return reject("no carpet below the region (feet not in view)");
+  c.v1 = static_cast<std::uint16_t>(*region_foot_v);
+  // The carpet checks below and beside look at the region's own bottom.
+  const MovingObjectCandidate region = c;
   // The foot point from the image: the candidate's foot column (the middle
   // of its lowest part: in a region of two robots, the nearer one's feet),
-  // at the foot row.
-  const double foot_u = c.foot.u >= c.u0 && c.foot.u <= c.u1 ? static_cast<double>(c.foot.u) : 0.5 * (c.u0 + c.u1);
-  const auto ground = camera.pixel_to_ground(foot_u, *foot_v + 0.5);
-  if (!ground || c.v1 + 2 >= camera.height()) return reject("foot row not on the ground or at the image bottom");
+  // at the foot row, above the marking it may stand on.
+  const Feet feet = feet_above_markings(c, *region_foot_v, camera, image, markings, params);
+  c.v1 = static_cast<std::uint16_t>(feet.v);
+  const auto ground = camera.pixel_to_ground(feet.u, feet.v + 0.5);
+  if (!ground || region.v1 + 2 >= camera.height()) return reject("foot row not on the ground or at the image bottom");
   c.ground = *ground;
   const Eigen::Vector2d foot = c.ground.vec();
   if (foot.norm() > rp.max_range_mm || foot.norm() < 1.0) return reject("foot point out of range");
@@ -277,8 +417,8 @@ std::optional<DetectedRobot> robot_from(MovingObjectCandidate c, const core::Cam
   const double width_mm = box_width(c) * dist / fx;
   if (width_mm < rp.min_width_mm) return reject("narrower than a robot");
   if (width_mm > rp.max_width_mm) return reject("wider than a robot");
-  if (!stands_on_field(c, image, params)) return reject("no carpet just below the feet");
-  if (!carpet_beside(c, image, params)) return reject("no carpet beside the feet");
+  if (!stands_on_field(region, image, params)) return reject("no carpet just below the feet");
+  if (!carpet_beside(region, image, params)) return reject("no carpet beside the feet");
   if (shell_share(c, image, params) < rp.min_shell_share) return reject("too little of a robot's shell");
   if (static_cast<double>(c.black_share) > rp.max_black_share) return reject("too much black");
 
@@ -344,7 +484,7 @@ std::vector<MovingObjectCandidate> split_by_feet(const MovingObjectCandidate& c,
   }
   std::vector<MovingObjectCandidate> parts;
   for (auto& g : groups) {
-    std::nth_element(g.rows.begin(), g.rows.begin() + g.rows.size() / 2, g.rows.end());
+    std::nth_element(g.rows.begin(), g.rows.begin() + static_cast<std::ptrdiff_t>(g.rows.size() / 2), g.rows.end());
     const int foot_v = g.rows[g.rows.size() / 2];
     const auto ground = camera.pixel_to_ground(0.5 * (g.u0 + g.u1), foot_v + 0.5);
     if (!ground) continue;
@@ -417,14 +557,15 @@ void detect_objects(const MovingObjectCandidates& candidates, const core::Camera
     }
   }
   out.robot_count = 0;
+  const Markings markings = markings_of(out, params);
   for (std::size_t i = 0; i < n && out.robot_count < Detections::kMaxRobots; ++i) {
     if (used[i]) continue;
     const auto& c = candidates.candidates[i];
-    const auto r = robot_from(c, camera, image, params);
+    const auto r = robot_from(c, camera, image, markings, params);
     if (r && !duplicate(*r, out)) out.robots[out.robot_count++] = *r;
     for (const auto& part : split_by_feet(c, camera, image, params)) {
       if (out.robot_count >= Detections::kMaxRobots) break;
-      const auto behind = robot_from(part, camera, image, params);
+      const auto behind = robot_from(part, camera, image, markings, params);
       if (behind && !duplicate(*behind, out)) out.robots[out.robot_count++] = *behind;
     }
   }
@@ -433,7 +574,7 @@ void detect_objects(const MovingObjectCandidates& candidates, const core::Camera
 std::string_view robot_rejection(const MovingObjectCandidate& candidate, const core::CameraModel& camera,
                                  const YuyvView& image, const DetectionParams& params) {
   std::string_view why;
-  return robot_from(candidate, camera, image, params, &why) ? std::string_view{} : why;
+  return robot_from(candidate, camera, image, Markings{}, params, &why) ? std::string_view{} : why;
 }
 
 void detect(const LineCandidates& lines, const MovingObjectCandidates& objects, const core::CameraModel& camera,

@@ -92,6 +92,7 @@ void read_robots(const ConfigNode& n, RobotParams& p) {
   read(n, "min_width_mm", p.min_width_mm);
   read(n, "max_width_mm", p.max_width_mm);
   read(n, "split_width_mm", p.split_width_mm);
+  read(n, "on_marking_mm", p.on_marking_mm);
   read(n, "shell_y_min", p.shell_y_min);
   read(n, "min_shell_share", p.min_shell_share);
   read(n, "min_white_share", p.min_white_share);

@@ -325,29 +325,42 @@ void Scores::add(const Frame& f, const Detections& det) {
       if (best >= tol && std::getenv("DETDBG")) std::fprintf(stderr, "FP post at %.0f %.0f (nearest %.0f mm)\n", p.x(), p.y(), best);
     }
   }
-  // Robots.
-  auto match = [&](const Eigen::Vector2d& truth) -> const DetectedRobot* {
-    const DetectedRobot* best = nullptr;
-    double best_d = 150.0 + 0.25 * truth.norm();
-    for (std::uint32_t i = 0; i < det.robot_count; ++i) {
-      const double d = (det.robots[i].position.vec() - truth).norm();
-      if (d < best_d) {
-        best_d = d;
-        best = &det.robots[i];
+  // Robots: one detection for at most one robot, the nearest pairs first,
+  // over every robot in the picture (a detection of a robot that does not
+  // count, its feet out of view say, is not another robot's).
+  std::vector<const DetectedRobot*> assigned(f.truth.robots.size(), nullptr);
+  {
+    struct Pair {
+      double distance;
+      std::size_t truth, detection;
+    };
+    std::vector<Pair> pairs;
+    for (std::size_t t = 0; t < f.truth.robots.size(); ++t) {
+      const Eigen::Vector2d g = f.to_robot(f.truth.robots[t].ground_point).vec();
+      for (std::uint32_t i = 0; i < det.robot_count; ++i) {
+        const double d = (det.robots[i].position.vec() - g).norm();
+        if (d < 150.0 + 0.25 * g.norm()) pairs.push_back({d, t, i});
       }
     }
-    return best;
-  };
-  for (const auto& r : f.truth.robots) {
+    std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.distance < b.distance; });
+    std::vector<char> detection_used(det.robot_count, 0);
+    for (const auto& pair : pairs) {
+      if (assigned[pair.truth] || detection_used[pair.detection]) continue;
+      assigned[pair.truth] = &det.robots[pair.detection];
+      detection_used[pair.detection] = 1;
+    }
+  }
+  for (std::size_t t = 0; t < f.truth.robots.size(); ++t) {
+    const auto& r = f.truth.robots[t];
     const Eigen::Vector2d g = f.to_robot(r.ground_point).vec();
     const bool feet_visible = r.ground_pixel && std::abs(r.box.v1 - r.ground_pixel->y()) < 25.0 &&
                               r.box.v1 + 3 < f.camera.height();
     if (!r.ground_point_in_image || r.visible_fraction < 0.5 || !feet_visible || g.norm() > 4000.0) continue;
     ++robots_truth;
-    if (!match(g) && std::getenv("DETDBG")) {
+    if (!assigned[t] && std::getenv("DETDBG")) {
       std::fprintf(stderr, "MISSED robot box %d %d %d %d at %.0f %.0f\n", r.box.u0, r.box.v0, r.box.u1, r.box.v1, g.x(), g.y());
     }
-    if (const DetectedRobot* d = match(g)) {
+    if (const DetectedRobot* d = assigned[t]) {
       ++robots_found;
       robot_rel_error.push_back((d->position.vec() - g).norm() / g.norm());
       if (robot_rel_error.back() > 0.1 && std::getenv("DETDBG")) {

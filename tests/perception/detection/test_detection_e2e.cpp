@@ -74,7 +74,10 @@ TEST(DetectionEndToEnd, PreprocessingCandidatesOnRenderedFrames) {
   const auto params = DetectionParams::load(config);
   preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
   test::Scores scores;
-  constexpr std::uint32_t kFrames = 100;
+  // DETFRAMES=N: more frames, for a closer look (the numbers in the
+  // comments below are of the default 100 and of 500).
+  const char* frames_env = std::getenv("DETFRAMES");
+  const std::uint32_t kFrames = frames_env ? static_cast<std::uint32_t>(std::stoul(frames_env)) : 100;
   for (std::uint32_t seed = 1; seed <= kFrames; ++seed) {
     const test::Frame frame = test::random_frame(seed);
     preprocessing::PreprocessingOutput candidates;
@@ -104,13 +107,15 @@ TEST(DetectionEndToEnd, PreprocessingCandidatesOnRenderedFrames) {
   ASSERT_GT(scores.balls_truth, 15);
   EXPECT_GE(scores.balls_found * 10, scores.balls_truth * 9);
   EXPECT_LE(test::percentile(scores.ball_rel_error, 1.0), 0.10);
-  // Recall 92.1% (58/63; 92.2% on 500 frames): the 90%.
+  // The robot targets. A detection counts for one robot at most
+  // (the nearest pairs first, over every robot in the picture). Recall
+  // 90.5% (57/63; 500 frames: 90.3%, 371/411); what is missed: robots
+  // half hidden behind nearer ones, feet split off as fragments, robots cut
+  // by the image's edge. 95% of the robots are within 7.3% of their
+  // distance (500 frames: 7.3%): a robot standing on a line or the centre
+  // circle has its feet above it (ARobotStandingOnALineHasItsFeetAboveIt).
   EXPECT_GE(scores.robots_found * 100, scores.robots_truth * 90);
-  // Short of the target (95% of robots within 10% of their distance): p95
-  // 12.5%. What is left: robots whose feet stand on a field line (the line
-  // counts as their feet), robots half hidden behind others and near robots
-  // cut by the image edge. This bound keeps what was reached.
-  EXPECT_LE(test::percentile(scores.robot_rel_error, 0.95), 0.13);
+  EXPECT_LE(test::percentile(scores.robot_rel_error, 0.95), 0.10);
 }
 
 TEST(DetectionEndToEnd, ARobotBehindAnotherIsARobotOfItsOwn) {
@@ -137,6 +142,38 @@ TEST(DetectionEndToEnd, ARobotBehindAnotherIsARobotOfItsOwn) {
       nearest = std::min(nearest, (det.robots[i].position.vec() - truth).norm());
     }
     EXPECT_LT(nearest, 0.1 * truth.norm()) << "robot at " << truth.transpose();
+  }
+}
+
+TEST(DetectionEndToEnd, ARobotStandingOnALineHasItsFeetAboveIt) {
+  // Rendered frames of the end-to-end set where a robot stands on a field
+  // line or the centre circle: its region reaches down through the marking
+  // (the colour table calls both white), 11-13 % of the distance too near
+  // before the feet were looked for above the markings detection found.
+  struct Case {
+    std::uint32_t seed;
+    Eigen::Vector2d truth;  // robot-relative ground point of the robot (mm)
+  };
+  const std::array<Case, 3> cases{Case{11, {3000, -418}}, Case{41, {1927, -771}}, Case{95, {2101, -224}}};
+  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto params = DetectionParams::load(config);
+  preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
+  for (const auto& c : cases) {
+    const test::Frame frame = test::random_frame(c.seed);
+    double truth_error = 1e9;
+    for (const auto& r : frame.truth.robots) {
+      truth_error = std::min(truth_error, (frame.to_robot(r.ground_point).vec() - c.truth).norm());
+    }
+    ASSERT_LT(truth_error, 5.0) << "seed " << c.seed << ": the renderer's scene changed";
+    preprocessing::PreprocessingOutput candidates;
+    pre.run({frame.yuyv, frame.camera.width(), frame.camera.height()}, frame.camera, candidates);
+    Detections det;
+    detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+    double nearest = 1e9;
+    for (std::uint32_t i = 0; i < det.robot_count; ++i) {
+      nearest = std::min(nearest, (det.robots[i].position.vec() - c.truth).norm());
+    }
+    EXPECT_LT(nearest, 0.1 * c.truth.norm()) << "seed " << c.seed;
   }
 }
 

@@ -38,7 +38,9 @@ RangeBearing measure(const RobotPoint& p, const MeasurementNoise& noise, double 
 void detect_field_features(const LineCandidates& candidates, const core::CameraModel& camera,
                            const YuyvView& image, const DetectionParams& params, Detections& out);
 
-/// Goal posts (appended to out's landmarks), robots and the ball.
+/// Goal posts (appended to out's landmarks), robots and the ball. A robot
+/// standing on a line or the centre circle already in out (from
+/// detect_field_features) has its feet above that marking.
 void detect_objects(const MovingObjectCandidates& candidates, const core::CameraModel& camera,
                     const YuyvView& image, const DetectionParams& params, Detections& out);
 

@@ -93,8 +93,16 @@ struct RobotParams {
   double min_width_mm = 100.0;
   double max_width_mm = 650.0;
   /// A region wider than this on the ground (at its foot) may hold robots
-  /// one behind another: it is split by the rows their feet stand on.
-  double split_width_mm = 350.0;
+  /// one behind another: it is split by the rows their feet stand on. Less
+  /// than a NAO's shoulders: a robot mostly hidden behind a nearer one
+  /// widens the region by little (the parts are checked like any region,
+  /// and a part that is the nearer robot again is a duplicate).
+  double split_width_mm = 250.0;
+  /// A robot standing on a field line or the centre circle reaches down
+  /// through it in the image: pixels whose ground point lies within this of
+  /// a detected marking's middle (half the 50 mm line and a margin; plus a
+  /// pixel's footprint far away) are not its feet.
+  double on_marking_mm = 45.0;
   /// The shell: pixels at least this bright and as neutral as
   /// color.white_chroma_max, at least this share of the box (measured in
   /// the image; shaded faces are darker than the colour table's white).
