@@ -21,13 +21,17 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace pre = slat::perception::preprocessing;
 namespace det = slat::perception::detection;
@@ -219,6 +223,130 @@ nlohmann::json localize(const Frame& f, const Detections& d, const std::string& 
   return out;
 }
 
+/// The centre circle's robot-relative distance in one pose's upper image
+/// with the upper camera pitched by correction (rad) more than configured:
+/// the detected circle nearest the expected distance, or nullopt.
+struct RealPose {
+  int n = 0;
+  pre::RealRecord record;
+  std::vector<std::uint8_t> yuyv;
+  int width = 0, height = 0;
+  double circle_distance_mm = 0;  // where the dataset says the robot stood: |position|
+};
+
+std::optional<double> circle_distance(const RealPose& pose, core::CameraConfig cameras, double correction,
+                                      pre::Preprocessor& preprocessor, const det::DetectionParams& params,
+                                      Detections& detections) {
+  cameras.upper.pitch += correction;
+  const core::CameraModel camera = pre::real_camera(cameras, core::CameraId::upper, pose.record, pose.width, pose.height);
+  pre::PreprocessingOutput result;
+  preprocessor.run({pose.yuyv, pose.width, pose.height}, camera, result);
+  det::detect(result.lines, result.objects, camera, {pose.yuyv, pose.width, pose.height}, params, detections);
+  std::optional<double> best;
+  for (std::size_t i = 0; i < detections.landmark_count; ++i) {
+    if (detections.landmarks[i].kind != LandmarkKind::centre_circle) continue;
+    const double d = detections.landmarks[i].position.vec().norm();
+    if (!best || std::abs(d - pose.circle_distance_mm) < std::abs(*best - pose.circle_distance_mm)) best = d;
+  }
+  return best;
+}
+
+/// How well one correction fits a set of poses: how many have their circle
+/// within 5 % of the expected distance (the more the better), then the sum
+/// of squared relative errors of those found (the less the better).
+struct Fit {
+  int within = 0;
+  double squared = 0;
+  bool better_than(const Fit& o) const { return within != o.within ? within > o.within : squared < o.squared; }
+};
+
+/// --calibrate-pitch: the upper camera's pitch correction for the dataset's
+/// robot. Every pose's image sees the centre circle, and the robot-relative
+/// distance to its centre is |position| whatever the heading (which the
+/// dataset gives only roughly). On a 0.25 degree grid, the correction that
+/// fits the five poses best (Fit). A correction that puts a pose's circle
+/// right for one pose may lose it in another (the circle search is
+/// sensitive to the ground points' spacing), so the fit counts poses, not
+/// a mean error. Each pose is also checked against the correction fitted
+/// to the other four (leave one out), so that no pose is judged by a value
+/// fitted to it.
+nlohmann::json calibrate_pitch(const std::filesystem::path& dir, const std::string& config_dir) {
+  const core::CameraConfig cameras = core::load_camera_config(config_dir);
+  pre::Preprocessor preprocessor = pre::Preprocessor::load(config_dir);
+  const det::DetectionParams params = det::DetectionParams::load(config_dir);
+  auto detections = std::make_unique<Detections>();
+  std::vector<RealPose> poses;
+  for (int n = 1; n <= 5; ++n) {
+    const auto pose_dir = dir / ("pose" + std::to_string(n));
+    const cv::Mat bgr = cv::imread((pose_dir / "imagetop.jpg").string(), cv::IMREAD_COLOR);
+    if (bgr.empty()) throw std::runtime_error((pose_dir / "imagetop.jpg").string() + ": cannot read the image");
+    RealPose p{n, pre::read_real_record(pose_dir / "record.csv"), std::vector<std::uint8_t>(render::yuyv_size(bgr.cols, bgr.rows)),
+               bgr.cols, bgr.rows, pre::read_real_position(pose_dir / "optitrack.csv").vec().norm()};
+    render::bgr_to_yuyv(bgr, p.yuyv);
+    poses.push_back(std::move(p));
+  }
+  // Relative circle errors per grid step and pose (nullopt: no circle).
+  constexpr double kFromDeg = -4.0, kToDeg = 12.0, kStepDeg = 0.25;
+  std::vector<double> grid;
+  std::vector<std::vector<std::optional<double>>> error;
+  for (double deg = kFromDeg; deg <= kToDeg + 1e-9; deg += kStepDeg) {
+    grid.push_back(deg);
+    auto& row = error.emplace_back();
+    for (const auto& pose : poses) {
+      const auto d = circle_distance(pose, cameras, core::deg_to_rad(deg), preprocessor, params, *detections);
+      row.push_back(d ? std::optional<double>((*d - pose.circle_distance_mm) / pose.circle_distance_mm) : std::nullopt);
+    }
+  }
+  // The best grid step over the poses not left out (left_out: none if -1).
+  const auto best_step = [&](int left_out) {
+    std::size_t best = 0;
+    Fit best_fit{-1, 0};
+    for (std::size_t k = 0; k < grid.size(); ++k) {
+      Fit fit;
+      for (std::size_t i = 0; i < poses.size(); ++i) {
+        if (static_cast<int>(i) == left_out || !error[k][i]) continue;
+        fit.within += std::abs(*error[k][i]) <= 0.05 ? 1 : 0;
+        fit.squared += *error[k][i] * *error[k][i];
+      }
+      if (fit.better_than(best_fit)) {
+        best_fit = fit;
+        best = k;
+      }
+    }
+    return best;
+  };
+  const auto zero = static_cast<std::size_t>(std::lround(-kFromDeg / kStepDeg));
+  const std::size_t all = best_step(-1);
+  const auto mm = [&](std::size_t k, std::size_t i) {
+    return error[k][i] ? nlohmann::json(std::round(poses[i].circle_distance_mm * (1.0 + *error[k][i]))) : nlohmann::json(nullptr);
+  };
+  nlohmann::json out{{"upper_pitch_correction_deg", grid[all]}, {"poses", nlohmann::json::array()}};
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const std::size_t held_out = best_step(static_cast<int>(i));
+    out["poses"].push_back({{"pose", poses[i].n},
+                            {"expected_mm", std::round(poses[i].circle_distance_mm)},
+                            {"uncalibrated_mm", mm(zero, i)},
+                            {"calibrated_mm", mm(all, i)},
+                            {"held_out_deg", grid[held_out]},
+                            {"held_out_mm", mm(held_out, i)}});
+  }
+  return out;
+}
+
+void print_calibration(const nlohmann::json& c) {
+  std::cout << "upper camera pitch correction: " << c["upper_pitch_correction_deg"].get<double>()
+            << " deg (put it in config/real_data.yaml)\n"
+            << "pose  circle expected  uncalibrated  calibrated  fitted without this pose: correction, circle\n";
+  const auto text = [](const nlohmann::json& v) { return v.is_null() ? std::string("none") : std::to_string(v.get<long>()); };
+  for (const auto& p : c["poses"]) {
+    std::ostringstream line;
+    line << "  " << p["pose"].get<int>() << "   " << p["expected_mm"].get<long>() << " mm        " << text(p["uncalibrated_mm"])
+         << "          " << text(p["calibrated_mm"]) << "        " << p["held_out_deg"].get<double>() << " deg, "
+         << text(p["held_out_mm"]) << "\n";
+    std::cout << line.str();
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -230,7 +358,7 @@ int main(int argc, char** argv) {
   int real_pose = 0;
   std::string real_dir;
   double head_yaw = 0, head_pitch = 0, torso_roll = 0, torso_pitch = 0;
-  bool json = false, classes = false, localize_frame = false;
+  bool json = false, classes = false, localize_frame = false, calibrate = false;
   std::uint64_t frame_number = 0;
   app.add_option("--config-dir", config_dir, "folder with color_table.yaml, cameras.yaml, field.yaml");
   app.add_option("--image", image, "an image file (JPEG/PNG, BGR) instead of a render");
@@ -248,6 +376,8 @@ int main(int argc, char** argv) {
   app.add_option("-o,--out-dir", out_dir, "folder for the PNGs");
   app.add_flag("--json", json, "print the result as JSON");
   app.add_flag("--classes", classes, "also write the colour classes");
+  app.add_flag("--calibrate-pitch", calibrate,
+               "estimate the real dataset's upper camera pitch correction from the five poses (see config/real_data.yaml)");
   app.add_flag("--localize", localize_frame,
                "upper camera: the pose found from this frame alone (prior: the field half the robot is in)");
   try {
@@ -258,8 +388,25 @@ int main(int argc, char** argv) {
   }
 
   try {
+    const auto dataset_dir = [&] {
+      const auto dir = real_dir.empty() ? pre::real_data_dir("../shared/datasets/nao-v6-field-poses")
+                                        : std::optional<std::filesystem::path>(real_dir);
+      if (!dir) throw std::runtime_error("no real dataset (set SLAT_REAL_DATA or --real-dir)");
+      return *dir;
+    };
+    if (calibrate) {
+      const nlohmann::json c = calibrate_pitch(dataset_dir(), config_dir);
+      if (json) {
+        std::cout << c.dump(2) << "\n";
+      } else {
+        print_calibration(c);
+      }
+      return 0;
+    }
     const pre::ColorTable table = pre::ColorTable::load(config_dir);
-    const core::CameraConfig cameras = core::load_camera_config(config_dir);
+    // The real dataset's robot has a calibration of its own.
+    const core::CameraConfig cameras =
+        real_pose > 0 ? pre::real_camera_config(config_dir) : core::load_camera_config(config_dir);
     const auto id = camera_name == "upper" ? core::CameraId::upper : core::CameraId::lower;
     std::vector<Frame> frames;
     const auto from_file = [&](const std::string& path, const std::string& name,
@@ -275,11 +422,7 @@ int main(int argc, char** argv) {
       frames.push_back(std::move(f));
     };
     if (real_pose > 0) {
-      const auto dir = real_dir.empty()
-                           ? pre::real_data_dir("../shared/datasets/nao-v6-field-poses")
-                           : std::optional<std::filesystem::path>(real_dir);
-      if (!dir) throw std::runtime_error("no real dataset (set SLAT_REAL_DATA or --real-dir)");
-      const auto pose_dir = *dir / ("pose" + std::to_string(real_pose));
+      const auto pose_dir = dataset_dir() / ("pose" + std::to_string(real_pose));
       const auto rec = pre::read_real_record(pose_dir / "record.csv");
       from_file((pose_dir / "imagetop.jpg").string(), "real" + std::to_string(real_pose) + "_upper",
                 core::CameraId::upper, rec);

@@ -1,5 +1,8 @@
 #include "slat/perception/preprocessing/real_data.hpp"
 
+#include "slat/core/angle.hpp"
+#include "slat/core/config.hpp"
+
 #include <array>
 #include <cctype>
 #include <cstdlib>
@@ -78,6 +81,18 @@ std::optional<std::filesystem::path> real_data_dir(const std::filesystem::path& 
   std::error_code ec;
   if (!std::filesystem::is_directory(dir / "pose1", ec)) return std::nullopt;
   return dir;
+}
+
+core::CameraConfig real_camera_config(const std::filesystem::path& config_dir) {
+  core::CameraConfig cameras = core::load_camera_config(config_dir);
+  const core::ConfigNode root = core::load_config(config_dir, "real_data.yaml");
+  const auto correction = [&](std::string_view key) {
+    return core::deg_to_rad(root.get<double>(key, 0.0, core::in_closed(-20.0, 20.0)));
+  };
+  cameras.upper.pitch += correction("upper_pitch_correction_deg");
+  cameras.lower.pitch += correction("lower_pitch_correction_deg");
+  root.check_no_unknown_keys();
+  return cameras;
 }
 
 core::CameraModel real_camera(const core::CameraConfig& config, core::CameraId camera,

@@ -182,17 +182,17 @@ TEST(DetectionEndToEnd, ARobotStandingOnALineHasItsFeetAboveIt) {
 /// centre circle. (That at least 80% of their line candidates lie on white
 /// line pixels is Real.LineCandidatesLieOnWhiteLinePixels... in
 /// tests/perception/preprocessing; slat-perception-debug --real N draws
-/// boundary, candidates and detections.) The robot-relative distance to its centre does not depend
-/// on the heading (which the README gives only roughly), so it is checked
-/// against the distance of the README's position from the field's centre.
+/// boundary, candidates and detections.) The robot-relative distance to its
+/// centre does not depend on the heading (which the README gives only
+/// roughly), so it is checked against the distance of the motion capture's
+/// position from the field's centre. The cameras are the dataset robot's,
+/// calibrated (config/real_data.yaml; PerceptionTools.CalibratedPitch...
+/// checks the calibration on each pose fitted to the other four).
 TEST(DetectionReal, CentreCircleWhereTheDatasetSaysItIsVisible) {
   const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
   const auto dir = preprocessing::real_data_dir(std::filesystem::path(SLAT_SOURCE_DIR) / "../shared/datasets/nao-v6-field-poses");
   if (!dir) GTEST_SKIP() << "real NAO v6 images not found (set SLAT_REAL_DATA to nao-v6-field-poses)";
-  const std::array<Eigen::Vector2d, 5> positions{Eigen::Vector2d(1300, 1220), Eigen::Vector2d(2790, 0),
-                                                 Eigen::Vector2d(2210, -1500), Eigen::Vector2d(-1510, -1300),
-                                                 Eigen::Vector2d(-2100, 900)};
-  const core::CameraConfig cameras = core::load_camera_config(config);
+  const core::CameraConfig cameras = preprocessing::real_camera_config(config);
   const auto params = DetectionParams::load(config);
   preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
   int found = 0;
@@ -208,25 +208,21 @@ TEST(DetectionReal, CentreCircleWhereTheDatasetSaysItIsVisible) {
     pre.run({yuyv, bgr.cols, bgr.rows}, camera, candidates);
     Detections det;
     detect(candidates.lines, candidates.objects, camera, {yuyv, bgr.cols, bgr.rows}, params, det);
-    const double expected = positions[static_cast<std::size_t>(n - 1)].norm();
+    const double expected = preprocessing::read_real_position(pose_dir / "optitrack.csv").vec().norm();
     double best = -1.0;
     for (std::uint32_t i = 0; i < det.landmark_count; ++i) {
       if (det.landmarks[i].kind != LandmarkKind::centre_circle) continue;
       const double d = det.landmarks[i].position.norm();
       if (best < 0.0 || std::abs(d - expected) < std::abs(best - expected)) best = d;
     }
-    // Measured: found in poses 1, 2, 4, 5 at 1.25-1.4 times the expected
-    // distance, every one too far: a bias of the camera model on these
-    // images (a few degrees of pitch: the NAO's camera calibration is not
-    // in the dataset), which the fitted 750 mm circle inherits. Pose 3 finds
-    // no circle. Checked: found, ahead, and no more than that bias off.
-    const bool here = best > 0.0 && best >= 0.9 * expected && best <= 1.5 * expected;
+    // Measured: every pose within 1.4-4.5 % of the expected distance.
+    const bool here = best > 0.0 && std::abs(best - expected) <= 0.1 * expected;
     found += here ? 1 : 0;
     std::printf("[ real     ] pose%d upper: %u line candidates, %u lines; centre circle %s at %.0f mm (expected %.0f mm)\n", n,
                 candidates.lines.count, det.line_count, best > 0.0 ? (here ? "found" : "found but off") : "not found", best,
                 expected);
   }
-  EXPECT_GE(found, 4);
+  EXPECT_EQ(found, 5);
 }
 
 }  // namespace

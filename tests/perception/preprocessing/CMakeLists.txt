@@ -8,6 +8,7 @@ target_include_directories(test_perception_preprocessing SYSTEM PRIVATE ${OpenCV
 # The tools' command lines (they start the real programs).
 slat_test(test_perception_tools
   SOURCES test_tools.cpp
+  DEPS slat::perception_preprocessing
   LABELS process
   TIMEOUT 120)
 add_dependencies(test_perception_tools slat-colortable slat-perception-debug)

@@ -1,8 +1,13 @@
 // slat-colortable and slat-perception-debug: usage errors exit 2 with a
 // message naming the option; other failures exit 1.
+#include "slat/core/config.hpp"
+#include "slat/perception/preprocessing/real_data.hpp"
 #include "slat/testing/child_process.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 
 namespace {
 
@@ -41,6 +46,29 @@ TEST(PerceptionTools, HelpExitsZeroAndAMissingImageOne) {
   const auto r = run_program(tool("slat-perception-debug", {"--image", "/nonexistent/frame.png", "-o", "/tmp"}));
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("/nonexistent/frame.png"), std::string::npos) << r.err;
+}
+
+/// The real dataset's camera calibration: the tool's estimate is what
+/// config/real_data.yaml holds, and every pose's centre circle comes out
+/// within 10 % of the distance the motion capture gives with the correction
+/// fitted to the other four poses (without it: 25-41 % too far, pose 3
+/// none; measured: 1.4-5.1 %).
+TEST(PerceptionTools, CalibratedPitchPutsEveryPosesCircleRightWhenFittedToTheOthers) {
+  const auto dir = slat::perception::preprocessing::real_data_dir(std::string(SLAT_SOURCE_DIR) +
+                                                                  "/../shared/datasets/nao-v6-field-poses");
+  if (!dir) GTEST_SKIP() << "real NAO v6 images not found (set SLAT_REAL_DATA to nao-v6-field-poses)";
+  const auto r = run_program(tool("slat-perception-debug", {"--calibrate-pitch", "--json", "--real-dir", dir->string()}));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto c = nlohmann::json::parse(r.out);
+  const auto config = slat::core::load_config(std::string(SLAT_SOURCE_DIR) + "/config", "real_data.yaml");
+  EXPECT_DOUBLE_EQ(c["upper_pitch_correction_deg"].get<double>(), config.require<double>("upper_pitch_correction_deg"))
+      << "config/real_data.yaml is not what the calibration gives";
+  ASSERT_EQ(c["poses"].size(), 5u);
+  for (const auto& p : c["poses"]) {
+    ASSERT_FALSE(p["held_out_mm"].is_null()) << "pose " << p["pose"] << ": no circle";
+    const double expected = p["expected_mm"].get<double>();
+    EXPECT_LT(std::abs(p["held_out_mm"].get<double>() - expected), 0.1 * expected) << "pose " << p["pose"];
+  }
 }
 
 }  // namespace

@@ -32,6 +32,13 @@ core::Point2<core::FieldFrame> read_real_position(const std::filesystem::path& o
 /// $SLAT_REAL_DATA, else fallback; nullopt if that folder has no pose1/.
 std::optional<std::filesystem::path> real_data_dir(const std::filesystem::path& fallback);
 
+/// The cameras of the dataset's robot: config_dir/cameras.yaml with the
+/// calibration of config_dir/real_data.yaml applied (a pitch correction
+/// per camera, which the dataset does not give; `slat-perception-debug
+/// --calibrate-pitch` estimates it from the poses' known positions). Throws
+/// ConfigError naming file, line and key on bad values.
+core::CameraConfig real_camera_config(const std::filesystem::path& config_dir);
+
 /// The camera model of pose n's camera (1-based) with the record's angles.
 core::CameraModel real_camera(const core::CameraConfig& config, core::CameraId camera,
                               const RealRecord& record, int width, int height);
