@@ -45,13 +45,14 @@ std::vector<Frame> frames() {
   renderer.render(scene, render::CameraView::of_robot(core::RobotPose(1300, 1220, core::deg_to_rad(-135)), f.camera), f.yuyv);
   out.push_back(std::move(f));
   if (const auto dir = pre::real_data_dir(kSource + "/../shared/datasets/nao-v6-field-poses")) {
+    const core::CameraConfig real_config = pre::real_camera_config(kSource + "/config");  // the dataset robot's
     for (int n = 1; n <= 5; ++n) {
       const auto pose = *dir / ("pose" + std::to_string(n));
       const auto rec = pre::read_real_record(pose / "record.csv");
       const cv::Mat bgr = cv::imread((pose / "imagetop.jpg").string(), cv::IMREAD_COLOR);
       if (bgr.empty()) continue;
       Frame r{"real" + std::to_string(n), std::vector<std::uint8_t>(render::yuyv_size(bgr.cols, bgr.rows)),
-              pre::real_camera(config, core::CameraId::upper, rec, bgr.cols, bgr.rows)};
+              pre::real_camera(real_config, core::CameraId::upper, rec, bgr.cols, bgr.rows)};
       render::bgr_to_yuyv(bgr, r.yuyv);
       out.push_back(std::move(r));
     }

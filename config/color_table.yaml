@@ -9,6 +9,10 @@ field:                 # carpet green: a box in U and V, with a brightness range
   u: [78, 122]
   v: [92, 130]
   y: [19, 250]
+  chroma_min: 10       # max(|U-128|, |V-128|) at least this: carpet 17-22 at its 5th percentile (real and rendered),
+                       #   the dark curtain and grey floor beyond the real carpet 8-12 at their median. The
+                       #   table's cells are 4 wide, so 8-10 act alike; 11-14 (cells of 14) lose the
+                       #   pixels where lines and robots blend into the carpet (fewer line candidates)
 white:                 # chroma = max(|U-128|, |V-128|), allowed chroma linear in Y
   y_min: 165
   chroma_at_y_min: 5

@@ -125,26 +125,28 @@ int main(int argc, char** argv) {
   try {
     const core::CameraConfig cameras = core::load_camera_config(config_dir);
     std::vector<Image> inputs;
-    const auto add_file = [&](const std::filesystem::path& path, core::CameraId cam, const pre::RealRecord& rec) {
+    const auto add_file = [&](const std::filesystem::path& path, const core::CameraConfig& config, core::CameraId cam,
+                              const pre::RealRecord& rec) {
       const cv::Mat bgr = cv::imread(path.string(), cv::IMREAD_COLOR);
       if (bgr.empty()) throw std::runtime_error(path.string() + ": cannot read the image");
-      Image im{path.stem().string(), bgr_to_yuv(bgr), pre::real_camera(cameras, cam, rec, bgr.cols, bgr.rows), {}};
+      Image im{path.stem().string(), bgr_to_yuv(bgr), pre::real_camera(config, cam, rec, bgr.cols, bgr.rows), {}};
       auto mask = path;
       mask.replace_extension(".labels.png");
       if (std::filesystem::exists(mask)) im.labels = mask;
       inputs.push_back(std::move(im));
     };
     const auto id = camera_name == "upper" ? core::CameraId::upper : core::CameraId::lower;
-    for (const auto& f : images) add_file(f, id, {head_yaw, head_pitch, torso_roll, torso_pitch});
+    for (const auto& f : images) add_file(f, cameras, id, {head_yaw, head_pitch, torso_roll, torso_pitch});
     if (!real_poses.empty()) {
+      const core::CameraConfig real_cameras = pre::real_camera_config(config_dir);  // the dataset robot's
       const auto dir = real_dir.empty() ? pre::real_data_dir("../shared/datasets/nao-v6-field-poses")
                                         : std::optional<std::filesystem::path>(real_dir);
       if (!dir) throw std::runtime_error("no real dataset (set SLAT_REAL_DATA or --real-dir)");
       for (const int n : real_poses) {
         const auto pose_dir = *dir / ("pose" + std::to_string(n));
         const auto rec = pre::read_real_record(pose_dir / "record.csv");
-        add_file(pose_dir / "imagetop.jpg", core::CameraId::upper, rec);
-        add_file(pose_dir / "imagebottom.jpg", core::CameraId::lower, rec);
+        add_file(pose_dir / "imagetop.jpg", real_cameras, core::CameraId::upper, rec);
+        add_file(pose_dir / "imagebottom.jpg", real_cameras, core::CameraId::lower, rec);
       }
     }
     if (use_render) {

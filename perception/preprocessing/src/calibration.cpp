@@ -21,6 +21,14 @@ std::vector<int> channel(const std::vector<YuvSample>& s, int which) {
   return out;
 }
 
+/// max(|U-128|, |V-128|) of each sample, as ColorThresholds measures chroma.
+std::vector<int> chroma_of(const std::vector<YuvSample>& s) {
+  std::vector<int> out;
+  out.reserve(s.size());
+  for (const YuvSample& x : s) out.push_back(std::max(std::abs(x.u - 128), std::abs(x.v - 128)));
+  return out;
+}
+
 constexpr int kBin = 2;  // histogram bin width in U and V
 constexpr int kBins = 256 / kBin;
 
@@ -91,6 +99,7 @@ AutoCalibration calibrate_auto(const std::vector<YuvSample>& samples, const Colo
   t.field_u = {std::max(0, percentile(u, 0.005) - 2), std::min(122, percentile(u, 0.995) + 2)};
   t.field_v = {std::max(0, percentile(v, 0.005) - 2), std::min(127, percentile(v, 0.995) + 2)};
   t.field_y = {std::max(10, percentile(y, 0.001) - 5), 250};
+  t.field_chroma_min = std::max(0, percentile(chroma_of(field), 0.005) - 3);
   return out;
 }
 
@@ -102,12 +111,9 @@ ColorThresholds calibrate_labelled(const std::array<std::vector<YuvSample>, 4>& 
     t.field_u = {percentile(channel(field, 1), 0.005), percentile(channel(field, 1), 0.995)};
     t.field_v = {percentile(channel(field, 2), 0.005), percentile(channel(field, 2), 0.995)};
     t.field_y = {percentile(channel(field, 0), 0.002), 255};
+    t.field_chroma_min = percentile(chroma_of(field), 0.005);
   }
-  const auto chroma_p = [](const std::vector<YuvSample>& s, double q) {
-    std::vector<int> c;
-    for (const YuvSample& x : s) c.push_back(std::max(std::abs(x.u - 128), std::abs(x.v - 128)));
-    return percentile(c, q);
-  };
+  const auto chroma_p = [](const std::vector<YuvSample>& s, double q) { return percentile(chroma_of(s), q); };
   const auto& white = labelled[static_cast<std::size_t>(ColorClass::white)];
   if (white.size() >= 20) {
     t.white_y_min = percentile(channel(white, 0), 0.02);

@@ -32,7 +32,9 @@ ColorClass ColorThresholds::classify(int y, int u, int v) const {
                         (white_chroma_at_255 - white_chroma_at_y_min) * (y - white_y_min) / span;
     if (c <= allowed) return ColorClass::white;
   }
-  if (field_u.contains(u) && field_v.contains(v) && field_y.contains(y)) return ColorClass::field;
+  if (field_u.contains(u) && field_v.contains(v) && field_y.contains(y) && c >= field_chroma_min) {
+    return ColorClass::field;
+  }
   if (y <= black_y_max && c <= black_chroma_max) return ColorClass::black;
   return ColorClass::other;
 }
@@ -60,6 +62,7 @@ ColorTable ColorTable::from_config(const core::ConfigNode& root) {
   t.field_u = read_range(field, "u", t.field_u);
   t.field_v = read_range(field, "v", t.field_v);
   t.field_y = read_range(field, "y", t.field_y);
+  t.field_chroma_min = field.get<int>("chroma_min", t.field_chroma_min, core::in_closed(0, 128));
   const core::ConfigNode white = root.child("white");
   t.white_y_min = white.get<int>("y_min", t.white_y_min, byte);
   t.white_chroma_at_y_min =
@@ -89,6 +92,7 @@ std::string to_yaml(const ColorThresholds& t) {
       << "  u: [" << t.field_u.lo << ", " << t.field_u.hi << "]\n"
       << "  v: [" << t.field_v.lo << ", " << t.field_v.hi << "]\n"
       << "  y: [" << t.field_y.lo << ", " << t.field_y.hi << "]\n"
+      << "  chroma_min: " << t.field_chroma_min << "\n"
       << "white:                 # chroma = max(|U-128|, |V-128|), allowed chroma linear in Y\n"
       << "  y_min: " << t.white_y_min << "\n"
       << "  chroma_at_y_min: " << t.white_chroma_at_y_min << "\n"

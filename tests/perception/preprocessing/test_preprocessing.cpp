@@ -481,13 +481,14 @@ TEST(Real, LineCandidatesLieOnWhiteLinePixelsAndBoundaryFollowsTheCarpet) {
               lines, 100.0 * line_share, 100.0 * edge_share, below_horizon, boundary_points);
   EXPECT_GT(lines, 300u);
   EXPECT_GE(line_share, 0.80);
-  // Measured 48.7% (65% before the camera calibration: the uncalibrated
+  // Measured 58.5% (65% before the camera calibration: the uncalibrated
   // horizon lay 50-70 px too low and cut the scans off at it, in pose 2
-  // below the carpet's real edge). The check misses where the sideline runs
-  // just under the edge, and the boundary itself lies above the edge in
-  // parts of poses 2 and 3, where the colour table calls a dark curtain
-  // and sunlit floor beyond the carpet field. 45% keeps what is reached.
-  EXPECT_GE(edge_share, 0.45);
+  // below the carpet's real edge; 48.7% calibrated before the colour
+  // table's field.chroma_min). The check misses where the sideline runs
+  // just under the edge, and the boundary itself still lies above the edge
+  // in parts of poses 1-3, where a dark curtain and sunlit floor beyond the
+  // carpet keep some of the carpet's tint. 55% keeps what is reached.
+  EXPECT_GE(edge_share, 0.55);
   EXPECT_EQ(below_horizon, boundary_points);
 }
 

@@ -27,6 +27,10 @@ struct ColorThresholds {
   ByteRange field_u{84, 118};
   ByteRange field_v{96, 127};
   ByteRange field_y{25, 235};
+  // ... and at least this chroma (max(|U-128|, |V-128|)): the carpet keeps
+  // its tint in shadow and sunlight, a dark curtain or a grey floor beyond
+  // it whose (U, V) falls into the box's neutral corner does not.
+  int field_chroma_min = 0;
   // White: bright and nearly without colour; chroma = max(|U-128|, |V-128|)
   // may grow linearly from white_chroma_at_y_min at white_y_min to
   // white_chroma_at_255, because sunlit carpet is bright but keeps a tint
