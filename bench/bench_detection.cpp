@@ -105,6 +105,34 @@ void BM_DetectPreprocessedCandidates(benchmark::State& state) {
   });
 }
 BENCHMARK(BM_DetectPreprocessedCandidates)->Unit(benchmark::kMicrosecond);
+
+/// Robots, posts and the ball from the preprocessing's regions, given the
+/// frame's field features (feet are looked for above its lines and circle)
+/// or none (the baseline: the region's own feet). Both start from a copy of
+/// a Detections, so that the difference is the markings' cost.
+template <bool kWithMarkings>
+void BM_ObjectsPreprocessed(benchmark::State& state) {
+  const auto params = det::DetectionParams::load(kConfig);
+  const auto& inputs = preprocessed_inputs();
+  std::vector<Detections> features(inputs.size());
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    if (kWithMarkings) {
+      det::detect_field_features(inputs[k].lines, inputs[k].frame.camera, inputs[k].frame.view(), params, features[k]);
+    }
+  }
+  std::size_t i = 0;
+  Detections out;
+  for (auto _ : state) {
+    const std::size_t k = i++ % inputs.size();
+    out = features[k];
+    det::detect_objects(inputs[k].objects, inputs[k].frame.camera, inputs[k].frame.view(), params, out);
+    benchmark::DoNotOptimize(&out);
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(kWithMarkings ? "feet above the frame's lines and circle" : "baseline: no markings");
+}
+BENCHMARK(BM_ObjectsPreprocessed<false>)->Name("BM_ObjectsPreprocessed/baseline")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ObjectsPreprocessed<true>)->Name("BM_ObjectsPreprocessed/with_markings")->Unit(benchmark::kMicrosecond);
 #endif
 
 }  // namespace
