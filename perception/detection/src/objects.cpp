@@ -2,10 +2,10 @@
 #include "slat/perception/detection/detection.hpp"
 
 #include "image_tests.hpp"
+#include "slat/core/segment.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
@@ -220,7 +220,7 @@ std::optional<int> foot_row(const MovingObjectCandidate& c, const YuyvView& imag
 /// calls a line white, as it calls a NAO's feet).
 struct Markings {
   std::span<const DetectedLine> lines;
-  std::optional<Eigen::Vector2d> circle_centre;
+  std::optional<RobotPoint> circle_centre;
   double circle_radius_mm = 0.0;
   bool empty() const { return lines.empty() && !circle_centre; }
 };
@@ -229,7 +229,7 @@ Markings markings_of(const Detections& found, const DetectionParams& params) {
   Markings m;
   m.lines = std::span<const DetectedLine>(found.lines.data(), std::min<std::size_t>(found.line_count, Detections::kMaxLines));
   for (std::uint32_t i = 0; i < std::min<std::size_t>(found.landmark_count, Detections::kMaxLandmarks); ++i) {
-    if (found.landmarks[i].kind == LandmarkKind::centre_circle) m.circle_centre = found.landmarks[i].position.vec();
+    if (found.landmarks[i].kind == LandmarkKind::centre_circle) m.circle_centre = found.landmarks[i].position;
   }
   m.circle_radius_mm = params.circle.radius_mm;
   return m;
@@ -245,22 +245,21 @@ enum class OnMarking { none, crossing, along };
 /// line and the circle), a crossing one wins. A line runs on beyond the
 /// points that found it (the robot hides part of it), so its segment counts
 /// as longer by 400 mm at both ends.
-OnMarking on_marking(const Markings& m, const Eigen::Vector2d& p, double tolerance_mm) {
+OnMarking on_marking(const Markings& m, const RobotPoint& p, double tolerance_mm) {
   constexpr double extend_mm = 400.0;
   constexpr double min_sin = 0.5;  // crossing: at least 30 degrees from the line of sight
-  const Eigen::Vector2d sight = p.normalized();
+  const Eigen::Vector2d sight = p.vec().normalized();
   OnMarking found = OnMarking::none;
   auto add = [&](const Eigen::Vector2d& tangent) {
     const bool crossing = std::abs(sight.x() * tangent.y() - sight.y() * tangent.x()) >= min_sin;
     found = crossing ? OnMarking::crossing : (found == OnMarking::none ? OnMarking::along : found);
   };
   for (const auto& line : m.lines) {
-    const Eigen::Vector2d a = line.a.vec(), b = line.b.vec();
-    const double length = (b - a).norm();
-    if (length < 1.0) continue;
-    const Eigen::Vector2d dir = (b - a) / length;
-    const double t = std::clamp(dir.dot(p - a), -extend_mm, length + extend_mm);
-    if ((a + t * dir - p).norm() < tolerance_mm) add(dir);
+    const core::Segment2<core::RobotFrame> seen{line.a, line.b};
+    if (seen.length() < 1.0) continue;
+    const Eigen::Vector2d dir = seen.direction();
+    const core::Segment2<core::RobotFrame> extended{seen.a - extend_mm * dir, seen.b + extend_mm * dir};
+    if (extended.distance_to(p) < tolerance_mm) add(dir);
   }
   if (m.circle_centre) {
     const Eigen::Vector2d radial = p - *m.circle_centre;
@@ -290,8 +289,8 @@ std::optional<int> lowest_robot_row(int u, int foot_v, int top_v, const core::Ca
     if (!skip && markings) {
       const auto here = camera.pixel_to_ground(u, v + 0.5), below = camera.pixel_to_ground(u, v + 1.5);
       // Far away one pixel is many millimetres of ground.
-      const OnMarking on = here && below ? on_marking(*markings, here->vec(),
-                                                      params.robots.on_marking_mm + (below->vec() - here->vec()).norm())
+      const OnMarking on = here && below ? on_marking(*markings, *here,
+                                                      params.robots.on_marking_mm + core::distance(*below, *here))
                                          : OnMarking::none;
       if (on == OnMarking::along && at_bottom) return std::nullopt;
       skip = on == OnMarking::crossing;

@@ -1,6 +1,7 @@
 #include "slat/perception/localization/localizer.hpp"
 
 #include "slat/core/angle.hpp"
+#include "slat/core/chi_square.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -151,12 +152,11 @@ bool Localizer::restart_unless_there(StartSituation situation, core::Nanoseconds
   const auto& ekf = best().ekf;
   const core::RobotPose own = ekf.robot_pose(0);
   const Eigen::Matrix3d own_covariance = ekf.robot_covariance(0);
-  constexpr double kChiSquare3Dof99 = 11.345;
   for (const auto& g : guesses) {
     const Eigen::Vector3d error(own.x() - g.pose.x(), own.y() - g.pose.y(),
                                 core::normalize_angle(own.theta() - g.pose.theta()));
     const Eigen::LDLT<Eigen::Matrix3d> ldlt(own_covariance + g.covariance);
-    if (ldlt.info() == Eigen::Success && error.dot(ldlt.solve(error)) <= kChiSquare3Dof99) return false;
+    if (ldlt.info() == Eigen::Success && error.dot(ldlt.solve(error)) <= core::kChiSquare3Dof99) return false;
   }
   reset(guesses, stamp, false);
   return true;

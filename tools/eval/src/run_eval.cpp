@@ -1,5 +1,7 @@
 #include "slat/eval/run_eval.hpp"
 
+#include "slat/core/chi_square.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -19,7 +21,6 @@ namespace {
 
 constexpr double kTrackMatchMm = 1000;
 constexpr double kBallRecentS = 1.0;
-constexpr double kChiSquare3Dof99 = 11.345;
 
 std::vector<nlohmann::json> read_jsonl(const fs::path& file) {
   std::ifstream in(file);
@@ -192,7 +193,7 @@ RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignmen
     const auto n = static_cast<double>(nees.size());
     r.nees_mean = std::accumulate(nees.begin(), nees.end(), 0.0) / n;
     r.nees_within_99 = static_cast<double>(std::count_if(nees.begin(), nees.end(),
-                                                         [](double x) { return x <= kChiSquare3Dof99; })) / n;
+                                                         [](double x) { return x <= core::kChiSquare3Dof99; })) / n;
   }
   return r;
 }
