@@ -23,7 +23,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -223,9 +222,7 @@ nlohmann::json localize(const Frame& f, const Detections& d, const std::string& 
   return out;
 }
 
-/// The centre circle's robot-relative distance in one pose's upper image
-/// with the upper camera pitched by correction (rad) more than configured:
-/// the detected circle nearest the expected distance, or nullopt.
+/// One pose of the real dataset, for --calibrate-pitch.
 struct RealPose {
   int n = 0;
   pre::RealRecord record;
@@ -234,6 +231,9 @@ struct RealPose {
   double circle_distance_mm = 0;  // where the dataset says the robot stood: |position|
 };
 
+/// The centre circle's robot-relative distance in one pose's upper image
+/// with the upper camera pitched by correction (rad) more than configured:
+/// the detected circle nearest the expected distance, or nullopt.
 std::optional<double> circle_distance(const RealPose& pose, core::CameraConfig cameras, double correction,
                                       pre::Preprocessor& preprocessor, const det::DetectionParams& params,
                                       Detections& detections) {
@@ -279,7 +279,9 @@ nlohmann::json calibrate_pitch(const std::filesystem::path& dir, const std::stri
   for (int n = 1; n <= 5; ++n) {
     const auto pose_dir = dir / ("pose" + std::to_string(n));
     const cv::Mat bgr = cv::imread((pose_dir / "imagetop.jpg").string(), cv::IMREAD_COLOR);
-    if (bgr.empty()) throw std::runtime_error((pose_dir / "imagetop.jpg").string() + ": cannot read the image");
+    if (bgr.empty() || bgr.cols % 2 != 0) {
+      throw std::runtime_error((pose_dir / "imagetop.jpg").string() + ": cannot read an even-width image");
+    }
     RealPose p{n, pre::read_real_record(pose_dir / "record.csv"), std::vector<std::uint8_t>(render::yuyv_size(bgr.cols, bgr.rows)),
                bgr.cols, bgr.rows, pre::read_real_position(pose_dir / "optitrack.csv").vec().norm()};
     render::bgr_to_yuyv(bgr, p.yuyv);
@@ -317,6 +319,8 @@ nlohmann::json calibrate_pitch(const std::filesystem::path& dir, const std::stri
   };
   const auto zero = static_cast<std::size_t>(std::lround(-kFromDeg / kStepDeg));
   const std::size_t all = best_step(-1);
+  const bool any_circle = std::any_of(error[all].begin(), error[all].end(), [](const auto& e) { return e.has_value(); });
+  if (!any_circle) throw std::runtime_error("no pose shows the centre circle at any correction: no calibration");
   const auto mm = [&](std::size_t k, std::size_t i) {
     return error[k][i] ? nlohmann::json(std::round(poses[i].circle_distance_mm * (1.0 + *error[k][i]))) : nlohmann::json(nullptr);
   };

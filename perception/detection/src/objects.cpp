@@ -296,6 +296,8 @@ std::optional<int> lowest_robot_row(int u, int foot_v, int top_v, const core::Ca
       skip = on == OnMarking::crossing;
       if (!skip) at_bottom = false;
     }
+    // Carpet again: what was seen below was noise, not what the column stands on.
+    if (internal::is_field(image.at(u, v), params.color)) at_bottom = true;
     run = skip ? 0 : run + 1;
     if (run == 2) return v + 1;
   }
@@ -571,9 +573,11 @@ void detect_objects(const MovingObjectCandidates& candidates, const core::Camera
 }
 
 std::string_view robot_rejection(const MovingObjectCandidate& candidate, const core::CameraModel& camera,
-                                 const YuyvView& image, const DetectionParams& params) {
+                                 const YuyvView& image, const Detections& field_features,
+                                 const DetectionParams& params) {
   std::string_view why;
-  return robot_from(candidate, camera, image, Markings{}, params, &why) ? std::string_view{} : why;
+  return robot_from(candidate, camera, image, markings_of(field_features, params), params, &why) ? std::string_view{}
+                                                                                                  : why;
 }
 
 void detect(const LineCandidates& lines, const MovingObjectCandidates& objects, const core::CameraModel& camera,

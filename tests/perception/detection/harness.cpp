@@ -329,6 +329,7 @@ void Scores::add(const Frame& f, const Detections& det) {
   // over every robot in the picture (a detection of a robot that does not
   // count, its feet out of view say, is not another robot's).
   std::vector<const DetectedRobot*> assigned(f.truth.robots.size(), nullptr);
+  std::vector<char> detection_used(det.robot_count, 0);
   {
     struct Pair {
       double distance;
@@ -343,7 +344,6 @@ void Scores::add(const Frame& f, const Detections& det) {
       }
     }
     std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.distance < b.distance; });
-    std::vector<char> detection_used(det.robot_count, 0);
     for (const auto& pair : pairs) {
       if (assigned[pair.truth] || detection_used[pair.detection]) continue;
       assigned[pair.truth] = &det.robots[pair.detection];
@@ -377,10 +377,9 @@ void Scores::add(const Frame& f, const Detections& det) {
     const Eigen::Vector2d p = det.robots[i].position.vec();
     if (p.norm() > 4000.0) continue;
     ++robot_detections;
-    const bool real = std::any_of(f.truth.robots.begin(), f.truth.robots.end(), [&](const auto& r) {
-      const Eigen::Vector2d g = f.to_robot(r.ground_point).vec();
-      return (g - p).norm() < 150.0 + 0.25 * g.norm();
-    });
+    // True: the detection of a robot in the picture; a second detection of
+    // the same robot counts as false.
+    const bool real = detection_used[i] != 0;
     robot_true_detections += real ? 1 : 0;
     if (!real && std::getenv("DETDBG")) {
       std::fprintf(stderr, "FP robot box %d %d %d %d at %.0f %.0f\n", det.robots[i].u0, det.robots[i].v0,

@@ -60,7 +60,7 @@ void debug_image(const test::Frame& frame, const preprocessing::Preprocessor& pr
     const auto& c = candidates.objects.candidates[i];
     std::fprintf(stderr, "  candidate %u box %d %d %d %d cuts %d white %.2f black %.2f: %s\n", i, c.u0, c.v0, c.u1,
                  c.v1, c.cuts_boundary, static_cast<double>(c.white_share), static_cast<double>(c.black_share),
-                 std::string(robot_rejection(c, frame.camera, frame.view(), params)).c_str());
+                 std::string(robot_rejection(c, frame.camera, frame.view(), det, params)).c_str());
   }
   cv::Mat both;
   cv::hconcat(bgr, cls, both);

@@ -133,6 +133,11 @@ TEST(ColorTable, ClassifiesTheRenderersColours) {
   EXPECT_EQ(cls(o.floor), ColorClass::other);
   EXPECT_EQ(cls(o.robot_joints), ColorClass::other);
   for (const auto& j : o.jerseys) EXPECT_EQ(cls(j), ColorClass::other);
+  // Dark and nearly neutral, inside the field's (U, V) box: a curtain
+  // beyond the real carpet, not carpet (field.chroma_min; black here).
+  EXPECT_NE(table().classify(45, 120, 124), ColorClass::field);
+  EXPECT_NE(table().classify(120, 120, 124), ColorClass::field);
+  EXPECT_EQ(table().classify(45, 108, 112), ColorClass::field);
 }
 
 TEST(ColorTable, LoaderNamesFileLineAndKey) {
@@ -164,9 +169,11 @@ TEST(ColorTable, YamlRoundTrip) {
   pre::ColorThresholds t;
   t.field_u = {70, 110};
   t.white_y_min = 170;
+  t.field_chroma_min = 12;
   const pre::ColorTable back = pre::ColorTable::from_config(core::ConfigNode::parse(pre::to_yaml(t), "rt.yaml"));
   EXPECT_EQ(back.thresholds().field_u.lo, 70);
   EXPECT_EQ(back.thresholds().white_y_min, 170);
+  EXPECT_EQ(back.thresholds().field_chroma_min, 12);
 }
 
 TEST(ColorTable, AutoCalibrationFindsTheCarpetOfARender) {

@@ -45,10 +45,12 @@ void detect_objects(const MovingObjectCandidates& candidates, const core::Camera
                     const YuyvView& image, const DetectionParams& params, Detections& out);
 
 /// Why detect_objects makes no robot of the candidate (before it checks
-/// for duplicates, balls and goal posts), or empty if it makes one. For
-/// tools and tests.
+/// for duplicates, balls and goal posts), or empty if it makes one;
+/// field_features are the frame's lines and circle (detect_field_features),
+/// which detect_objects looks for the feet above. For tools and tests.
 std::string_view robot_rejection(const MovingObjectCandidate& candidate, const core::CameraModel& camera,
-                                 const YuyvView& image, const DetectionParams& params);
+                                 const YuyvView& image, const Detections& field_features,
+                                 const DetectionParams& params);
 
 /// Everything: out is cleared first.
 void detect(const LineCandidates& lines, const MovingObjectCandidates& objects,
