@@ -1,5 +1,6 @@
 #include "slat/perception/keyframe/gate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -34,6 +35,12 @@ GateScore entropy_score(const KeyframeReference& keyframe, const GateFrame& curr
   score.h_so = score.stationary.entropy;
   score.lambda = weighting(score.odometry_since_keyframe, has_moving, params.still);
   score.utility = (1.0 - score.lambda) * score.h_mo + score.lambda * score.h_so;  // eq. 3.1
+  // Our addition: with a moving candidate in view the mean of the terms
+  // cannot exceed 0.5 + H_MO / 2, so above tau 0.5 a robot standing in the
+  // view hides that every line in it changed. H_SO alone is then enough.
+  if (params.stationary_term_alone && score.lambda > 0 && score.lambda < 1) {
+    score.utility = std::max(score.utility, score.h_so);
+  }
   score.threshold = threshold_for(params.threshold, has_moving);
   score.keyframe = score.utility > score.threshold;
   return score;

@@ -57,12 +57,41 @@ TEST(Gate, EquationThreeOneCombinesTheTerms) {
   // The robot turned a little: lambda 0.5 with a moving candidate.
   const auto turned_lines = a_line(2100);
   const auto current = frame_of(robot, turned_lines, OdometryPose(0, 0, 0.01));
-  const auto s = entropy_score(keyframe, current, {});
+  EntropyGateParams thesis;
+  thesis.stationary_term_alone = false;
+  const auto s = entropy_score(keyframe, current, thesis);
   EXPECT_EQ(s.lambda, 0.5);
   EXPECT_NEAR(s.h_mo, 1.0, 1e-12);  // a new robot
   EXPECT_NEAR(s.utility, 0.5 * s.h_mo + 0.5 * s.h_so, 1e-12);
   EXPECT_EQ(s.threshold, 0.6);
   EXPECT_EQ(s.keyframe, s.utility > 0.6);
+}
+
+// Eq. 3.1's mean of the terms cannot exceed 0.5 + H_MO / 2 with a moving
+// candidate in view: above tau 0.5, a robot standing in the view hides that
+// every line in it changed. Our stationary_term_alone makes such a frame a
+// keyframe.
+TEST(Gate, LinesThatAllChangedMakeAKeyframeWithARobotInView) {
+  const std::vector<RobotPoint> robot{{1500, 300}};
+  const GateContent keyframe{robot, a_line(2000), OdometryPose{}};
+  std::vector<RobotPoint> other;  // the head turned: other lines, the same robot
+  for (double x = 500; x <= 2500; x += 20) other.emplace_back(x, -600);
+  const auto current = frame_of(robot, other, OdometryPose(0, 0, 0.01));
+  EntropyGateParams thesis;
+  thesis.stationary_term_alone = false;
+  const auto mean = entropy_score(keyframe, current, thesis);
+  EXPECT_EQ(mean.lambda, 0.5);
+  EXPECT_LT(mean.h_mo, 0.1);  // the robot is where it was
+  EXPECT_GT(mean.h_so, 0.9);  // the lines are not
+  EXPECT_LT(mean.utility, 0.6);
+  EXPECT_FALSE(mean.keyframe);
+  const auto alone = entropy_score(keyframe, current, EntropyGateParams{});
+  EXPECT_EQ(alone.utility, alone.h_so);
+  EXPECT_TRUE(alone.keyframe);
+  // Neither term above tau: the mean stays what decides.
+  const auto same = entropy_score(keyframe, frame_of(robot, a_line(2000), OdometryPose(0, 0, 0.01)), {});
+  EXPECT_FALSE(same.keyframe);
+  EXPECT_NEAR(same.utility, 0.5 * same.h_mo + 0.5 * same.h_so, 1e-12);
 }
 
 TEST(Gate, FirstFrameIsAKeyframeAndAStillViewIsNot) {
@@ -122,6 +151,9 @@ TEST(GateParams, LoadsTheShippedConfig) {
   EXPECT_EQ(p.entropy.moving.max_speed_mm_s, 300);
   EXPECT_EQ(p.entropy.moving.predicted_range_mm, 900);
   EXPECT_FALSE(p.entropy.threshold.adaptive);
+  EXPECT_TRUE(p.entropy.stationary_term_alone);
+  EXPECT_FALSE(parse_gate_params(core::ConfigNode::parse("entropy:\n  stationary_term_alone: false\n", "k.yaml"))
+                   .entropy.stationary_term_alone);
 }
 
 TEST(GateParams, ReadsAdaptiveAndRefusesBadValues) {

@@ -37,6 +37,10 @@ struct EntropyGateParams {
   /// frames after the last one (ORB-SLAM's rule), so that localization does
   /// not predict from odometry alone for seconds while the view stays alike.
   int max_frames_between = 0;
+  /// Our addition: with moving-object candidates in view (lambda = 0.5), a
+  /// keyframe also when H_SO alone exceeds the threshold (false: eq. 3.1's
+  /// weighted mean only, as the thesis has it).
+  bool stationary_term_alone = true;
 };
 
 /// Baseline: grey-level histogram entropy (thesis §4, Figures 4.1-4.2); a
