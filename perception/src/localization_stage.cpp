@@ -60,11 +60,13 @@ void LocalizationStage::frame(core::Nanoseconds stamp,
 
 void LocalizationStage::keyframe(core::Nanoseconds stamp, const Detections& detections,
                                  const localization::ViewCone& view) {
+  if (penalised_) return;
   localizer_.update_keyframe(stamp, detections, view);
 }
 
 void LocalizationStage::publish(core::Nanoseconds stamp) {
   world_ = localizer_.world_model();
+  if (penalised_) world_.own.valid = 0;
   world_out_.write(world_, stamp);
 }
 
@@ -110,6 +112,7 @@ void LocalizationStage::follow_game_state(core::Nanoseconds stamp) {
   if (last_penalty_ != 0 && penalty == 0) restart = localization::StartSituation::penalty_return;
   last_game_state_ = gc.state;
   last_penalty_ = penalty;
+  penalised_ = penalty != 0;
   if (!restart) return;
   const char* why = *restart == localization::StartSituation::penalty_return ? "back from a penalty"
                     : *restart == localization::StartSituation::ready_sidelines ? "READY: the sidelines"

@@ -10,6 +10,11 @@
 // in the thesis's experiments), else from the game state (SPL rules): the
 // sidelines in INITIAL and READY, the kick-off position after a manual
 // placement in SET, a sideline after a penalty.
+//
+// While the robot is penalised a referee carries it off the field, at a time
+// no one tells it: its own pose is published as unknown (own.valid = 0), and
+// keyframes do not update the filter (they would be taken from wherever it
+// stands); at the end of the penalty it restarts at a sideline.
 #include <optional>
 
 #include "slat/core/field.hpp"
@@ -60,6 +65,7 @@ class LocalizationStage {
   std::uint64_t teammates_seen_ = 0;
   std::uint8_t last_game_state_ = 255;
   std::uint8_t last_penalty_ = 0;
+  bool penalised_ = false;
   WorldModel world_{};
   shm::EntryWriter<WorldModel> world_out_;
 };

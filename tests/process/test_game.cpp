@@ -137,5 +137,17 @@ TEST(Game, ReadySetPlayingKickAndPenaltyAsTheGameControllerSays) {
   const auto taken_off = truth_at(truth[3], kPenaltyTeleport_s + 0.1);
   EXPECT_LT(distance(truth_at(truth[3], kPenaltyEnds_s - 0.1), taken_off.x_mm, taken_off.y_mm), 5.0);
   EXPECT_NE(at(said[3], kPenaltyEnds_s + 1.5)->state, "penalised");
+
+  // While penalised its own pose is unknown (the referee carries it at a
+  // time no one tells it): none is published. Back on the field it starts
+  // again from a sideline, and finds which one.
+  const auto estimate = eval::read_tum(out / "estimate" / "robot_1_3.tum");
+  int published_while_penalised = 0;
+  for (const auto& p : estimate) published_while_penalised += p.t_s > kPenaltyStarts_s + 0.1 && p.t_s < kPenaltyEnds_s - 0.1;
+  EXPECT_EQ(published_while_penalised, 0);
+  const double back_s = kPenaltyEnds_s + 1.5;
+  const auto believed = eval::pose_at(estimate, back_s);
+  ASSERT_TRUE(believed) << "no estimate at " << back_s << " s";
+  EXPECT_LT(distance(truth_at(truth[3], back_s), believed->x_mm, believed->y_mm), 300.0);
   fs::remove_all(out);
 }
