@@ -38,9 +38,9 @@ LocalizationStage::LocalizationStage(runtime::Context& ctx, shm::BoardWriter& bo
   world_out_ = board.latest<WorldModel>("world");
 }
 
-void LocalizationStage::frame(core::Nanoseconds stamp,
+bool LocalizationStage::frame(core::Nanoseconds stamp,
                               const core::Pose2D<core::OdometryFrame, core::RobotFrame>& odometry) {
-  follow_game_state(stamp);
+  const bool restarted = follow_game_state(stamp);
   if (!started_) {
     if (start_) {
       const double s = start_params_.known_start_sigma_mm;
@@ -56,6 +56,7 @@ void LocalizationStage::frame(core::Nanoseconds stamp,
   last_odometry_ = odometry;
   localizer_.predict(stamp, moved);
   read_teammates();
+  return restarted;
 }
 
 void LocalizationStage::keyframe(core::Nanoseconds stamp, const Detections& detections,
@@ -97,10 +98,10 @@ void LocalizationStage::read_teammates() {
 /// Restarts where the SPL rules put the robot: READY after INITIAL (the
 /// sidelines), SET without READY (a manual placement: the kick-off
 /// position), and the end of the robot's own penalty (a sideline).
-void LocalizationStage::follow_game_state(core::Nanoseconds stamp) {
-  if (!open_team_board()) return;
+bool LocalizationStage::follow_game_state(core::Nanoseconds stamp) {
+  if (!open_team_board()) return false;
   const auto game = game_in_.read();
-  if (!game || !game->value.valid) return;
+  if (!game || !game->value.valid) return false;
   const auto& gc = game->value;
   const auto player = static_cast<std::size_t>(ctx_.options().player);
   const std::uint8_t penalty =
@@ -113,20 +114,23 @@ void LocalizationStage::follow_game_state(core::Nanoseconds stamp) {
   last_game_state_ = gc.state;
   last_penalty_ = penalty;
   penalised_ = penalty != 0;
-  if (!restart) return;
+  if (!restart) return false;
   const char* why = *restart == localization::StartSituation::penalty_return ? "back from a penalty"
                     : *restart == localization::StartSituation::ready_sidelines ? "READY: the sidelines"
                                                                                 : "SET: the kick-off position";
   try {
-    if (localizer_.restart_unless_there(*restart, stamp)) {
+    const bool restarted = localizer_.restart_unless_there(*restart, stamp);
+    if (restarted) {
       spdlog::info("localization restarts from the game state ({})", why);
     } else {
       spdlog::info("localization keeps its estimate: it agrees with the game state ({})", why);
     }
     started_ = true;
+    return restarted;
   } catch (const std::invalid_argument& e) {
     spdlog::warn("localization keeps its estimate: {}", e.what());
   }
+  return false;
 }
 
 }  // namespace slat::perception

@@ -36,7 +36,9 @@ class LocalizationStage {
   LocalizationStage& operator=(const LocalizationStage&) = delete;
 
   /// Every frame: odometry prediction, then the teammates' new messages.
-  void frame(core::Nanoseconds stamp, const core::Pose2D<core::OdometryFrame, core::RobotFrame>& odometry);
+  /// True when it restarted from the game state: the robot was placed, and
+  /// what it sees now is new to the filter.
+  bool frame(core::Nanoseconds stamp, const core::Pose2D<core::OdometryFrame, core::RobotFrame>& odometry);
   /// A keyframe's measurement update (after frame() of the same stamp).
   void keyframe(core::Nanoseconds stamp, const Detections& detections, const localization::ViewCone& view);
   /// Writes the world model of the latest frame to the board.
@@ -47,7 +49,8 @@ class LocalizationStage {
   localization::ViewCone default_view() const { return localizer_.default_view(); }
 
  private:
-  void follow_game_state(core::Nanoseconds stamp);
+  /// True when it restarted.
+  bool follow_game_state(core::Nanoseconds stamp);
   void read_teammates();
   bool open_team_board();
 

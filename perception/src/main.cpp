@@ -173,7 +173,9 @@ class Pipeline {
     timing.preprocessing_ms = ms_since(preprocessing_start);
 
     const auto prediction_start = std::chrono::steady_clock::now();
-    localization_.frame(image.stamp_ns, body->odometry);
+    // A restart from the game state: the robot was placed, so this frame is
+    // a keyframe whatever the odometry says (it stood still while carried).
+    if (localization_.frame(image.stamp_ns, body->odometry)) gate_->restart();
     timing.localization_ms = ms_since(prediction_start);
 
     const auto gate_start = std::chrono::steady_clock::now();

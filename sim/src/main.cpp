@@ -453,7 +453,10 @@ class Simulation {
       const auto& k = w.tracks[i];
       tracks.push_back({{"id", k.id},
                         {"team", k.team},
-                        {"position", point(k.position)}});
+                        {"position", point(k.position)},
+                        {"velocity", {std::round(flip * k.vx), std::round(flip * k.vy)}},
+                        {"moving_probability", std::round(k.moving_probability * 100) / 100},
+                        {"age_s", std::round(core::to_seconds(w.stamp_ns - k.last_seen_ns) * 1000) / 1000}});
     }
     if (w.ball.valid) {
       record["ball"] = {{"position", point(w.ball.position)},

@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -145,9 +147,19 @@ TEST(Game, ReadySetPlayingKickAndPenaltyAsTheGameControllerSays) {
   int published_while_penalised = 0;
   for (const auto& p : estimate) published_while_penalised += p.t_s > kPenaltyStarts_s + 0.1 && p.t_s < kPenaltyEnds_s - 0.1;
   EXPECT_EQ(published_while_penalised, 0);
-  const double back_s = kPenaltyEnds_s + 1.5;
-  const auto believed = eval::pose_at(estimate, back_s);
-  ASSERT_TRUE(believed) << "no estimate at " << back_s << " s";
-  EXPECT_LT(distance(truth_at(truth[3], back_s), believed->x_mm, believed->y_mm), 300.0);
+  // Its first frame back is a keyframe, though it was carried standing
+  // still: the sideline it stands at is found at once.
+  std::ifstream world(out / "estimate" / "world_1_3.jsonl");
+  std::optional<nlohmann::json> first_back;
+  for (std::string line; std::getline(world, line) && !first_back;) {
+    auto j = nlohmann::json::parse(line);
+    if (j["t"].get<double>() > kPenaltyStarts_s + 0.1) first_back = std::move(j);
+  }
+  ASSERT_TRUE(first_back) << "no estimate after the penalty";
+  const double back_s = (*first_back)["t"].get<double>();
+  EXPECT_GT(back_s, kPenaltyEnds_s - 0.1);
+  EXPECT_EQ((*first_back)["keyframe"], 1);
+  const auto& own = (*first_back)["own"];
+  EXPECT_LT(distance(truth_at(truth[3], back_s), own[0].get<double>(), own[1].get<double>()), 300.0) << "at " << back_s;
   fs::remove_all(out);
 }

@@ -79,6 +79,11 @@ class EntropyGate final : public FrameGate {
     return score;
   }
 
+  void restart() override {
+    reference_.reset();
+    frames_since_ = 0;
+  }
+
  private:
   EntropyGateParams params_;
   std::optional<KeyframeReference> reference_;

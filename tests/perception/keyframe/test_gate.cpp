@@ -115,6 +115,26 @@ TEST(Gate, FirstFrameIsAKeyframeAndAStillViewIsNot) {
   EXPECT_FALSE(gate->decide(frame_of(two, lines)).keyframe);
 }
 
+// A referee carried the robot: localization restarts, and the gate takes the
+// next frame whatever it shows (the odometry says the robot stood still).
+TEST(Gate, ARestartMakesTheNextFrameAKeyframe) {
+  const auto lines = a_line(2000);
+  auto entropy = make_gate({});
+  GateParams every_third;
+  every_third.method = GateMethod::fixed_rate;
+  every_third.fixed_rate.every = 3;
+  auto fixed = make_gate(every_third);
+  for (auto* gate : {entropy.get(), fixed.get()}) {
+    EXPECT_TRUE(gate->decide(frame_of({}, lines)).keyframe);
+    EXPECT_FALSE(gate->decide(frame_of({}, lines)).keyframe);
+    gate->restart();
+    const auto s = gate->decide(frame_of({}, lines));
+    EXPECT_TRUE(s.keyframe);
+    EXPECT_EQ(s.frames_since_keyframe, 0);
+    EXPECT_FALSE(gate->decide(frame_of({}, lines)).keyframe);  // and the reference again
+  }
+}
+
 TEST(Gate, AtMostMaxFramesBetweenKeyframesWhenAsked) {
   GateParams params;
   params.entropy.max_frames_between = 5;

@@ -18,6 +18,7 @@ class HistogramGate final : public FrameGate {
  public:
   explicit HistogramGate(const HistogramGateParams& params) : params_(params) {}
   GateScore decide(const GateFrame& frame) override;
+  void restart() override { keyframe_entropy_.reset(); }
   bool needs_image() const override { return true; }
 
  private:
@@ -33,6 +34,7 @@ class OrbGate final : public FrameGate {
  public:
   explicit OrbGate(const OrbGateParams& params);
   GateScore decide(const GateFrame& frame) override;
+  void restart() override { keyframe_descriptors_.reset(); }
   bool needs_image() const override { return true; }
   /// Share of the keyframe's descriptors matched by the frame's.
   double tracked_share(const cv::Mat& frame_descriptors) const;
@@ -50,6 +52,7 @@ class FixedRateGate final : public FrameGate {
  public:
   explicit FixedRateGate(const FixedRateGateParams& params) : params_(params) {}
   GateScore decide(const GateFrame& frame) override;
+  void restart() override { frames_since_ = -1; }
 
  private:
   FixedRateGateParams params_;

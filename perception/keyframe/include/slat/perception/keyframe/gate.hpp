@@ -88,6 +88,10 @@ class FrameGate {
   virtual ~FrameGate() = default;
   /// Scores the frame against the reference; a keyframe becomes the new one.
   virtual GateScore decide(const GateFrame& frame) = 0;
+  /// Forgets the reference: the next frame is a keyframe, as the first is.
+  /// For a robot that was carried (a referee's placement): what it sees is
+  /// new to localization, though its odometry says it stood still.
+  virtual void restart() = 0;
   /// Whether the gate reads GateFrame::grey.
   virtual bool needs_image() const { return false; }
 };
