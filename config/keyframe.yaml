@@ -14,7 +14,7 @@ entropy:
   min_line_points: 3       # fewer line points count as none
   max_line_range_mm: 3500  # our addition: line points further away are left out of both frames (0: none, the thesis)
   symmetric_error: true    # our addition: E over both directions (keyframe's points against the current's too); false: the thesis's one-way E
-  stationary_term_alone: true  # our addition: with moving candidates in view, H_SO above tau alone makes a keyframe too (false: eq. 3.1's mean only)
+  stationary_term_alone: false  # our addition: with moving candidates in view, H_SO above tau alone makes a keyframe too (false: eq. 3.1's mean only; see params.hpp for what it measured)
   max_frames_between: 0    # our addition: a keyframe at the latest after this many frames (0: off, the thesis's gate)
   icp:
     max_iterations: 20

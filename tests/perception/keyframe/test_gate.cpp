@@ -69,8 +69,8 @@ TEST(Gate, EquationThreeOneCombinesTheTerms) {
 
 // Eq. 3.1's mean of the terms cannot exceed 0.5 + H_MO / 2 with a moving
 // candidate in view: above tau 0.5, a robot standing in the view hides that
-// every line in it changed. Our stationary_term_alone makes such a frame a
-// keyframe.
+// every line in it changed. Our stationary_term_alone (off by default) makes
+// such a frame a keyframe.
 TEST(Gate, LinesThatAllChangedMakeAKeyframeWithARobotInView) {
   const std::vector<RobotPoint> robot{{1500, 300}};
   const GateContent keyframe{robot, a_line(2000), OdometryPose{}};
@@ -85,11 +85,13 @@ TEST(Gate, LinesThatAllChangedMakeAKeyframeWithARobotInView) {
   EXPECT_GT(mean.h_so, 0.9);  // the lines are not
   EXPECT_LT(mean.utility, 0.6);
   EXPECT_FALSE(mean.keyframe);
-  const auto alone = entropy_score(keyframe, current, EntropyGateParams{});
+  EntropyGateParams ours;
+  ours.stationary_term_alone = true;
+  const auto alone = entropy_score(keyframe, current, ours);
   EXPECT_EQ(alone.utility, alone.h_so);
   EXPECT_TRUE(alone.keyframe);
   // Neither term above tau: the mean stays what decides.
-  const auto same = entropy_score(keyframe, frame_of(robot, a_line(2000), OdometryPose(0, 0, 0.01)), {});
+  const auto same = entropy_score(keyframe, frame_of(robot, a_line(2000), OdometryPose(0, 0, 0.01)), ours);
   EXPECT_FALSE(same.keyframe);
   EXPECT_NEAR(same.utility, 0.5 * same.h_mo + 0.5 * same.h_so, 1e-12);
 }
@@ -171,9 +173,9 @@ TEST(GateParams, LoadsTheShippedConfig) {
   EXPECT_EQ(p.entropy.moving.max_speed_mm_s, 300);
   EXPECT_EQ(p.entropy.moving.predicted_range_mm, 900);
   EXPECT_FALSE(p.entropy.threshold.adaptive);
-  EXPECT_TRUE(p.entropy.stationary_term_alone);
-  EXPECT_FALSE(parse_gate_params(core::ConfigNode::parse("entropy:\n  stationary_term_alone: false\n", "k.yaml"))
-                   .entropy.stationary_term_alone);
+  EXPECT_FALSE(p.entropy.stationary_term_alone);
+  EXPECT_TRUE(parse_gate_params(core::ConfigNode::parse("entropy:\n  stationary_term_alone: true\n", "k.yaml"))
+                  .entropy.stationary_term_alone);
 }
 
 TEST(GateParams, ReadsAdaptiveAndRefusesBadValues) {

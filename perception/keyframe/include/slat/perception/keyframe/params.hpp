@@ -37,10 +37,15 @@ struct EntropyGateParams {
   /// frames after the last one (ORB-SLAM's rule), so that localization does
   /// not predict from odometry alone for seconds while the view stays alike.
   int max_frames_between = 0;
-  /// Our addition: with moving-object candidates in view (lambda = 0.5), a
-  /// keyframe also when H_SO alone exceeds the threshold (false: eq. 3.1's
-  /// weighted mean only, as the thesis has it).
-  bool stationary_term_alone = true;
+  /// Our addition, off by default: with moving-object candidates in view
+  /// (lambda = 0.5), a keyframe also when H_SO alone exceeds the threshold
+  /// (false: eq. 3.1's weighted mean only, as the thesis has it). Eq. 3.1's
+  /// mean cannot exceed 0.5 + H_MO / 2 there, so above tau 0.5 a robot in
+  /// view hides that the lines changed. On: more keyframes (three-robot run
+  /// at tau 0.6: 27-31 % instead of 19-25 %), about the same own-pose error
+  /// at the same share, and the walking opponent of Figure 5.1(b) tracked
+  /// worse (263 mm against 247).
+  bool stationary_term_alone = false;
 };
 
 /// Baseline: grey-level histogram entropy (thesis §4, Figures 4.1-4.2); a
