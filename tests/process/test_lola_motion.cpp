@@ -7,6 +7,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "slat/behavior/board.hpp"
@@ -74,12 +75,16 @@ class LolaRig {
   std::optional<motion::MotionStatus> status() { return read<motion::MotionStatus>("status"); }
   std::optional<motion::MotionState> state() { return read<motion::MotionState>("state"); }
 
+  /// The emulator's record so far. It is still writing: a last line without
+  /// its newline is not complete yet, and is left for the next read.
   std::vector<nlohmann::json> recorded() const {
     std::vector<nlohmann::json> lines;
     std::ifstream in(record_);
-    std::string line;
-    while (std::getline(in, line)) {
-      if (!line.empty()) lines.push_back(nlohmann::json::parse(line));
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::size_t begin = 0;
+    for (std::size_t end = text.find('\n'); end != std::string::npos; end = text.find('\n', begin)) {
+      if (end > begin) lines.push_back(nlohmann::json::parse(text.substr(begin, end - begin)));
+      begin = end + 1;
     }
     return lines;
   }
