@@ -68,6 +68,10 @@ void LocalizationStage::keyframe(core::Nanoseconds stamp, const Detections& dete
 void LocalizationStage::publish(core::Nanoseconds stamp) {
   world_ = localizer_.world_model();
   if (penalised_) world_.own.valid = 0;
+  // A penalised teammate is carried off too: where we last had it says nothing.
+  for (std::size_t i = 0; i < world_.teammates.size(); ++i) {
+    if (penalised_mates_[i]) world_.teammates[i].valid = 0;
+  }
   world_out_.write(world_, stamp);
 }
 
@@ -114,23 +118,24 @@ bool LocalizationStage::follow_game_state(core::Nanoseconds stamp) {
   last_game_state_ = gc.state;
   last_penalty_ = penalty;
   penalised_ = penalty != 0;
+  for (std::size_t i = 0; i < penalised_mates_.size(); ++i) {
+    penalised_mates_[i] = i < gc.own_team().players.size() && gc.own_team().players[i].penalty != 0;
+  }
   if (!restart) return false;
   const char* why = *restart == localization::StartSituation::penalty_return ? "back from a penalty"
                     : *restart == localization::StartSituation::ready_sidelines ? "READY: the sidelines"
                                                                                 : "SET: the kick-off position";
   try {
-    const bool restarted = localizer_.restart_unless_there(*restart, stamp);
-    if (restarted) {
+    if (localizer_.restart_unless_there(*restart, stamp)) {
       spdlog::info("localization restarts from the game state ({})", why);
     } else {
       spdlog::info("localization keeps its estimate: it agrees with the game state ({})", why);
     }
     started_ = true;
-    return restarted;
   } catch (const std::invalid_argument& e) {
     spdlog::warn("localization keeps its estimate: {}", e.what());
   }
-  return false;
+  return true;  // placed, whether or not the estimate had to move
 }
 
 }  // namespace slat::perception

@@ -14,7 +14,10 @@
 // While the robot is penalised a referee carries it off the field, at a time
 // no one tells it: its own pose is published as unknown (own.valid = 0), and
 // keyframes do not update the filter (they would be taken from wherever it
-// stands); at the end of the penalty it restarts at a sideline.
+// stands); at the end of the penalty it restarts at a sideline unless its
+// estimate is already there. A penalised teammate is published as unknown
+// for the same reason.
+#include <array>
 #include <optional>
 
 #include "slat/core/field.hpp"
@@ -36,8 +39,9 @@ class LocalizationStage {
   LocalizationStage& operator=(const LocalizationStage&) = delete;
 
   /// Every frame: odometry prediction, then the teammates' new messages.
-  /// True when it restarted from the game state: the robot was placed, and
-  /// what it sees now is new to the filter.
+  /// True when the game state says the robot was placed (READY, SET after a
+  /// manual placement, back from a penalty; the estimate restarts unless it
+  /// already agrees): what it sees now is new to the filter.
   bool frame(core::Nanoseconds stamp, const core::Pose2D<core::OdometryFrame, core::RobotFrame>& odometry);
   /// A keyframe's measurement update (after frame() of the same stamp).
   void keyframe(core::Nanoseconds stamp, const Detections& detections, const localization::ViewCone& view);
@@ -45,11 +49,14 @@ class LocalizationStage {
   void publish(core::Nanoseconds stamp);
 
   const WorldModel& world() const { return world_; }
+  /// The GameController's latest word: this robot is penalised (it stays
+  /// so if the GameController falls silent, as behavior's view does).
+  bool penalised() const { return penalised_; }
   /// The localizer's default view, for the caller to aim by its camera.
   localization::ViewCone default_view() const { return localizer_.default_view(); }
 
  private:
-  /// True when it restarted.
+  /// True when the robot was placed (see frame()).
   bool follow_game_state(core::Nanoseconds stamp);
   void read_teammates();
   bool open_team_board();
@@ -69,6 +76,7 @@ class LocalizationStage {
   std::uint8_t last_game_state_ = 255;
   std::uint8_t last_penalty_ = 0;
   bool penalised_ = false;
+  std::array<bool, WorldModel::kMaxTeammates> penalised_mates_{};  // index: player - 1
   WorldModel world_{};
   shm::EntryWriter<WorldModel> world_out_;
 };

@@ -173,9 +173,11 @@ class Pipeline {
     timing.preprocessing_ms = ms_since(preprocessing_start);
 
     const auto prediction_start = std::chrono::steady_clock::now();
-    // A restart from the game state: the robot was placed, so this frame is
-    // a keyframe whatever the odometry says (it stood still while carried).
-    if (localization_.frame(image.stamp_ns, body->odometry)) gate_->restart();
+    // The game state says the robot was placed: this frame is a keyframe
+    // whatever the odometry says (it stood still while carried), and stays
+    // pending until localization has had a keyframe.
+    if (localization_.frame(image.stamp_ns, body->odometry)) restart_gate_ = true;
+    if (restart_gate_) gate_->restart();
     timing.localization_ms = ms_since(prediction_start);
 
     const auto gate_start = std::chrono::steady_clock::now();
@@ -198,6 +200,7 @@ class Pipeline {
       const auto update_start = std::chrono::steady_clock::now();
       localization_.keyframe(image.stamp_ns, *detections_, view_of(*body, intrinsics));
       timing.localization_ms += ms_since(update_start);
+      restart_gate_ = false;
     }
     info.dropped = source_->dropped() + unusable_;
     timing.total_ms = ms_since(start);
@@ -210,7 +213,8 @@ class Pipeline {
     if (score.keyframe) {
       last_keyframe_number_ = image.frame_number;
       detections_out_.write(*detections_, image.stamp_ns);
-      write_team_message(*body, image.stamp_ns, score.utility);
+      // A penalised robot does not know where it stands: its measurements would mislead the team.
+      if (!localization_.penalised()) write_team_message(*body, image.stamp_ns, score.utility);
     }
     timing_out_.write(timing, image.stamp_ns);
     frame_out_.write(info, image.stamp_ns);  // last: readers take it as "this frame is complete"
@@ -304,6 +308,7 @@ class Pipeline {
   std::vector<perception::RobotPoint> gate_moving_, gate_lines_;
   cv::Mat grey_;
   perception::keyframe::GateFrame gate_frame_;  // the last frame the gate saw
+  bool restart_gate_ = false;                     // the robot was placed: the next keyframe is localization's
   std::uint64_t last_keyframe_number_ = 0;
   std::unique_ptr<perception::Detections> detections_;  // 10 KB: not on the stack
   perception::LocalizationStage localization_;

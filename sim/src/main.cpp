@@ -420,7 +420,7 @@ class Simulation {
   /// estimate/robot_T_P.tum.
   void record_world(StackRobot& s, double t, const perception::FrameInfo& frame) {  // t: this tick's sim time
     const auto world = s.world->read();
-    if (!world || world->info.stamp_ns != frame.stamp_ns || !world->value.own.valid) return;
+    if (!world || world->info.stamp_ns != frame.stamp_ns) return;
     const auto& w = world->value;
     t -= core::to_seconds(sim_now_ - frame.stamp_ns);  // the frame's own time, not this tick's
     // A robot localizes in its own team's field frame; team 2 plays the
@@ -432,18 +432,20 @@ class Simulation {
     const auto point = [&](const perception::FieldPoint& p) {
       return nlohmann::json{std::round(flip * p.x), std::round(flip * p.y)};
     };
-    s.estimate_tum->write(t, to_field(w.own.pose));
+    if (w.own.valid) s.estimate_tum->write(t, to_field(w.own.pose));  // unknown while penalised
     const auto pose = [&](const core::RobotPose& field_pose) {
       const auto p = to_field(field_pose);
       return nlohmann::json{std::round(p.x()), std::round(p.y()), std::round(p.theta() * 1e4) / 1e4};
     };
     nlohmann::json record{{"t", std::round(t * 1000) / 1000},
                           {"keyframe", frame.keyframe},
-                          {"own", pose(w.own.pose)},
-                          {"own_sigma_mm", std::round(std::sqrt(w.own.covariance[0] + w.own.covariance[4]))},
-                          {"own_covariance", own_covariance(w.own.covariance, flip)},
                           {"hypotheses", w.hypothesis_count},
                           {"nis_per_dof", w.statistics.last_keyframe_nis_per_dof}};
+    if (w.own.valid) {
+      record["own"] = pose(w.own.pose);
+      record["own_sigma_mm"] = std::round(std::sqrt(w.own.covariance[0] + w.own.covariance[4]));
+      record["own_covariance"] = own_covariance(w.own.covariance, flip);
+    }
     auto& mates = record["teammates"] = nlohmann::json::array();
     for (const auto& m : w.teammates) {
       if (m.valid) mates.push_back({{"player", m.player}, {"pose", pose(m.pose)}});
@@ -455,7 +457,7 @@ class Simulation {
                         {"team", k.team},
                         {"position", point(k.position)},
                         {"velocity", {std::round(flip * k.vx), std::round(flip * k.vy)}},
-                        {"moving_probability", std::round(k.moving_probability * 100) / 100},
+                        {"moving_probability", std::round(static_cast<double>(k.moving_probability) * 100) / 100},
                         {"age_s", std::round(core::to_seconds(w.stamp_ns - k.last_seen_ns) * 1000) / 1000}});
     }
     if (w.ball.valid) {

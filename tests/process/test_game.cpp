@@ -141,19 +141,32 @@ TEST(Game, ReadySetPlayingKickAndPenaltyAsTheGameControllerSays) {
   EXPECT_NE(at(said[3], kPenaltyEnds_s + 1.5)->state, "penalised");
 
   // While penalised its own pose is unknown (the referee carries it at a
-  // time no one tells it): none is published. Back on the field it starts
+  // time no one tells it): none is published, and it sends the team nothing. Back on the field it starts
   // again from a sideline, and finds which one.
   const auto estimate = eval::read_tum(out / "estimate" / "robot_1_3.tum");
   int published_while_penalised = 0;
   for (const auto& p : estimate) published_while_penalised += p.t_s > kPenaltyStarts_s + 0.1 && p.t_s < kPenaltyEnds_s - 0.1;
   EXPECT_EQ(published_while_penalised, 0);
+  // Nor do its teammates claim to know where it is.
+  for (int player = 1; player <= 2; ++player) {
+    std::ifstream mates_world(out / "estimate" / ("world_1_" + std::to_string(player) + ".jsonl"));
+    int listed_while_penalised = 0;
+    for (std::string line; std::getline(mates_world, line);) {
+      const auto j = nlohmann::json::parse(line);
+      const double t = j["t"].get<double>();
+      if (t < kPenaltyStarts_s + 0.2 || t > kPenaltyEnds_s - 0.2) continue;
+      for (const auto& m : j["teammates"]) listed_while_penalised += m["player"] == 3;
+    }
+    EXPECT_EQ(listed_while_penalised, 0) << "player " << player;
+  }
+
   // Its first frame back is a keyframe, though it was carried standing
   // still: the sideline it stands at is found at once.
   std::ifstream world(out / "estimate" / "world_1_3.jsonl");
   std::optional<nlohmann::json> first_back;
   for (std::string line; std::getline(world, line) && !first_back;) {
     auto j = nlohmann::json::parse(line);
-    if (j["t"].get<double>() > kPenaltyStarts_s + 0.1) first_back = std::move(j);
+    if (j["t"].get<double>() > kPenaltyStarts_s + 0.1 && j.contains("own")) first_back = std::move(j);
   }
   ASSERT_TRUE(first_back) << "no estimate after the penalty";
   const double back_s = (*first_back)["t"].get<double>();

@@ -3,6 +3,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <optional>
 
 #include "slat/perception/keyframe/baselines.hpp"
@@ -90,10 +91,12 @@ TEST(Gate, LinesThatAllChangedMakeAKeyframeWithARobotInView) {
   const auto alone = entropy_score(keyframe, current, ours);
   EXPECT_EQ(alone.utility, alone.h_so);
   EXPECT_TRUE(alone.keyframe);
-  // Neither term above tau: the mean stays what decides.
+  // The same lines: H_SO is low, and the frame is no keyframe.
   const auto same = entropy_score(keyframe, frame_of(robot, a_line(2000), OdometryPose(0, 0, 0.01)), ours);
+  EXPECT_EQ(same.lambda, 0.5);
+  EXPECT_LT(same.h_so, 0.6);
+  EXPECT_EQ(same.utility, std::max(0.5 * same.h_mo + 0.5 * same.h_so, same.h_so));
   EXPECT_FALSE(same.keyframe);
-  EXPECT_NEAR(same.utility, 0.5 * same.h_mo + 0.5 * same.h_so, 1e-12);
 }
 
 TEST(Gate, FirstFrameIsAKeyframeAndAStillViewIsNot) {
