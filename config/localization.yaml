@@ -15,10 +15,10 @@ teammates:
   reanchor_mahalanobis: 30          # its reported pose this far from ours: it was moved
   lost_message_sigma_mm: 150        # per lost message
 
-moving_objects:               # opponents and unknown robots: constant velocity + stationary
-  accel_sigma_mm_s2: 200     # a walking NAO: sharper than the stationary model can explain after a second of walking
-  stationary_sigma_mm_per_sqrt_s: 15
-  switch_rate_per_s: 0.5
+moving_objects:               # opponents and unknown robots: an IMM of constant velocity (in the EKF) + standing
+  accel_sigma_mm_s2: 200      # the walking model's white acceleration
+  stationary_sigma_mm_per_sqrt_s: 15  # the standing model's position jitter
+  switch_rate_per_s: 0.5      # model changes per second (the IMM's Markov switch)
   initial_moving_probability: 0.5
   initial_velocity_sigma_mm_s: 250
   min_model_probability: 0.02

@@ -5,6 +5,7 @@ slat_library(perception_localization
     src/params.cpp
     src/augmented_ekf.cpp
     src/ball_tracker.cpp
+    src/object_models.cpp
     src/initial_poses.cpp
     src/localizer.cpp
     src/pose_from_one_frame.cpp

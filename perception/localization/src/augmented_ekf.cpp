@@ -157,59 +157,24 @@ void AugmentedEkf::add_robot_noise(int robot, const Eigen::Matrix3d& Q) {
   P_.block<3, 3>(i, i) += Q;
 }
 
-AugmentedEkf::ObjectModels AugmentedEkf::object_models(double dt, double accel_var, double stationary_var) {
-  ObjectModels m;
-  m.F_cv = Eigen::Matrix4d::Identity();
-  m.F_cv(0, 2) = dt;
-  m.F_cv(1, 3) = dt;
-  // The stationary model leaves the position where it is and keeps the
-  // velocity (not integrated), so that it survives while the object stands.
-  m.F_st = Eigen::Matrix4d::Identity();
-  m.Q_cv = Eigen::Matrix4d::Zero();
+void AugmentedEkf::predict_object(int object, double dt, double accel_var) {
+  // Constant velocity with white acceleration: F is the identity but for
+  // position += dt velocity, so the cross terms with the rest of the state
+  // take two row and two column updates, and the block gets Q on top.
+  const int i = object_index(object);
+  x_[i] += dt * x_[i + 2];
+  x_[i + 1] += dt * x_[i + 3];
+  P_.row(i) += dt * P_.row(i + 2);
+  P_.row(i + 1) += dt * P_.row(i + 3);
+  P_.col(i) += dt * P_.col(i + 2);
+  P_.col(i + 1) += dt * P_.col(i + 3);
   const double dt2 = dt * dt;
   for (int a = 0; a < 2; ++a) {
-    m.Q_cv(a, a) = accel_var * dt2 * dt2 / 4.0;
-    m.Q_cv(a, a + 2) = m.Q_cv(a + 2, a) = accel_var * dt2 * dt / 2.0;
-    m.Q_cv(a + 2, a + 2) = accel_var * dt2;
+    P_(i + a, i + a) += accel_var * dt2 * dt2 / 4.0;
+    P_(i + a, i + a + 2) += accel_var * dt2 * dt / 2.0;
+    P_(i + a + 2, i + a) += accel_var * dt2 * dt / 2.0;
+    P_(i + a + 2, i + a + 2) += accel_var * dt2;
   }
-  m.Q_st = Eigen::Matrix4d::Zero();
-  m.Q_st(0, 0) = m.Q_st(1, 1) = stationary_var * dt;
-  return m;
-}
-
-void AugmentedEkf::predict_object(int object, double dt, double p_cv, double accel_var,
-                                  double stationary_var) {
-  const int i = object_index(object);
-  const double p_st = 1.0 - p_cv;
-  const ObjectModels models = object_models(dt, accel_var, stationary_var);
-  const Eigen::Matrix4d& F_cv = models.F_cv;
-  const Eigen::Matrix4d& F_st = models.F_st;
-  const Eigen::Matrix4d& Q_cv = models.Q_cv;
-  const Eigen::Matrix4d& Q_st = models.Q_st;
-
-  // The mean is the more probable model's prediction (a mixed mean would
-  // advance the object by p_cv * v * dt and bias the velocity up by 1/p_cv);
-  // the covariance is the mixture's about that mean, spread term included;
-  // the cross terms with the rest of the state follow the mixed Jacobian.
-  const Eigen::Vector4d x = x_.segment<4>(i);
-  const Eigen::Matrix4d B = P_.block<4, 4>(i, i);
-  const Eigen::Vector4d x_cv = F_cv * x;
-  const Eigen::Vector4d x_st = F_st * x;
-  const Eigen::Vector4d mean = p_cv >= 0.5 ? x_cv : x_st;
-  const Eigen::Vector4d d_cv = x_cv - mean;
-  const Eigen::Vector4d d_st = x_st - mean;
-  const Eigen::Matrix4d F_mix = p_cv * F_cv + p_st * F_st;
-  const Eigen::Matrix4d block = p_cv * (F_cv * B * F_cv.transpose() + Q_cv + d_cv * d_cv.transpose()) +
-                                p_st * (F_st * B * F_st.transpose() + Q_st + d_st * d_st.transpose());
-  x_.segment<4>(i) = mean;
-  // F_mix is the identity but for position += p_cv dt velocity: the cross
-  // terms take two row and two column updates (the block is replaced).
-  const double a = F_mix(0, 2);
-  P_.row(i) += a * P_.row(i + 2);
-  P_.row(i + 1) += a * P_.row(i + 3);
-  P_.col(i) += a * P_.col(i + 2);
-  P_.col(i + 1) += a * P_.col(i + 3);
-  P_.block<4, 4>(i, i) = block;
 }
 
 template <int M>

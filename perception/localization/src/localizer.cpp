@@ -65,11 +65,6 @@ BallMeasurement on_field(const AugmentedEkf& ekf, int observer, const PolarMeasu
   return ball_in_field(0, ekf.robot_pose(observer), ekf.robot_covariance(observer), m);
 }
 
-double gaussian_log_likelihood(const Eigen::Vector2d& y, const Eigen::Matrix2d& S) {
-  const Eigen::LLT<Eigen::Matrix2d> llt(S);
-  return -0.5 * (y.dot(llt.solve(y)) + std::log(S.determinant()));
-}
-
 bool is_corner(LandmarkKind k) {
   return k == LandmarkKind::l_corner || k == LandmarkKind::t_corner || k == LandmarkKind::x_corner;
 }
@@ -373,18 +368,19 @@ void Localizer::process_odometry(core::Nanoseconds to, const OdometryEvent& e) {
   const Eigen::Matrix3d Q = odometry_noise(e.delta, dt);
   const Eigen::Matrix3d walk = pose_covariance(tm.walk_sigma_mm_per_sqrt_s, tm.walk_sigma_mm_per_sqrt_s,
                                         tm.turn_sigma_rad_per_sqrt_s) * dt;
-  const double switch_p = 1.0 - std::exp(-mo.switch_rate_per_s * dt);
+  ObjectModelParams standing_step;
+  standing_step.switch_probability = 1.0 - std::exp(-mo.switch_rate_per_s * dt);
+  standing_step.stationary_variance = mo.stationary_sigma_mm_per_sqrt_s * mo.stationary_sigma_mm_per_sqrt_s * dt;
+  standing_step.min_probability = mo.min_model_probability;
   for (auto& h : hypotheses_) {
     h.ekf.predict_odometry(0, e.delta, Q);
     for (int r = 1; r < h.ekf.robot_count(); ++r) h.ekf.add_robot_noise(r, walk);
     for (std::size_t j = 0; j < h.tracks.size(); ++j) {
       Track& t = h.tracks[j];
-      const double p = t.moving_probability;
-      t.moving_probability = std::clamp(p * (1.0 - switch_p) + (1.0 - p) * switch_p, mo.min_model_probability,
-                                        1.0 - mo.min_model_probability);
-      h.ekf.predict_object(static_cast<int>(j), dt, t.moving_probability,
-                           mo.accel_sigma_mm_s2 * mo.accel_sigma_mm_s2,
-                           mo.stationary_sigma_mm_per_sqrt_s * mo.stationary_sigma_mm_per_sqrt_s);
+      const int object = static_cast<int>(j);
+      predict_standing(t.moving_probability, t.standing,
+                       {h.ekf.object_state(object), h.ekf.object_covariance(object)}, standing_step);
+      h.ekf.predict_object(object, dt, mo.accel_sigma_mm_s2 * mo.accel_sigma_mm_s2);
       t.since_hit_s += dt;
     }
     manage_tracks(h, dt);
@@ -396,10 +392,10 @@ void Localizer::manage_tracks(Hypothesis& h, double dt) {
   for (std::size_t j = h.tracks.size(); j-- > 0;) {
     Track& t = h.tracks[j];
     t.below_zero_s = t.log_odds < 0.0 ? t.below_zero_s + dt : 0.0;
-    const Eigen::Matrix4d P = h.ekf.object_covariance(static_cast<int>(j));
-    const double sigma = std::sqrt(std::max(P(0, 0), P(1, 1)));
+    const MovingEstimate e = track_estimate(h, j);
+    const double sigma = std::sqrt(std::max(e.covariance(0, 0), e.covariance(1, 1)));
     // No robot stands beyond the carpet: a track predicted there has left.
-    const core::Point2<core::FieldFrame> at(h.ekf.object_state(static_cast<int>(j)).head<2>());
+    const core::Point2<core::FieldFrame> at(e.state.head<2>());
     if (t.below_zero_s >= tp.removal_time_s || t.since_hit_s >= tp.forget_after_s ||
         sigma > tp.max_position_sigma_mm || !carpet_.contains(at)) {
       h.ekf.remove_object(static_cast<int>(j));
@@ -772,25 +768,10 @@ void Localizer::apply(Hypothesis& h, const Observation& o, const Candidate& c, c
       break;
     case Candidate::Target::track: {
       Track& t = h.tracks[static_cast<std::size_t>(c.index)];
-      const auto& mo = params_.moving_objects;
-      // Model probabilities: how well each model, run from the posterior at
-      // the last hit, predicts this position (constant velocity vs standing).
       const BallMeasurement z = on_field(ekf, o.observer, o.points[0]);
-      const auto models = AugmentedEkf::object_models(t.since_hit_s, mo.accel_sigma_mm_s2 * mo.accel_sigma_mm_s2,
-                                                      mo.stationary_sigma_mm_per_sqrt_s * mo.stationary_sigma_mm_per_sqrt_s);
-      auto model_log_likelihood = [&](const Eigen::Matrix4d& F, const Eigen::Matrix4d& Q) {
-        const Eigen::Vector4d x = F * t.hit_state;
-        const Eigen::Matrix4d P = F * t.hit_covariance * F.transpose() + Q;
-        return gaussian_log_likelihood(z.position - x.head<2>(), P.topLeftCorner<2, 2>() + z.covariance);
-      };
-      const double ll_cv = model_log_likelihood(models.F_cv, models.Q_cv);
-      const double ll_st = model_log_likelihood(models.F_st, models.Q_st);
-      const double p = t.moving_probability;
-      const double post = 1.0 / (1.0 + (1.0 - p) / p * std::exp(std::clamp(ll_st - ll_cv, -50.0, 50.0)));
-      t.moving_probability = std::clamp(post, mo.min_model_probability, 1.0 - mo.min_model_probability);
+      update_standing(t.moving_probability, t.standing, {ekf.object_state(c.index), ekf.object_covariance(c.index)},
+                      z.position, z.covariance, params_.moving_objects.min_model_probability);
       inn = *ekf.range_bearing(o.observer, ekf.object_index(c.index), Eigen::Vector2d::Zero(), o.points[0], true);
-      t.hit_state = ekf.object_state(c.index);
-      t.hit_covariance = ekf.object_covariance(c.index);
       t.since_hit_s = 0.0;
       t.log_odds = std::min(t.log_odds + params_.tracks.log_odds_hit, params_.tracks.log_odds_max);
       t.seen = true;
@@ -871,7 +852,7 @@ void Localizer::unassociated(Hypothesis& h, const Observation& o, core::Nanoseco
     // in the next updates); a second track there would steal its detections.
     const Eigen::Vector2d at = on_field(h.ekf, o.observer, o.points[0]).position;
     for (std::size_t j = 0; j < h.tracks.size(); ++j) {
-      if ((h.ekf.object_state(static_cast<int>(j)).head<2>() - at).norm() < params_.tracks.new_track_min_distance_mm) return;
+      if ((track_estimate(h, j).state.head<2>() - at).norm() < params_.tracks.new_track_min_distance_mm) return;
     }
     std::uint32_t& id = new_track_ids_[o.index];
     if (id == 0) {
@@ -885,8 +866,8 @@ void Localizer::unassociated(Hypothesis& h, const Observation& o, core::Nanoseco
     t.team = o.team == kNotOwnTeam ? 0 : o.team;
     t.log_odds = params_.tracks.log_odds_initial;
     t.moving_probability = mo.initial_moving_probability;
-    t.hit_state = h.ekf.object_state(j);
-    t.hit_covariance = h.ekf.object_covariance(j);
+    t.standing.position = h.ekf.object_state(j).head<2>();
+    t.standing.covariance = h.ekf.object_covariance(j).topLeftCorner<2, 2>();
     t.first_seen = t.last_seen = stamp;
     t.seen = true;
     h.tracks.push_back(t);
@@ -906,7 +887,7 @@ void Localizer::miss_unseen_tracks(Hypothesis& h, const ViewCone& view) {
     if (t.seen) continue;
     // Occlusion is not modelled: a track behind another one also counts as
     // should-have-been-seen (it recovers when it reappears).
-    const Eigen::Vector2d p = h.ekf.object_state(static_cast<int>(j)).head<2>();
+    const Eigen::Vector2d p = track_estimate(h, j).state.head<2>();
     const auto local = own.inverse() * core::Point2<core::FieldFrame>(p);
     if (local.norm() <= view.max_range_mm &&
         std::abs(core::angle_difference(local.angle(), view.centre_bearing_rad)) <= view.half_angle_rad) {
@@ -945,6 +926,12 @@ void Localizer::manage_hypotheses() {
 
 // --- output -----------------------------------------------------------------
 
+MovingEstimate Localizer::track_estimate(const Hypothesis& h, std::size_t track) {
+  const int object = static_cast<int>(track);
+  const Track& t = h.tracks[track];
+  return combined_estimate(t.moving_probability, t.standing, {h.ekf.object_state(object), h.ekf.object_covariance(object)});
+}
+
 WorldModel Localizer::world_model() const {
   WorldModel w;
   w.stamp_ns = now_;
@@ -964,8 +951,9 @@ WorldModel Localizer::world_model() const {
   for (std::size_t j = 0; j < h.tracks.size() && w.track_count < WorldModel::kMaxTracks; ++j) {
     const Track& t = h.tracks[j];
     auto& out = w.tracks[w.track_count++];
-    const Eigen::Vector4d x = h.ekf.object_state(static_cast<int>(j));
-    const Eigen::Matrix4d P = h.ekf.object_covariance(static_cast<int>(j));
+    const MovingEstimate e = track_estimate(h, j);
+    const Eigen::Vector4d& x = e.state;
+    const Eigen::Matrix4d& P = e.covariance;
     out.id = t.id;
     out.team = t.team;
     out.position = FieldPoint(x.head<2>());

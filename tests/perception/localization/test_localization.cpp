@@ -453,6 +453,53 @@ TEST(Tracks, TwoCrossingRobotsKeepTheirIdentities) {
   EXPECT_GE(kept, 9u) << kept << " of " << kCrossings << " crossings kept both identities";
 }
 
+TEST(Tracks, AStandingRobotIsTakenForStandingAndAveraged) {
+  // The standing model's estimate averages every measurement; the moving
+  // one's would follow their noise (about 150 mm at 2.5 m).
+  Walk run(8, core::RobotPose(0.0, 0.0, 0.0));
+  run.head_scans = false;
+  run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
+  const core::Point2<core::FieldFrame> opponent(2500.0, 400.0);
+  double worst_late = 0.0;
+  for (std::size_t i = 0; i < 30 * 8; ++i) {
+    run.step({}, 2, {{opponent, kOpponentJersey}});
+    const auto w = run.localizer.world_model();
+    if (i == 0) continue;  // the first keyframe is at frame 1
+    ASSERT_EQ(w.track_count, 1u) << "frame " << i;
+    if (i >= 30 * 4) worst_late = std::max(worst_late, core::distance(w.tracks[0].position, opponent));
+  }
+  const auto w = run.localizer.world_model();
+  EXPECT_LT(w.tracks[0].moving_probability, 0.5f);
+  EXPECT_LT(worst_late, 100.0) << "after 4 s, the track's worst error";
+}
+
+TEST(Tracks, AWalkerSeenOnceASecondIsPredictedAlongItsPath) {
+  // Keyframes a second apart, as the gate takes them when nothing else
+  // changes: between them the track must walk on (a track that stood still
+  // would be 300 mm behind by the next keyframe).
+  Walk run(9, core::RobotPose(0.0, 0.0, 0.0));
+  run.head_scans = false;
+  run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
+  core::Point2<core::FieldFrame> opponent(2200.0, -1500.0);
+  std::vector<double> before_keyframe;
+  for (std::size_t i = 0; i < 30 * 10; ++i) {  // 300 mm/s for 10 s: y from -1500 to 1500
+    opponent.y += 300.0 / 30.0;
+    if (i >= 90 && (i + 2) % 30 == 0) {  // the frame before the next keyframe
+      const auto w = run.localizer.world_model();
+      ASSERT_EQ(w.track_count, 1u) << "frame " << i;
+      before_keyframe.push_back(core::distance(w.tracks[0].position, opponent));
+      EXPECT_NEAR(w.tracks[0].vy, 300.0, 120.0) << "frame " << i;
+    }
+    run.step({}, 30, {{opponent, kOpponentJersey}});
+  }
+  ASSERT_FALSE(before_keyframe.empty());
+  double sum = 0.0;
+  for (const double e : before_keyframe) sum += e * e;
+  EXPECT_LT(std::sqrt(sum / static_cast<double>(before_keyframe.size())), 200.0)
+      << "RMSE a second after the last measurement, " << before_keyframe.size() << " keyframes";
+  EXPECT_GT(run.localizer.world_model().tracks[0].moving_probability, 0.5f);
+}
+
 // --- teammates' messages -----------------------------------------------------
 
 struct TeamRun {

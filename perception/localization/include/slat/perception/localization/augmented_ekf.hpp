@@ -80,17 +80,10 @@ class AugmentedEkf {
   void predict_odometry(int robot, const core::OdometryDelta& delta, const Eigen::Matrix3d& Q);
   /// Adds noise to a robot's block (unknown motion).
   void add_robot_noise(int robot, const Eigen::Matrix3d& Q);
-  /// Two-model prediction of a moving object over dt: constant velocity
-  /// (probability p_cv, white acceleration accel_var) and stationary (velocity
-  /// integrated, position jitter stationary_var per s), collapsed into one
-  /// Gaussian: the more probable model's mean, the mixture's covariance about it.
-  void predict_object(int object, double dt, double p_cv, double accel_var, double stationary_var);
-
-  /// The two object models over dt: transition matrices and noises.
-  struct ObjectModels {
-    Eigen::Matrix4d F_cv, Q_cv, F_st, Q_st;
-  };
-  static ObjectModels object_models(double dt, double accel_var, double stationary_var);
+  /// Constant-velocity prediction of a moving object over dt (white
+  /// acceleration accel_var): the IMM's moving model (object_models.hpp keeps
+  /// the standing one).
+  void predict_object(int object, double dt, double accel_var);
 
   /// Range/bearing of target point (a robot's or object's position block at
   /// target_index, or a fixed map point when target_index < 0) from robot

@@ -26,6 +26,7 @@
 #include "slat/perception/localization/augmented_ekf.hpp"
 #include "slat/perception/localization/ball_tracker.hpp"
 #include "slat/perception/localization/initial_poses.hpp"
+#include "slat/perception/localization/object_models.hpp"
 #include "slat/perception/localization/params.hpp"
 #include "slat/perception/representations.hpp"
 #include "slat/perception/world_model.hpp"
@@ -49,17 +50,16 @@ struct ViewCone {
   double max_range_mm = 4500.0;
 };
 
-/// A moving-object track of a hypothesis (its state is in the EKF).
+/// A moving-object track of a hypothesis: an IMM of two models, the moving
+/// one's estimate in the EKF, the standing one's here.
 struct Track {
   std::uint32_t id = 0;
   std::uint8_t team = 0;  // jersey team, 0 unknown
   double log_odds = 0.0;
   double below_zero_s = 0.0;
   double moving_probability = 0.5;  // of the constant-velocity model
-  // Where each model puts the object: the posterior at the last hit and the
-  // time since, for the model probabilities' likelihoods.
-  Eigen::Vector4d hit_state = Eigen::Vector4d::Zero();
-  Eigen::Matrix4d hit_covariance = Eigen::Matrix4d::Identity();
+  // The standing model's estimate (the moving model's is in the EKF).
+  StandingEstimate standing;
   double since_hit_s = 0.0;
   core::Nanoseconds first_seen = 0;
   core::Nanoseconds last_seen = 0;
@@ -199,6 +199,8 @@ class Localizer {
   bool may_be_a_robot(const BallMeasurement& at) const;
   bool on_the_map(const Hypothesis& h, const Observation& o) const;
   void manage_tracks(Hypothesis& h, double dt);
+  /// A track's two models combined (what it tells: the output, its place).
+  static MovingEstimate track_estimate(const Hypothesis& h, std::size_t track);
   void miss_unseen_tracks(Hypothesis& h, const ViewCone& view);
   void manage_hypotheses();
   void take_snapshot_if_due(const EventKey& next);
