@@ -74,7 +74,7 @@ robots:
   min_score: 0.5
   min_green_below: 0.3      # carpet share just below the box (feet on the field)
   max_range_mm: 7000
-  foot_offset_mm: 50        # foot point (front of the feet) to the robot's centre
+  foot_offset_mm: 115       # foot point (the nearest edge of the feet) to the robot's centre: measured on renders, -65 mm range error at 1-4 m with 50
   jerseys:                  # [U, V] of team 1, team 2, ... (sim: blue, red)
     - [188, 100]
     - [104, 216]

@@ -363,6 +363,7 @@ void Scores::add(const Frame& f, const Detections& det) {
     if (const DetectedRobot* d = assigned[t]) {
       ++robots_found;
       robot_rel_error.push_back((d->position.vec() - g).norm() / g.norm());
+      robot_range_bias.push_back((d->position.vec().norm() - g.norm()) / g.norm());
       if (robot_rel_error.back() > 0.1 && std::getenv("DETDBG")) {
         std::fprintf(stderr, "FAR robot box %d %d %d %d at %.0f %.0f detected at %.0f %.0f box %d %d %d %d\n", r.box.u0,
                      r.box.v0, r.box.u1, r.box.v1, g.x(), g.y(), d->position.x, d->position.y, d->u0, d->v0, d->u1, d->v1);
@@ -420,7 +421,8 @@ std::string Scores::report() const {
     << robots_truth << "), precision " << 100.0 * ratio(robot_true_detections, robot_detections) << "% ("
     << robot_true_detections << "/" << robot_detections << "), error/distance median "
     << 100.0 * percentile(robot_rel_error, 0.5) << "%, p95 " << 100.0 * percentile(robot_rel_error, 0.95)
-    << "%, max " << 100.0 * percentile(robot_rel_error, 1.0) << "%; team known " << team_known << ", correct "
+    << "%, max " << 100.0 * percentile(robot_rel_error, 1.0) << "%, range error/distance median "
+    << 100.0 * percentile(robot_range_bias, 0.5) << "%; team known " << team_known << ", correct "
     << team_correct << "\n";
   s << "ball (<= 3 m): found " << balls_found << "/" << balls_truth << ", false " << balls_false
     << ", error/distance median " << 100.0 * percentile(ball_rel_error, 0.5) << "%, p95 "

@@ -50,6 +50,7 @@ struct Scores {
   std::vector<double> circle_error_mm;  // detected circles of truth circles within 3 m
   int circles_truth = 0, circles_found = 0, circles_false = 0;
   std::vector<double> robot_rel_error;  // matched robots within 4 m: error / distance
+  std::vector<double> robot_range_bias;  // and their (detected range - true range) / distance
   int robots_truth = 0, robots_found = 0;
   int robot_detections = 0, robot_true_detections = 0;
   int team_known = 0, team_correct = 0;

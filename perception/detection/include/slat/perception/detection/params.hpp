@@ -114,7 +114,7 @@ struct RobotParams {
   double min_score = 0.5;
   double min_green_below = 0.3;  // share of carpet just below the box: the feet stand on the field
   double max_range_mm = 7000.0;
-  double foot_offset_mm = 50.0;  // the foot point is the feet's front edge, the robot's centre is behind it
+  double foot_offset_mm = 115.0;  // the foot point is the nearest edge of the feet, the robot's centre is behind it
   /// Jersey colours (U, V) of team t at jerseys[t - 1]; team 1 blue, team 2 red in the sim.
   std::vector<std::vector<int>> jerseys{{188, 100}, {104, 216}};
   int jersey_chroma_tolerance = 28;
