@@ -56,6 +56,12 @@ bool LocalizationStage::frame(core::Nanoseconds stamp,
   last_odometry_ = odometry;
   localizer_.predict(stamp, moved);
   read_teammates();
+  // A penalised teammate is carried off: where we had it says nothing, and
+  // its first message after the return anchors it again (every frame, so
+  // that a late message re-applied from the history cannot bring it back).
+  for (std::size_t i = 0; i < penalised_mates_.size(); ++i) {
+    if (penalised_mates_[i]) localizer_.teammate_carried(static_cast<int>(i) + 1);
+  }
   return restarted;
 }
 
@@ -68,10 +74,6 @@ void LocalizationStage::keyframe(core::Nanoseconds stamp, const Detections& dete
 void LocalizationStage::publish(core::Nanoseconds stamp) {
   world_ = localizer_.world_model();
   if (penalised_) world_.own.valid = 0;
-  // A penalised teammate is carried off too: where we last had it says nothing.
-  for (std::size_t i = 0; i < world_.teammates.size(); ++i) {
-    if (penalised_mates_[i]) world_.teammates[i].valid = 0;
-  }
   world_out_.write(world_, stamp);
 }
 

@@ -123,6 +123,11 @@ int AugmentedEkf::add_object(int observer, const PolarMeasurement& m, double vel
   return objects_++;
 }
 
+void AugmentedEkf::remove_robot(int robot) {
+  erase_block(x_, P_, robot_index(robot), kRobotDim);
+  --robots_;
+}
+
 void AugmentedEkf::remove_object(int object) {
   erase_block(x_, P_, object_index(object), kObjectDim);
   --objects_;

@@ -502,6 +502,15 @@ std::vector<Localizer::Observation> Localizer::team_observations(const net::Team
   return out;
 }
 
+void Localizer::teammate_carried(int player) {
+  for (auto& h : hypotheses_) {
+    const int slot = h.slot_of(player);
+    if (slot <= 0) continue;
+    h.ekf.remove_robot(slot);
+    h.players.erase(h.players.begin() + slot);
+  }
+}
+
 void Localizer::process_keyframe(core::Nanoseconds stamp, const KeyframeEvent& e) {
   run_update(stamp, own_observations(*e.detections), &e.view);
 }

@@ -548,6 +548,26 @@ TEST(TeammateMessages, DuplicatedAndOutOfOrderOnesAreIgnored) {
   EXPECT_EQ(loc.add_teammate_message(own), MessageResult::ignored);
 }
 
+TEST(TeammateMessages, ACarriedTeammateLeavesTheStateUntilItsNextMessage) {
+  // A penalty: the referee carries the teammate 4 m away. Our estimate of it
+  // would stand where it was taken off until a message re-anchored it.
+  TeamRun t;
+  auto& loc = t.run.localizer;
+  ASSERT_EQ(loc.add_teammate_message(t.message(1, t.run.stamp)), MessageResult::applied);
+  ASSERT_EQ(loc.world_model().teammates[2].valid, 1);
+  loc.teammate_carried(3);
+  for (std::size_t i = 0; i < 5; ++i) t.run.step({}, 1);
+  EXPECT_EQ(loc.world_model().teammates[2].valid, 0) << "while carried, we know nothing of it";
+  EXPECT_EQ(loc.best().ekf.robot_count(), 1);
+  loc.teammate_carried(1);  // the own robot is never removed
+  EXPECT_EQ(loc.best().ekf.robot_count(), 1);
+  t.mate = core::RobotPose(-3200.0, -3000.0, core::kPi / 2);
+  ASSERT_EQ(loc.add_teammate_message(t.message(2, t.run.stamp)), MessageResult::applied);
+  const auto w = loc.world_model();
+  ASSERT_EQ(w.teammates[2].valid, 1);
+  EXPECT_LT(core::distance(w.teammates[2].pose.position(), t.mate.position()), 150.0);
+}
+
 TEST(TeammateMessages, LateOnesAreAppliedAtTheirStamp) {
   // Two identical robots (same seed, same inputs); one hears the teammate
   // at once, the other 0.3 s later, after more frames and keyframes. Applied

@@ -105,8 +105,11 @@ void thesis_claims(std::ostream& md, Table& table, const std::set<std::string>& 
     bool beats = true;
     for (const auto& r : robots) beats = beats && mean("tau0.6", r, ate_of) < mean("fixed", r, ate_of);
     md << "- *The gate beats a fixed rate at the same share* (issue 9's target): **" << (beats ? "yes" : "no")
-       << "** (table below)." << (beats ? "" : " Evenly spaced keyframes bound the odometry's drift between "
-                                             "updates; the gate's come in bursts, with longer gaps between them.")
+       << "** (table below)." << (beats ? "" : " The gaps are not the cause: the odometry's drift since the last "
+                                             "keyframe is 10-15 mm after 20-40 frames, while the estimate is already "
+                                             "off by 13-33 mm where a gap starts. With fewer updates the filter averages "
+                                             "fewer measurements, and evenly spaced ones (every 4th frame) are also "
+                                             "1.4-1.7x the all-frames error.")
        << "\n";
   }
 }

@@ -72,6 +72,9 @@ class AugmentedEkf {
   /// Appends a moving object seen by robot `observer` at polar z: its
   /// position and covariance follow from the observer's, correlated with it.
   int add_object(int observer, const PolarMeasurement& m, double velocity_variance);
+  /// Marginalises a robot out (not the own one, slot 0): its rows and
+  /// columns are dropped, the robots after it move down a slot.
+  void remove_robot(int robot);
   /// Marginalises the object out: its rows and columns are dropped.
   void remove_object(int object);
 

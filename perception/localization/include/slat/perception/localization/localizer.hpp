@@ -119,6 +119,11 @@ class Localizer {
   /// Per new message of a teammate (duplicates and out-of-order ones are ignored).
   MessageResult add_teammate_message(const net::TeamMeasurement& message);
 
+  /// A referee carried the teammate off (a penalty): what we had of it says
+  /// nothing, so it leaves the state until a message of its own anchors it
+  /// again.
+  void teammate_carried(int player);
+
   WorldModel world_model() const;
   const Hypothesis& best() const { return hypotheses_.front(); }
   const std::vector<Hypothesis>& hypotheses() const { return hypotheses_; }
