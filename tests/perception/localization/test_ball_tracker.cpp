@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
 
 namespace slat::perception::localization {
 namespace {
@@ -159,6 +160,31 @@ TEST(BallTracker, RestartsWhereTheBallIsAfterAKick) {
     tracker.update(ball.measure(t));
   }
   EXPECT_LT((tracker.state().head<2>() - ball.position).norm(), 100.0);
+}
+
+TEST(BallTracker, FollowsABallKickedWhileNobodyLooked) {
+  // The default game's kick: the ball rests, unseen for a while; kicked at
+  // 1.5 m/s, it is next seen 0.6 s later, then on keyframes a few frames
+  // apart (the gate's). Between them the estimate must roll along with it.
+  RollingBall ball;
+  ball.velocity.setZero();
+  BallTracker tracker(ball.params);
+  core::Nanoseconds t = watch(tracker, ball, 0, 30);
+  for (int i = 0; i < 45; ++i) {  // 1.5 s unseen, then the kick
+    t += kFrame;
+    tracker.predict(t);
+  }
+  ball.velocity = {1500.0, 100.0};
+  const std::set<int> keyframes{18, 20, 28, 30, 31, 32, 36, 38, 40, 41, 43, 45, 48, 52, 54, 56, 60};
+  double worst = 0.0;
+  for (int i = 1; i <= 60; ++i) {
+    t += kFrame;
+    ball.roll(core::to_seconds(kFrame));
+    tracker.predict(t);
+    if (keyframes.count(i)) tracker.update(ball.measure(t));
+    if (i > 24) worst = std::max(worst, (tracker.state().head<2>() - ball.position).norm());
+  }
+  EXPECT_LT(worst, 120.0) << "the estimate's worst error from 0.2 s after the first sighting";
 }
 
 TEST(BallTracker, PlacesAMeasurementWithItsObserversUncertainty) {
