@@ -1,6 +1,7 @@
 #include "slat/perception/localization/augmented_ekf.hpp"
 
 #include "slat/core/angle.hpp"
+#include "slat/perception/localization/object_models.hpp"
 
 #include <Eigen/Cholesky>
 
@@ -162,7 +163,7 @@ void AugmentedEkf::add_robot_noise(int robot, const Eigen::Matrix3d& Q) {
   P_.block<3, 3>(i, i) += Q;
 }
 
-void AugmentedEkf::predict_object(int object, double dt, double accel_var) {
+void AugmentedEkf::predict_object(int object, double dt, double accel_sigma) {
   // Constant velocity with white acceleration: F is the identity but for
   // position += dt velocity, so the cross terms with the rest of the state
   // take two row and two column updates, and the block gets Q on top.
@@ -173,12 +174,12 @@ void AugmentedEkf::predict_object(int object, double dt, double accel_var) {
   P_.row(i + 1) += dt * P_.row(i + 3);
   P_.col(i) += dt * P_.col(i + 2);
   P_.col(i + 1) += dt * P_.col(i + 3);
-  const double dt2 = dt * dt;
+  const WhiteAccelerationNoise q = white_acceleration_noise(dt, accel_sigma);
   for (int a = 0; a < 2; ++a) {
-    P_(i + a, i + a) += accel_var * dt2 * dt2 / 4.0;
-    P_(i + a, i + a + 2) += accel_var * dt2 * dt / 2.0;
-    P_(i + a + 2, i + a) += accel_var * dt2 * dt / 2.0;
-    P_(i + a + 2, i + a + 2) += accel_var * dt2;
+    P_(i + a, i + a) += q.position;
+    P_(i + a, i + a + 2) += q.cross;
+    P_(i + a + 2, i + a) += q.cross;
+    P_(i + a + 2, i + a + 2) += q.velocity;
   }
 }
 

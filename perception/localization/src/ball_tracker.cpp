@@ -1,5 +1,7 @@
 #include "slat/perception/localization/ball_tracker.hpp"
 
+#include "slat/perception/localization/object_models.hpp"
+
 #include <Eigen/Cholesky>
 
 #include <algorithm>
@@ -47,11 +49,11 @@ void BallTracker::predict_estimate(Estimate& e, core::Nanoseconds to) const {
   F(0, 2) = F(1, 3) = travel_time;
   F(2, 2) = F(3, 3) = speed_factor;
   Eigen::Matrix4d Q = Eigen::Matrix4d::Zero();
-  const double q = params_.accel_sigma_mm_s2 * params_.accel_sigma_mm_s2;
+  const WhiteAccelerationNoise q = white_acceleration_noise(dt, params_.accel_sigma_mm_s2);
   for (int i = 0; i < 2; ++i) {
-    Q(i, i) = q * dt * dt * dt * dt / 4.0;
-    Q(i, i + 2) = Q(i + 2, i) = q * dt * dt * dt / 2.0;
-    Q(i + 2, i + 2) = q * dt * dt;
+    Q(i, i) = q.position;
+    Q(i, i + 2) = Q(i + 2, i) = q.cross;
+    Q(i + 2, i + 2) = q.velocity;
   }
   e.x = F * e.x;
   e.P = F * e.P * F.transpose() + Q;

@@ -380,7 +380,7 @@ void Localizer::process_odometry(core::Nanoseconds to, const OdometryEvent& e) {
       const int object = static_cast<int>(j);
       predict_standing(t.moving_probability, t.standing,
                        {h.ekf.object_state(object), h.ekf.object_covariance(object)}, standing_step);
-      h.ekf.predict_object(object, dt, mo.accel_sigma_mm_s2 * mo.accel_sigma_mm_s2);
+      h.ekf.predict_object(object, dt, mo.accel_sigma_mm_s2);
       t.since_hit_s += dt;
     }
     manage_tracks(h, dt);

@@ -13,6 +13,11 @@ double gaussian_log_likelihood(const Eigen::Vector2d& y, const Eigen::Matrix2d& 
   return -0.5 * (y.dot(llt.solve(y)) + std::log(S.determinant()));
 }
 
+WhiteAccelerationNoise white_acceleration_noise(double dt, double accel_sigma) {
+  const double q = accel_sigma * accel_sigma;  // mm^2/s^3: per second of dt
+  return {q * dt * dt * dt / 3.0, q * dt * dt / 2.0, q * dt};
+}
+
 namespace {
 
 double clamp_probability(double p, double min_probability) {

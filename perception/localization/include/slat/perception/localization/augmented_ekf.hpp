@@ -83,10 +83,10 @@ class AugmentedEkf {
   void predict_odometry(int robot, const core::OdometryDelta& delta, const Eigen::Matrix3d& Q);
   /// Adds noise to a robot's block (unknown motion).
   void add_robot_noise(int robot, const Eigen::Matrix3d& Q);
-  /// Constant-velocity prediction of a moving object over dt (white
-  /// acceleration accel_var): the IMM's moving model (object_models.hpp keeps
-  /// the standing one).
-  void predict_object(int object, double dt, double accel_var);
+  /// Constant-velocity prediction of a moving object over dt (continuous
+  /// white acceleration of strength accel_sigma, mm/s^2): the IMM's moving
+  /// model (object_models.hpp keeps the standing one).
+  void predict_object(int object, double dt, double accel_sigma);
 
   /// Range/bearing of target point (a robot's or object's position block at
   /// target_index, or a fixed map point when target_index < 0) from robot

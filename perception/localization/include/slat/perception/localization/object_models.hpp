@@ -57,6 +57,19 @@ void update_standing(double& p_moving, StandingEstimate& standing, const MovingE
 /// models cannot be told apart, as at high frame rates).
 MovingEstimate combined_estimate(double p_moving, const StandingEstimate& standing, const MovingEstimate& moving);
 
+/// The process noise of constant velocity with continuous white
+/// acceleration over dt, per axis: a in mm/s^2 is the acceleration's
+/// strength (its spectral density a^2 per second: the velocity's sigma grows
+/// by a in a second, whatever the step). The discrete per-step model
+/// (dt^4/4, dt^3/2, dt^2) would scale with the step: at 30 Hz, 800 mm/s^2
+/// let the velocity's sigma grow by only 150 mm/s in a second.
+struct WhiteAccelerationNoise {
+  double position = 0.0;  ///< mm^2
+  double cross = 0.0;     ///< mm^2/s
+  double velocity = 0.0;  ///< mm^2/s^2
+};
+WhiteAccelerationNoise white_acceleration_noise(double dt, double accel_sigma);
+
 /// log N(y; 0, S) for a 2-d residual.
 double gaussian_log_likelihood(const Eigen::Vector2d& y, const Eigen::Matrix2d& S);
 

@@ -51,7 +51,7 @@ struct TeammateParams {
 /// Opponents and robots of unknown team: multiple models, constant velocity
 /// and stationary, mixed by their probabilities.
 struct MovingObjectParams {
-  double accel_sigma_mm_s2 = 200.0;             ///< constant velocity: white acceleration
+  double accel_sigma_mm_s2 = 37.0;              ///< constant velocity: continuous white acceleration
   double stationary_sigma_mm_per_sqrt_s = 15.0; ///< stationary: small position jitter
   double switch_rate_per_s = 0.5;               ///< model transitions per second
   double initial_moving_probability = 0.5;
@@ -129,7 +129,7 @@ struct HistoryParams {
 
 struct BallParams {
   double friction_deceleration_mm_s2 = 350.0;  ///< rolling friction
-  double accel_sigma_mm_s2 = 800.0;
+  double accel_sigma_mm_s2 = 146.0;  ///< continuous white acceleration
   double initial_velocity_sigma_mm_s = 1000.0;
   double gate = 13.8;  ///< chi-square 2 dof, 99.9%
   std::size_t reset_after_misses = 3;  ///< measurements outside the gate in a row: restart there
