@@ -16,7 +16,7 @@ teammates:
   lost_message_sigma_mm: 150        # per lost message
 
 moving_objects:               # opponents and unknown robots: an IMM of constant velocity (in the EKF) + standing
-  accel_sigma_mm_s2: 37       # the walking model's white acceleration (continuous: the velocity's sigma grows this much in 1 s)
+  accel_sigma_mm_s2: 80       # the walking model's white acceleration (continuous: the velocity's sigma grows this much in 1 s)
   stationary_sigma_mm_per_sqrt_s: 15  # the standing model's position jitter
   switch_rate_per_s: 0.5      # model changes per second (the IMM's Markov switch)
   initial_moving_probability: 0.5

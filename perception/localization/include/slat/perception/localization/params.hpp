@@ -51,7 +51,7 @@ struct TeammateParams {
 /// Opponents and robots of unknown team: multiple models, constant velocity
 /// and stationary, mixed by their probabilities.
 struct MovingObjectParams {
-  double accel_sigma_mm_s2 = 37.0;              ///< constant velocity: continuous white acceleration
+  double accel_sigma_mm_s2 = 80.0;              ///< constant velocity: continuous white acceleration
   double stationary_sigma_mm_per_sqrt_s = 15.0; ///< stationary: small position jitter
   double switch_rate_per_s = 0.5;               ///< model transitions per second
   double initial_moving_probability = 0.5;
