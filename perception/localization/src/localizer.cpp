@@ -65,6 +65,11 @@ BallMeasurement on_field(const AugmentedEkf& ekf, int observer, const PolarMeasu
   return ball_in_field(0, ekf.robot_pose(observer), ekf.robot_covariance(observer), m);
 }
 
+/// A track's moving model: its block of the EKF.
+MovingEstimate moving_model(const AugmentedEkf& ekf, int object) {
+  return {ekf.object_state(object), ekf.object_covariance(object)};
+}
+
 bool is_corner(LandmarkKind k) {
   return k == LandmarkKind::l_corner || k == LandmarkKind::t_corner || k == LandmarkKind::x_corner;
 }
@@ -378,8 +383,7 @@ void Localizer::process_odometry(core::Nanoseconds to, const OdometryEvent& e) {
     for (std::size_t j = 0; j < h.tracks.size(); ++j) {
       Track& t = h.tracks[j];
       const int object = static_cast<int>(j);
-      predict_standing(t.moving_probability, t.standing,
-                       {h.ekf.object_state(object), h.ekf.object_covariance(object)}, standing_step);
+      predict_standing(t.moving_probability, t.standing, moving_model(h.ekf, object), standing_step);
       h.ekf.predict_object(object, dt, mo.accel_sigma_mm_s2);
       t.since_hit_s += dt;
     }
@@ -778,7 +782,7 @@ void Localizer::apply(Hypothesis& h, const Observation& o, const Candidate& c, c
     case Candidate::Target::track: {
       Track& t = h.tracks[static_cast<std::size_t>(c.index)];
       const BallMeasurement z = on_field(ekf, o.observer, o.points[0]);
-      update_standing(t.moving_probability, t.standing, {ekf.object_state(c.index), ekf.object_covariance(c.index)},
+      update_standing(t.moving_probability, t.standing, moving_model(ekf, c.index),
                       z.position, z.covariance, params_.moving_objects.min_model_probability);
       inn = *ekf.range_bearing(o.observer, ekf.object_index(c.index), Eigen::Vector2d::Zero(), o.points[0], true);
       t.since_hit_s = 0.0;
@@ -936,9 +940,8 @@ void Localizer::manage_hypotheses() {
 // --- output -----------------------------------------------------------------
 
 MovingEstimate Localizer::track_estimate(const Hypothesis& h, std::size_t track) {
-  const int object = static_cast<int>(track);
   const Track& t = h.tracks[track];
-  return combined_estimate(t.moving_probability, t.standing, {h.ekf.object_state(object), h.ekf.object_covariance(object)});
+  return combined_estimate(t.moving_probability, t.standing, moving_model(h.ekf, static_cast<int>(track)));
 }
 
 WorldModel Localizer::world_model() const {
