@@ -84,6 +84,15 @@ ball:
   rest_sigma_mm_per_sqrt_s: 5    # the resting model's random walk
   min_rolling_speed_mm_s: 100    # it rolls when at least this fast
   rolling_chi2: 9.21             # and its velocity is significant (2 dof, 99 %)
+  own_kick:                      # the own kick: the ball leaves along the heading
+    contact_s: 0.95              # the swing's time into config/motions/kick_*.yaml
+    speed_mm_s: 1800
+    speed_sigma_mm_s: 450
+    direction_sigma_deg: 8
+    ahead_min_mm: 50             # the ball within reach: ahead of the robot's centre
+    ahead_max_mm: 350
+    across_mm: 150               # and this close to the kicking foot's line
+    foot_offset_mm: 50
 
 initial_poses:                # own team's field frame
   sideline_x_mm: [-3500, -2500, -1500, -500]

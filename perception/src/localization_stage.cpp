@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "slat/motion/engine.hpp"
+
 namespace slat::perception {
 
 namespace {
@@ -63,6 +65,22 @@ bool LocalizationStage::frame(core::Nanoseconds stamp,
     if (penalised_mates_[i]) localizer_.teammate_carried(static_cast<int>(i) + 1);
   }
   return restarted;
+}
+
+void LocalizationStage::own_motion(const motion::MotionState& state) {
+  const auto action = static_cast<motion::Action>(state.action);
+  const double contact_s = localizer_.params().ball.own_kick.contact_s;
+  const bool kicking = action == motion::Action::kick_left || action == motion::Action::kick_right;
+  const bool swung = kicking && state.action == last_action_ && last_action_elapsed_s_ < contact_s &&
+                     state.action_elapsed_s >= contact_s;
+  last_action_ = state.action;
+  last_action_elapsed_s_ = state.action_elapsed_s;
+  if (!swung || penalised_) return;
+  const core::Nanoseconds contact =
+      state.sample.stamp_ns - core::from_seconds(state.action_elapsed_s - contact_s);
+  if (localizer_.own_kick(contact, action == motion::Action::kick_left)) {
+    spdlog::debug("own kick at {:.3f} s: the ball tracker takes it", core::to_seconds(contact));
+  }
 }
 
 void LocalizationStage::keyframe(core::Nanoseconds stamp, const Detections& detections,

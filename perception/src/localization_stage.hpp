@@ -3,7 +3,8 @@
 // Localizer (a library that knows no board) to the boards.
 //
 // reads:  team board - the teammates' latest messages, the GameController state
-// inputs: every frame's stamp and odometry; a keyframe's detections and view
+// inputs: every frame's stamp and odometry, and the motion's action (the
+//         own kick); a keyframe's detections and view
 // writes: perception board entry "world" (WorldModel), every frame
 //
 // Where it starts: from --start-pose when given (a scenario's known start, as
@@ -22,6 +23,7 @@
 
 #include "slat/core/field.hpp"
 #include "slat/core/pose2d.hpp"
+#include "slat/motion/board.hpp"
 #include "slat/net/board.hpp"
 #include "slat/perception/localization/localizer.hpp"
 #include "slat/perception/world_model.hpp"
@@ -43,6 +45,9 @@ class LocalizationStage {
   /// manual placement, back from a penalty; the estimate restarts unless it
   /// already agrees): what it sees now is new to the filter.
   bool frame(core::Nanoseconds stamp, const core::Pose2D<core::OdometryFrame, core::RobotFrame>& odometry);
+  /// Every frame: what the body does (motion board "state"). When a kick's
+  /// swing passes its contact time, the ball tracker takes the own kick.
+  void own_motion(const motion::MotionState& state);
   /// A keyframe's measurement update (after frame() of the same stamp).
   void keyframe(core::Nanoseconds stamp, const Detections& detections, const localization::ViewCone& view);
   /// Writes the world model of the latest frame to the board.
@@ -68,6 +73,8 @@ class LocalizationStage {
   std::optional<core::RobotPose> start_;
   bool started_ = false;
   std::optional<core::Pose2D<core::OdometryFrame, core::RobotFrame>> last_odometry_;
+  std::uint8_t last_action_ = 0;
+  double last_action_elapsed_s_ = 0.0;
   std::optional<shm::BoardReader> team_board_;
   shm::EntryReader<net::TeamStatus> teammates_in_;
   shm::EntryReader<net::GameControllerState> game_in_;

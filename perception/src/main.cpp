@@ -4,7 +4,8 @@
 // measurement update on keyframes and teammates' messages); everything goes
 // to the perception board.
 //
-// reads:  camera board (or V4L2, or an image folder), motion board (history),
+// reads:  camera board (or V4L2, or an image folder), motion board (history,
+//         and the state's action for the own kick),
 //         team board (teammates' messages, GameController state)
 // writes: perception board (frame, camera_matrix, boundary, lines, moving,
 //         keyframe, detections, world, timing, outgoing)
@@ -68,6 +69,13 @@ class BodySource {
     if (!board) throw std::runtime_error("no motion board appeared within 30 s");
     motion_.emplace(std::move(*board));
     history_ = motion_->latest<motion::MotionHistory>("history");
+    state_ = motion_->latest<motion::MotionState>("state");
+  }
+
+  /// What the body does now (its action: the own kick); none for folders.
+  std::optional<motion::MotionState> state() {
+    if (!motion_ || !state_.read(state_copy_)) return std::nullopt;
+    return state_copy_;
   }
 
   std::optional<motion::MotionSample> at(core::Nanoseconds stamp) {
@@ -86,6 +94,8 @@ class BodySource {
   std::optional<shm::BoardReader> motion_;
   shm::EntryReader<motion::MotionHistory> history_;
   motion::MotionHistory history_copy_;
+  shm::EntryReader<motion::MotionState> state_;
+  motion::MotionState state_copy_;
 };
 
 std::unique_ptr<perception::FrameSource> open_source(runtime::Context& ctx, const Options& o,
@@ -177,6 +187,7 @@ class Pipeline {
     // whatever the odometry says (it stood still while carried), and stays
     // pending until localization has had a keyframe.
     if (localization_.frame(image.stamp_ns, body->odometry)) restart_gate_ = true;
+    if (const auto motion_state = body_.state()) localization_.own_motion(*motion_state);
     if (restart_gate_) gate_->restart();
     timing.localization_ms = ms_since(prediction_start);
 

@@ -132,6 +132,28 @@ TEST(Game, ReadySetPlayingKickAndPenaltyAsTheGameControllerSays) {
   const double towards_goal = std::atan2(0 - ball_at_kick.y_mm, goal_x - ball_at_kick.x_mm);
   EXPECT_LT(std::abs(std::remainder(std::atan2(dy, dx) - towards_goal, 2 * M_PI)), 20 * M_PI / 180);
 
+  // The kicker's perception takes its own kick from the motion board: its
+  // ball estimate goes along with the ball at once, though the ball rolls
+  // from its feet, below its camera: 96 mm measured at worst; without the
+  // kick the estimate stays where the ball lay until the next sighting
+  // (968 mm behind).
+  {
+    std::ifstream kicker_world(out / "estimate" / ("world_1_" + std::to_string(kicker) + ".jsonl"));
+    double worst = 0.0;
+    int samples_rolling = 0;
+    for (std::string line; std::getline(kicker_world, line);) {
+      const auto j = nlohmann::json::parse(line);
+      const double t = j["t"].get<double>();
+      if (t < kick_t + 0.1 || t > kick_t + 0.6 || !j.contains("ball")) continue;
+      const auto truth_ball = truth_at(ball, t);
+      const auto& p = j["ball"]["position"];
+      worst = std::max(worst, distance(truth_ball, p[0].get<double>(), p[1].get<double>()));
+      ++samples_rolling;
+    }
+    EXPECT_GT(samples_rolling, 10);
+    EXPECT_LT(worst, 250.0) << "the kicker's ball estimate in the 0.5 s after its kick";
+  }
+
   // The penalised robot stops, and plays again after its penalty.
   for (double t = kPenaltyStarts_s + 0.2; t < kPenaltyEnds_s; t += 0.5) {
     EXPECT_EQ(at(said[3], t)->state, "penalised") << "t " << t;

@@ -177,29 +177,61 @@ void BallTracker::predict(core::Nanoseconds now) {
   predict_estimate(current_, now);
 }
 
-bool BallTracker::update(const BallMeasurement& m) {
-  const core::Nanoseconds horizon = std::max(now_, m.stamp) - core::from_seconds(params_.history_s);
-  if (m.stamp < horizon) return false;
-  if (measurements_.empty() || m.stamp >= measurements_.back().stamp) {
+core::Nanoseconds BallTracker::stamp_of(const Event& event) {
+  return std::visit([](const auto& e) { return e.stamp; }, event);
+}
+
+void BallTracker::apply(Estimate& e, const Event& event) const {
+  std::visit([&](const auto& x) { apply(e, x); }, event);
+}
+
+void BallTracker::apply(Estimate& e, const BallKick& k) const {
+  if (!e.valid) return;
+  predict_estimate(e, k.stamp);
+  // It leaves from where it lay (or, kicked on the roll, from where it was).
+  const Eigen::Vector2d from = e.rolling ? Eigen::Vector2d(e.x.head<2>()) : e.rest;
+  const Eigen::Matrix2d from_P = e.rolling ? Eigen::Matrix2d(e.P.topLeftCorner<2, 2>()) : e.rest_P;
+  e.x << from, k.velocity;
+  e.P.setZero();
+  e.P.topLeftCorner<2, 2>() = from_P;
+  e.P.bottomRightCorner<2, 2>() = k.velocity_covariance;
+  e.rolling = true;
+  e.rest = from;
+  e.rest_P = from_P;
+  e.misses = 0;
+}
+
+bool BallTracker::update(const BallMeasurement& m) { return insert(m); }
+
+bool BallTracker::kick(const BallKick& k) {
+  if (!current_.valid) return false;
+  return insert(k);
+}
+
+bool BallTracker::insert(const Event& event) {
+  const core::Nanoseconds stamp = stamp_of(event);
+  const core::Nanoseconds horizon = std::max(now_, stamp) - core::from_seconds(params_.history_s);
+  if (stamp < horizon) return false;
+  if (events_.empty() || stamp >= stamp_of(events_.back())) {
     // In order (the common case): from the current estimate, or from the
-    // last measurement's if the estimate has been predicted past m already.
-    Estimate e = m.stamp >= now_ ? current_ : (after_.empty() ? Estimate{} : after_.back());
-    apply(e, m);
-    measurements_.push_back(m);
+    // last event's if the estimate has been predicted past this one already.
+    Estimate e = stamp >= now_ ? current_ : (after_.empty() ? Estimate{} : after_.back());
+    apply(e, event);
+    events_.push_back(event);
     after_.push_back(e);
-    now_ = std::max(now_, m.stamp);
+    now_ = std::max(now_, stamp);
     predict_estimate(e, now_);
     current_ = e;
   } else {
-    // Late: restore the estimate before m, re-apply m and everything after.
-    const auto pos = std::upper_bound(measurements_.begin(), measurements_.end(), m.stamp,
-                                      [](core::Nanoseconds s, const BallMeasurement& b) { return s < b.stamp; });
-    const auto index = static_cast<std::size_t>(pos - measurements_.begin());
+    // Late: restore the estimate before it, re-apply it and everything after.
+    const auto pos = std::upper_bound(events_.begin(), events_.end(), stamp,
+                                      [](core::Nanoseconds s, const Event& b) { return s < stamp_of(b); });
+    const auto index = static_cast<std::size_t>(pos - events_.begin());
     Estimate e = index == 0 ? Estimate{} : after_[index - 1];
-    measurements_.insert(pos, m);
+    events_.insert(pos, event);
     after_.resize(index);
-    for (std::size_t i = index; i < measurements_.size(); ++i) {
-      apply(e, measurements_[i]);
+    for (std::size_t i = index; i < events_.size(); ++i) {
+      apply(e, events_[i]);
       after_.push_back(e);
     }
     predict_estimate(e, now_);
@@ -212,8 +244,8 @@ bool BallTracker::update(const BallMeasurement& m) {
 void BallTracker::forget_before(core::Nanoseconds stamp) {
   // Keep one measurement older than the horizon: its estimate is where a
   // re-application starts from.
-  while (measurements_.size() > 1 && measurements_[1].stamp < stamp) {
-    measurements_.pop_front();
+  while (events_.size() > 1 && stamp_of(events_[1]) < stamp) {
+    events_.pop_front();
     after_.pop_front();
   }
 }
@@ -221,7 +253,7 @@ void BallTracker::forget_before(core::Nanoseconds stamp) {
 void BallTracker::reset() {
   current_ = Estimate{};
   current_.stamp = now_;
-  measurements_.clear();
+  events_.clear();
   after_.clear();
 }
 

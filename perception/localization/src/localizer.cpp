@@ -250,6 +250,32 @@ void Localizer::update_keyframe(core::Nanoseconds stamp, const Detections& detec
   }
 }
 
+bool Localizer::own_kick(core::Nanoseconds stamp, bool left_foot) {
+  if (!started_ || !ball_.valid()) return false;
+  const auto& kick = params_.ball.own_kick;
+  const auto& ekf = best().ekf;
+  const core::RobotPose own = ekf.robot_pose(0);
+  const Eigen::Vector2d ball = ball_.state().head<2>();
+  const auto in_robot = own.inverse() * core::Point2<core::FieldFrame>(ball.x(), ball.y());
+  const double foot_y = left_foot ? kick.foot_offset_mm : -kick.foot_offset_mm;
+  if (in_robot.x < kick.ahead_min_mm || in_robot.x > kick.ahead_max_mm ||
+      std::abs(in_robot.y - foot_y) > kick.across_mm) {
+    return false;  // the foot swung at nothing the estimate knows of
+  }
+  // Along the heading at the kick's speed; across it, the kick's spread
+  // and the heading's own uncertainty.
+  const Eigen::Vector2d along(std::cos(own.theta()), std::sin(own.theta()));
+  const Eigen::Vector2d across(-along.y(), along.x());
+  const double direction_var = std::pow(core::deg_to_rad(kick.direction_sigma_deg), 2) + ekf.robot_covariance(0)(2, 2);
+  const double across_sigma2 = kick.speed_mm_s * kick.speed_mm_s * direction_var;
+  BallKick k;
+  k.stamp = stamp;
+  k.velocity = kick.speed_mm_s * along;
+  k.velocity_covariance = kick.speed_sigma_mm_s * kick.speed_sigma_mm_s * along * along.transpose() +
+                          across_sigma2 * across * across.transpose();
+  return ball_.kick(k);
+}
+
 MessageResult Localizer::add_teammate_message(const net::TeamMeasurement& m) {
   if (m.player < 1 || m.player > static_cast<int>(WorldModel::kMaxTeammates) || m.player == own_player_ ||
       !started_) {

@@ -113,6 +113,20 @@ void read_history(const ConfigNode& n, HistoryParams& p) {
   }
 }
 
+void read_own_kick(const ConfigNode& n, BallParams::OwnKick& p) {
+  non_negative(n, "contact_s", p.contact_s);
+  positive(n, "speed_mm_s", p.speed_mm_s);
+  positive(n, "speed_sigma_mm_s", p.speed_sigma_mm_s);
+  positive(n, "direction_sigma_deg", p.direction_sigma_deg);
+  non_negative(n, "ahead_min_mm", p.ahead_min_mm);
+  positive(n, "ahead_max_mm", p.ahead_max_mm);
+  if (p.ahead_max_mm <= p.ahead_min_mm) {
+    n.fail("ahead_max_mm", "expected more than ahead_min_mm (" + std::to_string(p.ahead_min_mm) + ")");
+  }
+  positive(n, "across_mm", p.across_mm);
+  non_negative(n, "foot_offset_mm", p.foot_offset_mm);
+}
+
 void read_ball(const ConfigNode& n, BallParams& p) {
   non_negative(n, "friction_deceleration_mm_s2", p.friction_deceleration_mm_s2);
   positive(n, "accel_sigma_mm_s2", p.accel_sigma_mm_s2);
@@ -124,6 +138,7 @@ void read_ball(const ConfigNode& n, BallParams& p) {
   positive(n, "rest_sigma_mm_per_sqrt_s", p.rest_sigma_mm_per_sqrt_s);
   non_negative(n, "min_rolling_speed_mm_s", p.min_rolling_speed_mm_s);
   positive(n, "rolling_chi2", p.rolling_chi2);
+  if (const auto k = n.optional_child("own_kick")) read_own_kick(*k, p.own_kick);
 }
 
 void read_initial_poses(const ConfigNode& n, InitialPoseParams& p) {

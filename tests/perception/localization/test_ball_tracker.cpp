@@ -191,6 +191,89 @@ TEST(BallTracker, FollowsABallKickedWhileNobodyLooked) {
   EXPECT_LT(worst, 200.0) << "the estimate's worst error from 0.2 s after the first sighting";
 }
 
+TEST(BallTracker, TakesTheOwnKickAsAControlInput) {
+  // The same kick as above, but kicked by the own robot: the tracker knows
+  // when and roughly how (1800 +- 450 mm/s along the heading, 8 degrees),
+  // the ball goes 1500 mm/s, 4 degrees off. From the kick on, not only
+  // after the first sighting, it stays with the ball.
+  RollingBall ball;
+  ball.velocity.setZero();
+  BallTracker tracker(ball.params);
+  core::Nanoseconds t = watch(tracker, ball, 0, 30);
+  for (int i = 0; i < 45; ++i) {
+    t += kFrame;
+    tracker.predict(t);
+  }
+  ball.velocity = {1500.0, 100.0};
+  BallKick kick;
+  kick.stamp = t;
+  kick.velocity = {1800.0, 0.0};
+  const double across = 1800.0 * 8.0 * core::kPi / 180.0;
+  kick.velocity_covariance = Eigen::Vector2d(450.0 * 450.0, across * across).asDiagonal();
+  ASSERT_TRUE(tracker.kick(kick));
+  EXPECT_FALSE(tracker.resting());
+  const std::set<int> keyframes{18, 20, 28, 30, 31, 32, 36, 38, 40, 41, 43, 45, 48, 52, 54, 56, 60};
+  double worst_unseen = 0.0, worst = 0.0;
+  for (int i = 1; i <= 60; ++i) {
+    t += kFrame;
+    ball.roll(core::to_seconds(kFrame));
+    tracker.predict(t);
+    if (keyframes.count(i)) tracker.update(ball.measure(t));
+    const double error = (tracker.state().head<2>() - ball.position).norm();
+    if (i < 18) worst_unseen = std::max(worst_unseen, error);
+    if (i > 18) worst = std::max(worst, error);
+  }
+  // Unseen, the prior's speed error (300 mm/s) takes it up to 188 mm (measured)
+  // ahead; seen once, the speed is corrected: 42 mm measured from then on,
+  // against 151 without the kick (the test above).
+  EXPECT_LT(worst_unseen, 250.0) << "before the first sighting";
+  EXPECT_LT(worst, 80.0) << "after the first sighting";
+  EXPECT_LT((tracker.state().tail<2>() - ball.velocity).norm(), 150.0);
+}
+
+TEST(BallTracker, DropsAKickWithoutABall) {
+  BallParams params;
+  BallTracker tracker(params);
+  BallKick kick;
+  kick.stamp = kFrame;
+  kick.velocity = {1800.0, 0.0};
+  EXPECT_FALSE(tracker.kick(kick));
+  EXPECT_FALSE(tracker.valid());
+}
+
+TEST(BallTracker, AppliesALateKickBeforeTheMeasurementsAfterIt) {
+  // Perception learns of the kick a frame after it: the tracker puts it in
+  // its place, as if it had known in time.
+  RollingBall ball;
+  ball.velocity.setZero();
+  BallTracker in_time(ball.params), late(ball.params);
+  core::Nanoseconds t = 0;
+  for (int i = 0; i < 30; ++i) {
+    t += kFrame;
+    const auto m = ball.measure(t);
+    for (auto* tracker : {&in_time, &late}) {
+      tracker->predict(t);
+      tracker->update(m);
+    }
+  }
+  BallKick kick;
+  kick.stamp = t + kFrame / 2;
+  kick.velocity = {1800.0, 0.0};
+  kick.velocity_covariance = Eigen::Vector2d(450.0 * 450.0, 250.0 * 250.0).asDiagonal();
+  ASSERT_TRUE(in_time.kick(kick));
+  ball.velocity = {1700.0, 50.0};
+  ball.roll(0.5 * core::to_seconds(kFrame));
+  t += kFrame;
+  const auto m = ball.measure(t);
+  in_time.predict(t);
+  in_time.update(m);
+  late.predict(t);
+  late.update(m);
+  ASSERT_TRUE(late.kick(kick));
+  EXPECT_TRUE(in_time.state().isApprox(late.state(), 1e-9));
+  EXPECT_TRUE(in_time.covariance().isApprox(late.covariance(), 1e-9));
+}
+
 TEST(BallTracker, PlacesAMeasurementWithItsObserversUncertainty) {
   const core::RobotPose observer(1000.0, 0.0, core::kPi / 2);
   PolarMeasurement m;

@@ -14,10 +14,16 @@
 // the own ball measurements and the teammates', each placed on the field
 // with its observer's pose and covariance.
 //
+// The own robot's kick is a control input: at its contact time the rolling
+// model restarts where the ball lay, with the kick's velocity and its
+// uncertainty, so that the next sighting, maybe half a second later (the
+// ball leaves below the camera), only has to correct the kick's speed.
+//
 // Late measurements (teammates') are applied at their stamp: the tracker
-// keeps the state after each measurement of the last history_s seconds and
-// the measurements themselves; a late one restores the last state before
-// its stamp and re-applies it and every later measurement in stamp order.
+// keeps the state after each event (measurement or kick) of the last
+// history_s seconds and the events themselves; a late one restores the
+// last state before its stamp and re-applies it and every later event in
+// stamp order.
 #include "slat/core/pose2d.hpp"
 #include "slat/core/time.hpp"
 #include "slat/perception/localization/augmented_ekf.hpp"
@@ -27,6 +33,7 @@
 
 #include <cstddef>
 #include <deque>
+#include <variant>
 
 namespace slat::perception::localization {
 
@@ -42,6 +49,14 @@ struct BallMeasurement {
 BallMeasurement ball_in_field(core::Nanoseconds stamp, const core::RobotPose& observer,
                               const Eigen::Matrix3d& observer_covariance, const PolarMeasurement& m);
 
+/// The own robot kicked the ball at `stamp`: it leaves where it lay with
+/// this velocity (field frame) and covariance.
+struct BallKick {
+  core::Nanoseconds stamp = 0;
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d velocity_covariance = Eigen::Matrix2d::Identity();
+};
+
 class BallTracker {
  public:
   explicit BallTracker(const BallParams& params) : params_(params) {}
@@ -51,6 +66,9 @@ class BallTracker {
   /// Applies a measurement at its stamp (re-applying later ones if it is
   /// late). False if it was dropped: older than the history.
   bool update(const BallMeasurement& m);
+  /// The own kick at its stamp (late ones as late measurements). False if
+  /// it was dropped: no ball, or older than the history.
+  bool kick(const BallKick& k);
   /// Forgets the ball.
   void reset();
 
@@ -80,8 +98,15 @@ class BallTracker {
     double last_nis = 0.0;
   };
 
+  /// A measurement or a kick, kept for re-application.
+  using Event = std::variant<BallMeasurement, BallKick>;
+  static core::Nanoseconds stamp_of(const Event& event);
+
   void predict_estimate(Estimate& e, core::Nanoseconds to) const;
+  void apply(Estimate& e, const Event& event) const;
   void apply(Estimate& e, const BallMeasurement& m) const;
+  void apply(Estimate& e, const BallKick& k) const;
+  bool insert(const Event& event);
   void start(Estimate& e, const BallMeasurement& m) const;
   void forget_before(core::Nanoseconds stamp);
   bool rolls(const Estimate& e) const;
@@ -89,8 +114,8 @@ class BallTracker {
   BallParams params_;
   Estimate current_;
   core::Nanoseconds now_ = 0;
-  std::deque<BallMeasurement> measurements_;  // stamp order
-  std::deque<Estimate> after_;                // after_[i]: the estimate after measurements_[i]
+  std::deque<Event> events_;    // stamp order
+  std::deque<Estimate> after_;  // after_[i]: the estimate after events_[i]
 };
 
 }  // namespace slat::perception::localization

@@ -119,6 +119,12 @@ class Localizer {
   /// Per new message of a teammate (duplicates and out-of-order ones are ignored).
   MessageResult add_teammate_message(const net::TeamMeasurement& message);
 
+  /// The own kick reached the ball's place at `stamp` (the motion's
+  /// contact time) with the left or the right foot. If the ball lies in
+  /// front of that foot, the ball tracker takes the kick (see
+  /// BallParams::OwnKick); returns whether it did.
+  bool own_kick(core::Nanoseconds stamp, bool left_foot);
+
   /// A referee carried the teammate off (a penalty): what we had of it says
   /// nothing, so it leaves the state until a message of its own anchors it
   /// again.
@@ -128,6 +134,7 @@ class Localizer {
   const Hypothesis& best() const { return hypotheses_.front(); }
   const std::vector<Hypothesis>& hypotheses() const { return hypotheses_; }
   const BallTracker& ball() const { return ball_; }
+  const LocalizationParams& params() const { return params_; }
   const FilterStatistics& statistics() const { return stats_; }
   ViewCone default_view() const;
   core::Nanoseconds stamp() const { return now_; }
