@@ -88,6 +88,7 @@ ball:
   min_black_share: 0.08
   min_white_share: 0.25
   max_range_mm: 6000
+  box_fit_log_ratio: 0.15    # a box this close to a ball's size and shape gives the centre; else its black patches
 
 # sigma_range = range_base_mm + range_per_mm2 * r^2; sigma_bearing = bearing_base_rad + pixel_sigma_px / fx
 line_noise:     {range_base_mm: 40, range_per_mm2: 8.0e-6, bearing_base_rad: 0.02, pixel_sigma_px: 2.0}

@@ -12,6 +12,10 @@ inline bool is_white(const YuyvView::Yuv& p, const ColorParams& c, int y_min) {
 }
 inline bool is_white(const YuyvView::Yuv& p, const ColorParams& c) { return is_white(p, c, c.white_y_min); }
 
+inline bool is_black(const YuyvView::Yuv& p, const ColorParams& c) {
+  return p.y <= c.black_y_max && std::abs(p.u - 128) <= c.black_chroma_max && std::abs(p.v - 128) <= c.black_chroma_max;
+}
+
 inline bool is_field(const YuyvView::Yuv& p, const ColorParams& c) {
   return p.u <= c.field_u_max && p.v <= c.field_v_max && p.y > 25;
 }

@@ -39,17 +39,57 @@ struct BallHypothesis {
   double error = 1e9;  // |log(radius ratio)|, the smaller the better
 };
 
+/// The ball's centre from its own black patches: a mean shift of the black
+/// pixels within about a radius of the centre (the radius that of a ball at
+/// the centre's distance). The candidate's box is the region's, and a region
+/// that joins what lies beside the ball (a post, the net, beyond the
+/// carpet's edge) has its centre elsewhere.
+std::optional<Eigen::Vector2d> centre_of_black_patches(const YuyvView& image, const core::CameraModel& camera,
+                                                      const DetectionParams& params, Eigen::Vector2d centre) {
+  const auto& bp = params.ball;
+  for (int iteration = 0; iteration < 6; ++iteration) {
+    const auto at = ray_at_height(camera, centre.x(), centre.y(), bp.radius_mm);
+    if (!at) return std::nullopt;
+    const double r = camera.intrinsics().fx * bp.radius_mm / camera_distance(camera, *at);
+    const double window = 1.2 * r;
+    const int step = r > 12.0 ? 2 : 1;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int black = 0, total = 0;
+    for (int v = static_cast<int>(centre.y() - window); v <= static_cast<int>(centre.y() + window); v += step) {
+      for (int u = static_cast<int>(centre.x() - window); u <= static_cast<int>(centre.x() + window); u += step) {
+        if (u < 0 || v < 0 || u >= image.width || v >= image.height) continue;
+        if ((Eigen::Vector2d(u, v) - centre).squaredNorm() > window * window) continue;
+        ++total;
+        if (internal::is_black(image.at(u, v), params.color)) {
+          sum += Eigen::Vector2d(u, v);
+          ++black;
+        }
+      }
+    }
+    if (total == 0 || black < 3 || static_cast<double>(black) < 0.04 * total) return std::nullopt;
+    const Eigen::Vector2d moved = sum / black;
+    const bool settled = (moved - centre).norm() < 0.3;
+    centre = moved;
+    if (settled) break;
+  }
+  return centre;
+}
+
+/// A ball from a candidate whose black and white shares say it may be one:
+/// its centre from the box (from the far side and the width when the
+/// image's edge cuts it off), refined by its black patches when the image
+/// is there and the ball whole, and its size checked against its distance.
 std::optional<BallHypothesis> ball_from(const MovingObjectCandidate& c, const core::CameraModel& camera,
-                                        const DetectionParams& params) {
+                                        const YuyvView& image, const DetectionParams& params) {
   const auto& bp = params.ball;
   if (static_cast<double>(c.black_share) < bp.min_black_share || static_cast<double>(c.white_share) < bp.min_white_share) return std::nullopt;
   // A ball cut off by the image's edge (at the feet: the bottom edge) has
   // its box centre in the wrong place; its full extent across the edge
   // gives the radius, and the centre lies one radius in from the far side.
-  const auto& image = camera.intrinsics();
+  const auto& intrinsics = camera.intrinsics();
   constexpr int kEdge = 2;  // px
-  const bool cut_v = c.v0 < kEdge || c.v1 >= image.height - kEdge;
-  const bool cut_u = c.u0 < kEdge || c.u1 >= image.width - kEdge;
+  const bool cut_v = c.v0 < kEdge || c.v1 >= intrinsics.height - kEdge;
+  const bool cut_u = c.u0 < kEdge || c.u1 >= intrinsics.width - kEdge;
   if (cut_u && cut_v) return std::nullopt;  // a corner: too little of it is seen
   const double box_w = box_width(c), box_h = box_height(c);
   double u = 0.5 * (c.u0 + c.u1), v = 0.5 * (c.v0 + c.v1), radius_px = 0.25 * (box_w + box_h);
@@ -66,13 +106,29 @@ std::optional<BallHypothesis> ball_from(const MovingObjectCandidate& c, const co
     if (aspect < 0.6 || aspect > 1.6) return std::nullopt;
   }
   // The ball's centre is radius_mm above the ground on the ray through the
-  // box centre: more exact than the foot point, whose ground is the ball's
+  // centre pixel: more exact than the foot point, whose ground is the ball's
   // touching point seen from the side.
-  const auto centre = ray_at_height(camera, u, v, bp.radius_mm);
+  auto centre = ray_at_height(camera, u, v, bp.radius_mm);
   if (!centre || Eigen::Vector2d(centre->x(), centre->y()).norm() > bp.max_range_mm) return std::nullopt;
   const double expected_px = camera.intrinsics().fx * bp.radius_mm / camera_distance(camera, *centre);
   const double ratio = radius_px / expected_px;
   if (ratio < bp.min_radius_ratio || ratio > bp.max_radius_ratio) return std::nullopt;
+  // A box of a ball's size and shape is the ball's; one that is not (or
+  // reaches the boundary) holds more than the ball, and the ball's black
+  // patches say where it is in it. (Not always: the patches' centre lies
+  // up to a fifth of a radius off, with the pattern's turn.)
+  const bool box_fits = !c.cuts_boundary && std::abs(std::log(ratio)) <= bp.box_fit_log_ratio &&
+                        std::abs(std::log(box_w / box_h)) <= bp.box_fit_log_ratio;
+  if (!box_fits && !cut_u && !cut_v && image.valid()) {
+    if (const auto refined = centre_of_black_patches(image, camera, params, {u, v})) {
+      const auto at = ray_at_height(camera, refined->x(), refined->y(), bp.radius_mm);
+      if (at && Eigen::Vector2d(at->x(), at->y()).norm() <= bp.max_range_mm) {
+        u = refined->x();
+        v = refined->y();
+        centre = at;
+      }
+    }
+  }
   BallHypothesis h;
   h.error = std::abs(std::log(ratio));
   h.ball.valid = 1;
@@ -538,7 +594,7 @@ void detect_objects(const MovingObjectCandidates& candidates, const core::Camera
   std::optional<BallHypothesis> best_ball;
   std::size_t ball_index = n;
   for (std::size_t i = 0; i < n; ++i) {
-    auto h = ball_from(candidates.candidates[i], camera, params);
+    auto h = ball_from(candidates.candidates[i], camera, image, params);
     if (h && (!best_ball || h->error < best_ball->error)) {
       best_ball = h;
       ball_index = i;

@@ -122,6 +122,7 @@ void read_ball(const ConfigNode& n, BallParams& p) {
   read_any(n, "min_black_share", p.min_black_share);
   read_any(n, "min_white_share", p.min_white_share);
   read(n, "max_range_mm", p.max_range_mm);
+  read(n, "box_fit_log_ratio", p.box_fit_log_ratio);
 }
 
 

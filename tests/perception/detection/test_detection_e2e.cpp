@@ -97,7 +97,10 @@ TEST(DetectionEndToEnd, PreprocessingCandidatesOnRenderedFrames) {
             << scores.report();
   // The targets where the preprocessing's candidates reach them
   // (measured on these 100 frames: lines 93.9% within 2 px, circle error
-  // max 4 mm, ball error max 5.7%, robot precision 98.8%).
+  // max 4 mm, ball error median 0.68%, p95 2.3%, max 3.8% (0.98, 3.8 and
+  // 5.7% before boxes that hold more than the ball were refined by its
+  // black patches; 500 frames: 0.68, 2.5 and 10.6%, the maximum a ball cut
+  // by the image's edge, against 1.08, 4.9 and 10.6%), robot precision 98.8%).
   EXPECT_GE(scores.line_share_within(2.0), 0.90);
   ASSERT_GT(scores.circles_truth, 10);
   EXPECT_LE(test::percentile(scores.circle_error_mm, 1.0), 100.0);
@@ -223,6 +226,31 @@ TEST(DetectionReal, CentreCircleWhereTheDatasetSaysItIsVisible) {
                 expected);
   }
   EXPECT_EQ(found, 5);
+}
+
+TEST(DetectionEndToEnd, ABallBesideAPostAtTheCarpetsEdgeIsPlacedByItsBlackPatches) {
+  // The default game's striker on the goal line beside the post, the ball
+  // 3.2 m away near the carpet's edge: its region joins the post's edge,
+  // the boundary cuts its top off and a line joins its bottom, so that the
+  // box's centre lay 8 px low (2919 mm measured, 8.7 % short). The ball's
+  // black patches place it within 1 % (3169 mm).
+  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto params = DetectionParams::load(config);
+  preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
+  const core::RobotPose pose(4623.0, -107.0, -1.606);
+  const core::Point2<core::FieldFrame> ball(3896.0, -3219.0);
+  sim::render::RenderScene scene;
+  scene.ball = ball;
+  const test::Frame frame = test::render_frame(pose, true, -0.19, 0.2, scene);
+  preprocessing::PreprocessingOutput candidates;
+  pre.run(frame.view(), frame.camera, candidates);
+  Detections det;
+  detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+  ASSERT_TRUE(det.ball.valid);
+  const auto truth = frame.to_robot(ball);
+  const double error = core::distance(core::Point2<core::RobotFrame>(det.ball.position.x, det.ball.position.y), truth);
+  EXPECT_LT(error, 0.03 * truth.norm()) << "range " << std::hypot(det.ball.position.x, det.ball.position.y)
+                                        << " mm, truth " << truth.norm() << " mm";
 }
 
 }  // namespace

@@ -128,6 +128,10 @@ struct BallParams {
   double min_black_share = 0.08;
   double min_white_share = 0.25;
   double max_range_mm = 6000.0;
+  /// A box whose size and aspect are within this |log ratio| of a ball's
+  /// (and that does not reach the boundary) gives the centre; any other is
+  /// refined by the ball's black patches.
+  double box_fit_log_ratio = 0.15;
 };
 
 struct DetectionParams {
