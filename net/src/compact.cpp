@@ -135,6 +135,10 @@ constexpr unsigned kHeadingBits = 12, kPoseCorrelationBits = 7;
 constexpr unsigned kLandmarkCountBits = 5, kListCountBits = 4, kBallCountBits = 1;
 constexpr unsigned kKindBits = 4, kIdBits = 4, kRangeBits = 12, kBearingBits = 10, kMeasurementCorrelationBits = 5;
 constexpr double kRangeStepMm = 4;
+constexpr unsigned kKickAgeBits = 8, kKickSpeedBits = 8, kKickDirectionBits = 8;
+constexpr std::int64_t kKickAgeUnitNs = 10'000'000;
+constexpr double kKickSpeedStepMmS = 40;
+constexpr LogScale kKickSigmaMmS{1, 1e4, 6};
 
 void put_measurement(BitWriter& out, const RangeBearing& r) {
   out.put(r.kind, kKindBits);
@@ -162,6 +166,36 @@ RangeBearing get_measurement(BitReader& in) {
   return r;
 }
 
+/// The kick: age, speed and direction, and the velocity's sigma along and
+/// across its direction.
+void put_kick(BitWriter& out, const TeamMeasurement& m) {
+  const std::int64_t age = (m.stamp_ns - m.kick_stamp_ns + kKickAgeUnitNs / 2) / kKickAgeUnitNs;
+  out.put(static_cast<std::uint32_t>(std::clamp<std::int64_t>(age, 0, (1 << kKickAgeBits) - 1)), kKickAgeBits);
+  const double speed = std::hypot(m.kick_vx_mm_s, m.kick_vy_mm_s);
+  const double direction = std::atan2(m.kick_vy_mm_s, m.kick_vx_mm_s);
+  out.put(to_unsigned_steps(speed, kKickSpeedStepMmS, kKickSpeedBits), kKickSpeedBits);
+  out.put(angle_code(direction, kKickDirectionBits), kKickDirectionBits);
+  const double c = std::cos(direction), s = std::sin(direction);
+  const auto& v = m.kick_velocity_covariance;
+  const double along = c * c * v[0] + 2 * c * s * v[1] + s * s * v[2];
+  const double across = s * s * v[0] - 2 * c * s * v[1] + c * c * v[2];
+  out.put(kKickSigmaMmS.encode(sigma_of(along)), kKickSigmaMmS.bits);
+  out.put(kKickSigmaMmS.encode(sigma_of(across)), kKickSigmaMmS.bits);
+}
+
+void get_kick(BitReader& in, TeamMeasurement& m) {
+  m.kick_stamp_ns = m.stamp_ns - static_cast<std::int64_t>(in.get(kKickAgeBits)) * kKickAgeUnitNs;
+  const double speed = static_cast<double>(in.get(kKickSpeedBits)) * kKickSpeedStepMmS;
+  const double direction = angle_value(in.get(kKickDirectionBits), kKickDirectionBits);
+  const double along = kKickSigmaMmS.decode(in.get(kKickSigmaMmS.bits));
+  const double across = kKickSigmaMmS.decode(in.get(kKickSigmaMmS.bits));
+  const double c = std::cos(direction), s = std::sin(direction);
+  m.kick_vx_mm_s = speed * c;
+  m.kick_vy_mm_s = speed * s;
+  const double a2 = along * along, c2 = across * across;
+  m.kick_velocity_covariance = {a2 * c * c + c2 * s * s, (a2 - c2) * c * s, a2 * s * s + c2 * c * c};
+}
+
 /// How many of each list go into the packet: the ball, robots, landmarks,
 /// then moving objects, while there is room.
 struct Kept {
@@ -169,7 +203,7 @@ struct Kept {
 };
 
 Kept choose_kept(const TeamMeasurement& m) {
-  std::uint32_t room = kCompactMaxMeasurements;
+  auto room = static_cast<std::uint32_t>(compact_max_measurements(m.kick_stamp_ns != 0));
   auto take = [&](std::uint32_t n) {
     const std::uint32_t k = std::min(n, room);
     room -= k;
@@ -262,6 +296,9 @@ std::optional<CompactPacket> encode_compact(const TeamMeasurement& m) {
   out.put(kept.robots, kListCountBits);
   out.put(kept.moving_objects, kListCountBits);
   out.put(kept.ball, kBallCountBits);
+  const bool kick = m.kick_stamp_ns != 0;
+  out.put(kick ? 1u : 0u, 1);
+  if (kick) put_kick(out, m);
   for (std::uint32_t i = 0; i < kept.landmarks; ++i) put_measurement(out, m.landmarks[i]);
   for (std::uint32_t i = 0; i < kept.robots; ++i) put_measurement(out, m.robots[i]);
   for (std::uint32_t i = 0; i < kept.moving_objects; ++i) put_measurement(out, m.moving_objects[i]);
@@ -296,13 +333,15 @@ CompactDecode decode_compact(std::span<const std::byte> packet, std::int64_t now
   m.robot_count = in.get(kListCountBits);
   m.moving_object_count = in.get(kListCountBits);
   m.ball_count = in.get(kBallCountBits);
+  const bool kick = in.get(1) != 0;
   if (m.landmark_count > TeamMeasurement::kMaxLandmarks || m.robot_count > TeamMeasurement::kMaxRobots ||
       m.moving_object_count > TeamMeasurement::kMaxMovingObjects) {
     return CompactDecode::bad_count;
   }
   const std::size_t n = m.landmark_count + m.robot_count + m.moving_object_count + m.ball_count;
-  if (n > kCompactMaxMeasurements) return CompactDecode::bad_count;
-  if (packet.size() != compact_size(n)) return CompactDecode::bad_size;
+  if (n > compact_max_measurements(kick)) return CompactDecode::bad_count;
+  if (packet.size() != compact_size(n, kick)) return CompactDecode::bad_size;
+  if (kick) get_kick(in, m);
   for (std::uint32_t i = 0; i < m.landmark_count; ++i) m.landmarks[i] = get_measurement(in);
   for (std::uint32_t i = 0; i < m.robot_count; ++i) m.robots[i] = get_measurement(in);
   for (std::uint32_t i = 0; i < m.moving_object_count; ++i) m.moving_objects[i] = get_measurement(in);

@@ -78,6 +78,14 @@ idl::TeamMessage to_idl(const TeamMeasurement& m) {
   msg.robots(list_to_idl(m.robots, m.robot_count));
   msg.moving_objects(list_to_idl(m.moving_objects, m.moving_object_count));
   msg.ball(list_to_idl(m.ball, m.ball_count));
+  idl::BallKick kick;
+  kick.stamp_ns(m.kick_stamp_ns);
+  kick.vx_mm_s(f(m.kick_vx_mm_s));
+  kick.vy_mm_s(f(m.kick_vy_mm_s));
+  kick.var_vx(f(m.kick_velocity_covariance[0]));
+  kick.cov_vx_vy(f(m.kick_velocity_covariance[1]));
+  kick.var_vy(f(m.kick_velocity_covariance[2]));
+  msg.kick(kick);
   return msg;
 }
 
@@ -97,6 +105,11 @@ bool from_idl(const idl::TeamMessage& msg, TeamMeasurement& out) {
   out.pose_covariance = {cov[0], cov[1], cov[2], cov[1], cov[3], cov[4], cov[2], cov[4], cov[5]};
   out.keyframe = msg.keyframe() ? 1 : 0;
   out.entropy = msg.entropy();
+  const auto& kick = msg.kick();
+  out.kick_stamp_ns = kick.stamp_ns();
+  out.kick_vx_mm_s = kick.vx_mm_s();
+  out.kick_vy_mm_s = kick.vy_mm_s();
+  out.kick_velocity_covariance = {kick.var_vx(), kick.cov_vx_vy(), kick.var_vy()};
   return list_from_idl(msg.landmarks(), out.landmarks, out.landmark_count) &&
          list_from_idl(msg.robots(), out.robots, out.robot_count) &&
          list_from_idl(msg.moving_objects(), out.moving_objects, out.moving_object_count) &&

@@ -55,6 +55,17 @@ bool odometry_valid(const TeamMeasurement& m) {
          within(m.odom_dtheta_rad, 4 * std::numbers::pi);
 }
 
+/// No kick, or one before the message (by at most kMaxKickAgeNs) at a
+/// ball's speed with a covariance.
+bool kick_valid(const TeamMeasurement& m) {
+  if (m.kick_stamp_ns == 0) return true;
+  const std::int64_t age = saturating_difference(m.stamp_ns, m.kick_stamp_ns);
+  const auto& c = m.kick_velocity_covariance;
+  return age >= 0 && age <= kMaxKickAgeNs && within(m.kick_vx_mm_s, kMaxKickSpeedMmS) &&
+         within(m.kick_vy_mm_s, kMaxKickSpeedMmS) && variance_ok(c[0]) && within(c[1], kMaxVariance) &&
+         variance_ok(c[2]);
+}
+
 }  // namespace
 
 bool values_valid(const TeamMeasurement& m) {
@@ -62,7 +73,7 @@ bool values_valid(const TeamMeasurement& m) {
          m.entropy >= 0 && m.entropy <= kMaxEntropy && measurements_valid(m.landmarks, m.landmark_count) &&
          measurements_valid(m.robots, m.robot_count) &&
          measurements_valid(m.moving_objects, m.moving_object_count) &&
-         measurements_valid(m.ball, m.ball_count);
+         measurements_valid(m.ball, m.ball_count) && kick_valid(m);
 }
 
 std::optional<RejectReason> check_message(const TeamMeasurement& m, const Identity& self,

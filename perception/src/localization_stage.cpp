@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "slat/motion/engine.hpp"
+#include "slat/net/validate.hpp"
 
 namespace slat::perception {
 
@@ -78,9 +79,18 @@ void LocalizationStage::own_motion(const motion::MotionState& state) {
   if (!swung || penalised_) return;
   const core::Nanoseconds contact =
       state.sample.stamp_ns - core::from_seconds(state.action_elapsed_s - contact_s);
-  if (localizer_.own_kick(contact, action == motion::Action::kick_left)) {
+  if (auto kick = localizer_.own_kick(contact, action == motion::Action::kick_left)) {
     spdlog::debug("own kick at {:.3f} s: the ball tracker takes it", core::to_seconds(contact));
+    unsent_kick_ = *kick;
   }
+}
+
+std::optional<localization::BallKick> LocalizationStage::take_kick_for_message(core::Nanoseconds stamp) {
+  if (!unsent_kick_ || unsent_kick_->stamp > stamp) return std::nullopt;
+  const auto kick = *unsent_kick_;
+  unsent_kick_.reset();
+  if (stamp - kick.stamp > net::kMaxKickAgeNs) return std::nullopt;
+  return kick;
 }
 
 void LocalizationStage::keyframe(core::Nanoseconds stamp, const Detections& detections,

@@ -48,6 +48,10 @@ class LocalizationStage {
   /// Every frame: what the body does (motion board "state"). When a kick's
   /// swing passes its contact time, the ball tracker takes the own kick.
   void own_motion(const motion::MotionState& state);
+  /// The own kick not yet told to the teammates, if it happened by `stamp`
+  /// (the team message's); a kick older than the teammates would take is
+  /// dropped.
+  std::optional<localization::BallKick> take_kick_for_message(core::Nanoseconds stamp);
   /// A keyframe's measurement update (after frame() of the same stamp).
   void keyframe(core::Nanoseconds stamp, const Detections& detections, const localization::ViewCone& view);
   /// Writes the world model of the latest frame to the board.
@@ -73,6 +77,7 @@ class LocalizationStage {
   std::optional<core::RobotPose> start_;
   bool started_ = false;
   std::optional<core::Pose2D<core::OdometryFrame, core::RobotFrame>> last_odometry_;
+  std::optional<localization::BallKick> unsent_kick_;
   std::uint8_t last_action_ = 0;
   double last_action_elapsed_s_ = 0.0;
   std::optional<shm::BoardReader> team_board_;

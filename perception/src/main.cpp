@@ -288,13 +288,14 @@ class Pipeline {
   }
 
   /// The keyframe's message for the teammates, with the odometry since the
-  /// last one and the keyframe's utility e_t.
+  /// last one, the keyframe's utility e_t and the own kick since the last one.
   void write_team_message(const motion::MotionSample& body, core::Nanoseconds stamp, double utility) {
     std::optional<core::OdometryDelta> moved;
     if (last_message_odometry_) moved = last_message_odometry_->inverse() * body.odometry;
     last_message_odometry_ = body.odometry;
-    outgoing_out_.write(perception::team_message(*detections_, stamp, moved, utility, localization_.world().own),
-                        stamp);
+    auto message = perception::team_message(*detections_, stamp, moved, utility, localization_.world().own);
+    if (const auto kick = localization_.take_kick_for_message(stamp)) perception::add_kick(message, *kick);
+    outgoing_out_.write(message, stamp);
   }
 
   /// What the camera covered: its horizontal field of view around the head's yaw.

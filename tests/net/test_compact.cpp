@@ -84,10 +84,14 @@ std::vector<std::byte> encoded(const TeamMeasurement& m) {
 }  // namespace
 
 TEST(CompactEncoding, FixedPartAndMeasurementsFit128Bytes) {
-  EXPECT_EQ(compact_size(0), 27u);
+  EXPECT_EQ(compact_size(0), 28u);
   EXPECT_EQ(kCompactMaxMeasurements, 17u);
   EXPECT_EQ(compact_size(17), 127u);
   EXPECT_GT(compact_size(18), kCompactMaxBytes);
+  // A kick takes a measurement's room.
+  EXPECT_EQ(compact_max_measurements(true), 16u);
+  EXPECT_LE(compact_size(16, true), kCompactMaxBytes);
+  EXPECT_GT(compact_size(17, true), kCompactMaxBytes);
   const auto p = encode_compact(small_message());
   ASSERT_TRUE(p);
   EXPECT_EQ(p->size, compact_size(4));
@@ -129,6 +133,35 @@ TEST(CompactEncoding, RoundTripKeepsEveryFieldWithinItsStep) {
   EXPECT_EQ(back.landmarks[1].kind, static_cast<std::uint8_t>(MeasurementKind::line));
   EXPECT_EQ(back.landmarks[1].covariance[1], 0.0);
   EXPECT_TRUE(values_valid(back));
+}
+
+TEST(CompactEncoding, AKickKeepsItsTimeVelocityAndSpreadWithinTheirSteps) {
+  auto m = small_message();
+  m.kick_stamp_ns = m.stamp_ns - 437'000'000;
+  const double speed = 1800, direction = -2.2, along = 450, across = 250;
+  const double c = std::cos(direction), s = std::sin(direction);
+  m.kick_vx_mm_s = speed * c;
+  m.kick_vy_mm_s = speed * s;
+  m.kick_velocity_covariance = {along * along * c * c + across * across * s * s,
+                                (along * along - across * across) * c * s,
+                                along * along * s * s + across * across * c * c};
+  ASSERT_TRUE(values_valid(m));
+  const auto p = encode_compact(m);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->size, compact_size(4, true));
+  const auto back = round_trip(m);
+  EXPECT_LE(std::abs(back.kick_stamp_ns - m.kick_stamp_ns), 5'000'000 + kCompactStampUnitNs);  // 10 ms steps
+  EXPECT_NEAR(std::hypot(back.kick_vx_mm_s, back.kick_vy_mm_s), speed, 20.0);                  // 40 mm/s steps
+  EXPECT_LE(angle_error(std::atan2(back.kick_vy_mm_s, back.kick_vx_mm_s), direction), kPi / 256 + 1e-9);
+  // The spread along and across the (sent) direction, each within half a log step.
+  const double bc = std::cos(std::atan2(back.kick_vy_mm_s, back.kick_vx_mm_s));
+  const double bs = std::sin(std::atan2(back.kick_vy_mm_s, back.kick_vx_mm_s));
+  const auto& v = back.kick_velocity_covariance;
+  EXPECT_LT(sigma_ratio_error(along * along, bc * bc * v[0] + 2 * bc * bs * v[1] + bs * bs * v[2]), 0.08);
+  EXPECT_LT(sigma_ratio_error(across * across, bs * bs * v[0] - 2 * bc * bs * v[1] + bc * bc * v[2]), 0.08);
+  EXPECT_TRUE(values_valid(back));
+  // Without a kick, none comes back.
+  EXPECT_EQ(round_trip(small_message()).kick_stamp_ns, 0);
 }
 
 TEST(CompactEncoding, QuantisationBoundsHoldForRandomMessages) {

@@ -42,6 +42,10 @@ TeamMeasurement full_message() {
   fill(m.robots, m.robot_count, static_cast<std::uint8_t>(MeasurementKind::teammate));
   fill(m.moving_objects, m.moving_object_count, static_cast<std::uint8_t>(MeasurementKind::opponent));
   fill(m.ball, m.ball_count, static_cast<std::uint8_t>(MeasurementKind::ball));
+  m.kick_stamp_ns = m.stamp_ns - 300'000'000;
+  m.kick_vx_mm_s = 1700;
+  m.kick_vy_mm_s = -200;
+  m.kick_velocity_covariance = {200'000, -300, 60'000};
   return m;
 }
 
@@ -53,7 +57,7 @@ const StampLimits kLimits{};
 TEST(TeamMessageWire, FitsOneDatagram) {
   EXPECT_LT(max_serialized_size(), 1400u);
   EXPECT_LE(serialized_size(full_message()), max_serialized_size());
-  EXPECT_LT(serialized_size(TeamMeasurement{}), 100u);
+  EXPECT_LT(serialized_size(TeamMeasurement{}), 128u);
 }
 
 TEST(TeamMessageWire, RoundTripKeepsEverything) {
@@ -71,6 +75,9 @@ TEST(TeamMessageWire, RoundTripKeepsEverything) {
   EXPECT_EQ(back.ball_count, 1u);
   EXPECT_FLOAT_EQ(static_cast<float>(back.landmarks[15].range_mm), 1015.f);
   EXPECT_EQ(back.robots[3].id, 3);
+  EXPECT_EQ(back.kick_stamp_ns, m.kick_stamp_ns);
+  EXPECT_FLOAT_EQ(static_cast<float>(back.kick_vx_mm_s), 1700.f);
+  EXPECT_FLOAT_EQ(static_cast<float>(back.kick_velocity_covariance[1]), -300.f);
   EXPECT_TRUE(values_valid(back));
 }
 
@@ -144,6 +151,7 @@ TEST(TeamMessageWire, MalformedForeignAndOversizedPayloadsNeverReachTheBoard) {
 
 TEST(Validate, ExtremeStampsAreRefusedWithoutOverflow) {
   auto m = full_message();
+  m.kick_stamp_ns = 0;  // (its stamp would be checked against the message's first)
   m.stamp_ns = std::numeric_limits<std::int64_t>::min();
   EXPECT_EQ(check_message(m, kSelf, kLimits, kNow), RejectReason::too_old);
   m.stamp_ns = std::numeric_limits<std::int64_t>::max();
@@ -173,8 +181,20 @@ TEST(Validate, RejectsEachBadKind) {
   EXPECT_EQ(with([](TeamMeasurement& m) { m.ball_count = 2; }), RejectReason::invalid_value);
   EXPECT_EQ(with([](TeamMeasurement& m) { m.entropy = std::numeric_limits<double>::infinity(); }),
             RejectReason::invalid_value);
+  // A kick after the message, long before it, too fast or without a covariance.
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.kick_stamp_ns = m.stamp_ns + 1; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.kick_stamp_ns = m.stamp_ns - 3'000'000'000; }),
+            RejectReason::invalid_value);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.kick_vx_mm_s = 2e4; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([&](TeamMeasurement& m) { m.kick_velocity_covariance[2] = nan; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.kick_velocity_covariance[0] = -1; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.kick_stamp_ns = 0; }), std::nullopt) << "no kick is fine";
   EXPECT_EQ(with([](TeamMeasurement& m) { m.stamp_ns = kNow + 1'000'000'000; }), RejectReason::from_future);
-  EXPECT_EQ(with([](TeamMeasurement& m) { m.stamp_ns = kNow - 5'000'000'000; }), RejectReason::too_old);
+  EXPECT_EQ(with([](TeamMeasurement& m) {
+              m.stamp_ns = kNow - 5'000'000'000;
+              m.kick_stamp_ns = m.stamp_ns - 1;
+            }),
+            RejectReason::too_old);
 }
 
 TEST(TeamTracker, CountsReceivedLostAndDuplicates) {

@@ -250,8 +250,8 @@ void Localizer::update_keyframe(core::Nanoseconds stamp, const Detections& detec
   }
 }
 
-bool Localizer::own_kick(core::Nanoseconds stamp, bool left_foot) {
-  if (!started_ || !ball_.valid()) return false;
+std::optional<BallKick> Localizer::own_kick(core::Nanoseconds stamp, bool left_foot) {
+  if (!started_ || !ball_.valid()) return std::nullopt;
   const auto& kick = params_.ball.own_kick;
   const auto& ekf = best().ekf;
   const core::RobotPose own = ekf.robot_pose(0);
@@ -260,7 +260,7 @@ bool Localizer::own_kick(core::Nanoseconds stamp, bool left_foot) {
   const double foot_y = left_foot ? kick.foot_offset_mm : -kick.foot_offset_mm;
   if (in_robot.x < kick.ahead_min_mm || in_robot.x > kick.ahead_max_mm ||
       std::abs(in_robot.y - foot_y) > kick.across_mm) {
-    return false;  // the foot swung at nothing the estimate knows of
+    return std::nullopt;  // the foot swung at nothing the estimate knows of
   }
   // Along the heading at the kick's speed; across it, the kick's spread
   // and the heading's own uncertainty.
@@ -273,7 +273,8 @@ bool Localizer::own_kick(core::Nanoseconds stamp, bool left_foot) {
   k.velocity = kick.speed_mm_s * along;
   k.velocity_covariance = kick.speed_sigma_mm_s * kick.speed_sigma_mm_s * along * along.transpose() +
                           across_sigma2 * across * across.transpose();
-  return ball_.kick(k);
+  if (!ball_.kick(k)) return std::nullopt;
+  return k;
 }
 
 MessageResult Localizer::add_teammate_message(const net::TeamMeasurement& m) {
@@ -330,6 +331,15 @@ MessageResult Localizer::add_teammate_message(const net::TeamMeasurement& m) {
   ++stats_.teammate_messages;
   const auto& h = best();
   const int slot = h.slot_of(m.player);
+  if (m.kick_stamp_ns != 0) {
+    // The teammate's kick, as it took it itself (its velocity in the field).
+    BallKick kick;
+    kick.stamp = m.kick_stamp_ns;
+    kick.velocity = {m.kick_vx_mm_s, m.kick_vy_mm_s};
+    const auto& c = m.kick_velocity_covariance;
+    kick.velocity_covariance << c[0], c[1], c[1], c[2];
+    ball_.kick(kick);
+  }
   if (slot >= 0 && m.ball_count > 0) {
     ball_.update(ball_in_field(key.stamp, h.ekf.robot_pose(slot), h.ekf.robot_covariance(slot), wire_polar(m.ball[0])));
   }

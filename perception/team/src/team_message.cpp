@@ -71,4 +71,12 @@ net::TeamMeasurement team_message(const Detections& d, core::Nanoseconds stamp_n
   return m;
 }
 
+void add_kick(net::TeamMeasurement& m, const localization::BallKick& kick) {
+  m.kick_stamp_ns = kick.stamp;
+  m.kick_vx_mm_s = kick.velocity.x();
+  m.kick_vy_mm_s = kick.velocity.y();
+  m.kick_velocity_covariance = {kick.velocity_covariance(0, 0), kick.velocity_covariance(0, 1),
+                                kick.velocity_covariance(1, 1)};
+}
+
 }  // namespace slat::perception

@@ -583,6 +583,29 @@ TEST(TeammateMessages, DuplicatedAndOutOfOrderOnesAreIgnored) {
   EXPECT_EQ(loc.add_teammate_message(own), MessageResult::ignored);
 }
 
+TEST(TeammateMessages, ATeammatesKickSetsOurBallRolling) {
+  // We watch the ball lie 1.5 m ahead; the teammate kicks it (it tells in
+  // its next message, 0.2 s later) while it is out of our view.
+  TeamRun t;
+  auto& loc = t.run.localizer;
+  const core::Point2<core::FieldFrame> ball(0.0, 300.0);
+  for (std::size_t i = 0; i < 30; ++i) t.run.step({}, 1, {}, ball);
+  for (std::size_t i = 0; i < 9; ++i) t.run.step({}, 1);  // 0.3 s out of view
+  ASSERT_TRUE(loc.ball().resting());
+  auto m = t.message(1, t.run.stamp);
+  m.kick_stamp_ns = t.run.stamp - 200'000'000;
+  m.kick_vx_mm_s = 1500.0;
+  m.kick_vy_mm_s = 0.0;
+  m.kick_velocity_covariance = {300.0 * 300.0, 0.0, 100.0 * 100.0};
+  ASSERT_EQ(loc.add_teammate_message(m), MessageResult::applied);
+  EXPECT_FALSE(loc.ball().resting());
+  // Where it has rolled in those 0.2 s (the friction takes a little off).
+  const auto w = loc.world_model();
+  EXPECT_NEAR(w.ball.position.x, 1500.0 * 0.2, 30.0);
+  EXPECT_NEAR(w.ball.position.y, 300.0, 30.0);
+  EXPECT_NEAR(w.ball.vx, 1500.0 - 0.2 * t.run.params.ball.friction_deceleration_mm_s2, 20.0);
+}
+
 TEST(TeammateMessages, ACarriedTeammateLeavesTheStateUntilItsNextMessage) {
   // A penalty: the referee carries the teammate 4 m away. Our estimate of it
   // would stand where it was taken off until a message re-anchored it.

@@ -19,14 +19,20 @@
 //                    correlations xy, xt, yt: 7 bits each, rounded toward zero (1/63)
 //   counts       14  landmarks 0..16 (5), robots 0..8 (4), moving objects 0..8 (4),
 //                    ball 0..1 (1)
-//   = 216 bits of fixed part (27 bytes), then 47 bits per range/bearing
+//   kick flag     1  the sender kicked since its last message
+//   = 217 bits of fixed part, then with the kick flag 36 bits of kick: its age
+//   before the stamp (8 bits of 10 ms, 0..2.55 s), the ball's speed (8 bits
+//   of 40 mm/s) and direction (8 bits, wrapped to [-pi, pi)), the velocity's
+//   sigma along and across its direction (6 bits log over [1, 1e4] mm/s each;
+//   the kicker's covariance has its axes there, a cross term is dropped);
+//   then 47 bits per range/bearing
 //   measurement: kind (4), id 0..15 (4; a larger id is sent as 0, unknown),
 //   range 12 bits of 4 mm (0..16380 mm), bearing 10 bits wrapped to [-pi, pi)
 //   (6.1 mrad), sigma_range 6 bits log over [1 mm, 10 m] (+-7.6 %),
 //   sigma_bearing 6 bits log over [1e-4, pi] rad (+-8.7 %), the correlation
 //   5 bits rounded toward zero (1/15).
 // So at most 17 of the 33 measurements a TeamMeasurement can hold fit
-// (216 + 17 * 47 = 1015 bits = 127 bytes). What does not fit is dropped in
+// (217 + 17 * 47 = 1016 bits = 127 bytes), 16 with a kick. What does not fit is dropped in
 // this order of keeping: the ball, then the robots, then the landmarks (in
 // the order perception listed them: landmarks before lines), then the moving
 // objects; each list keeps its head. Dropped as well: the sequence number's
@@ -47,18 +53,23 @@ namespace slat::net {
 
 inline constexpr std::size_t kCompactMaxBytes = 128;
 inline constexpr std::uint8_t kCompactMagic = 0xA7;
-inline constexpr std::uint8_t kCompactVersion = 1;
-inline constexpr std::size_t kCompactFixedBits = 216;
+inline constexpr std::uint8_t kCompactVersion = 2;
+inline constexpr std::size_t kCompactFixedBits = 217;
+inline constexpr std::size_t kCompactKickBits = 36;
 inline constexpr std::size_t kCompactMeasurementBits = 47;
-inline constexpr std::size_t kCompactMaxMeasurements =
-    (kCompactMaxBytes * 8 - kCompactFixedBits) / kCompactMeasurementBits;  // 17
+/// How many measurements fit, with a kick or without.
+constexpr std::size_t compact_max_measurements(bool kick) {
+  return (kCompactMaxBytes * 8 - kCompactFixedBits - (kick ? kCompactKickBits : 0)) / kCompactMeasurementBits;
+}
+inline constexpr std::size_t kCompactMaxMeasurements = compact_max_measurements(false);  // 17
 inline constexpr std::int64_t kCompactStampUnitNs = 10'000;
 
 /// Bytes of a compact message with `measurements` range/bearing measurements.
-constexpr std::size_t compact_size(std::size_t measurements) {
-  return (kCompactFixedBits + measurements * kCompactMeasurementBits + 7) / 8;
+constexpr std::size_t compact_size(std::size_t measurements, bool kick = false) {
+  return (kCompactFixedBits + (kick ? kCompactKickBits : 0) + measurements * kCompactMeasurementBits + 7) / 8;
 }
 static_assert(compact_size(kCompactMaxMeasurements) <= kCompactMaxBytes);
+static_assert(compact_size(compact_max_measurements(true), true) <= kCompactMaxBytes);
 
 struct CompactPacket {
   std::array<std::byte, kCompactMaxBytes> bytes{};

@@ -52,7 +52,7 @@ struct RangeBearing {
 
 struct TeamMeasurement {
   static constexpr std::string_view kTypeName = "TeamMeasurement";
-  static constexpr std::uint32_t kSchemaVersion = 1;
+  static constexpr std::uint32_t kSchemaVersion = 2;
   static constexpr std::uint32_t kMaxLandmarks = 16;
   static constexpr std::uint32_t kMaxRobots = 8;
   static constexpr std::uint32_t kMaxMovingObjects = 8;
@@ -81,6 +81,14 @@ struct TeamMeasurement {
   std::array<RangeBearing, kMaxMovingObjects> moving_objects{};
   std::uint32_t ball_count = 0;
   std::array<RangeBearing, kMaxBalls> ball{};
+  // The sender's own kick since its last message, a control input of the
+  // ball as the odometry is of the sender (kick_stamp_ns 0: none): when its
+  // foot reached the ball, and the velocity the ball left with (field frame,
+  // mm/s) with its covariance {xx, xy, yy} (mm^2/s^2).
+  std::int64_t kick_stamp_ns = 0;
+  double kick_vx_mm_s = 0;
+  double kick_vy_mm_s = 0;
+  std::array<double, 3> kick_velocity_covariance{};
 
   static constexpr auto fields() {
     using S = TeamMeasurement;
@@ -104,7 +112,11 @@ struct TeamMeasurement {
                       shm::field("moving_object_count", &S::moving_object_count),
                       shm::field("moving_objects", &S::moving_objects),
                       shm::field("ball_count", &S::ball_count),
-                      shm::field("ball", &S::ball)};
+                      shm::field("ball", &S::ball),
+                      shm::field("kick_stamp_ns", &S::kick_stamp_ns),
+                      shm::field("kick_vx_mm_s", &S::kick_vx_mm_s),
+                      shm::field("kick_vy_mm_s", &S::kick_vy_mm_s),
+                      shm::field("kick_velocity_covariance", &S::kick_velocity_covariance)};
   }
 };
 

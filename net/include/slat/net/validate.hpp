@@ -24,6 +24,8 @@ inline constexpr double kMaxRangeMm = 15000;
 inline constexpr double kMaxOdometryStepMm = 5000;
 inline constexpr double kMaxVariance = 1e8;
 inline constexpr double kMaxEntropy = 1000;
+inline constexpr double kMaxKickSpeedMmS = 10000;
+inline constexpr std::int64_t kMaxKickAgeNs = 2'500'000'000;  // a kick before its message, at most this
 
 /// True when every number is finite and in range and every count within its bound.
 bool values_valid(const TeamMeasurement& m);

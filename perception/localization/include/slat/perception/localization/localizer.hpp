@@ -116,14 +116,15 @@ class Localizer {
   /// Every keyframe, after predict() of the same stamp.
   void update_keyframe(core::Nanoseconds stamp, const Detections& detections, const ViewCone& view);
   void update_keyframe(core::Nanoseconds stamp, const Detections& detections);
-  /// Per new message of a teammate (duplicates and out-of-order ones are ignored).
+  /// Per new message of a teammate (duplicates and out-of-order ones are
+  /// ignored); the ball tracker takes its kick, if it tells of one.
   MessageResult add_teammate_message(const net::TeamMeasurement& message);
 
   /// The own kick reached the ball's place at `stamp` (the motion's
   /// contact time) with the left or the right foot. If the ball lies in
   /// front of that foot, the ball tracker takes the kick (see
-  /// BallParams::OwnKick); returns whether it did.
-  bool own_kick(core::Nanoseconds stamp, bool left_foot);
+  /// BallParams::OwnKick); returns the kick it took (for the teammates).
+  std::optional<BallKick> own_kick(core::Nanoseconds stamp, bool left_foot);
 
   /// A referee carried the teammate off (a penalty): what we had of it says
   /// nothing, so it leaves the state until a message of its own anchors it

@@ -8,6 +8,7 @@
 #include "slat/core/pose2d.hpp"
 #include "slat/core/time.hpp"
 #include "slat/net/team_measurement.hpp"
+#include "slat/perception/localization/ball_tracker.hpp"
 #include "slat/perception/representations.hpp"
 #include "slat/perception/world_model.hpp"
 
@@ -19,5 +20,9 @@ namespace slat::perception {
 net::TeamMeasurement team_message(const Detections& detections, core::Nanoseconds stamp_ns,
                                   const std::optional<core::OdometryDelta>& odometry_since_last,
                                   double entropy, const PoseEstimate& own = {});
+
+/// Tells the teammates of the own kick: when, and the velocity (field
+/// frame) the ball left with, with its covariance.
+void add_kick(net::TeamMeasurement& m, const localization::BallKick& kick);
 
 }  // namespace slat::perception
