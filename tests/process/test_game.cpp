@@ -136,22 +136,28 @@ TEST(Game, ReadySetPlayingKickAndPenaltyAsTheGameControllerSays) {
   // ball estimate goes along with the ball at once, though the ball rolls
   // from its feet, below its camera: 96 mm measured at worst; without the
   // kick the estimate stays where the ball lay until the next sighting
-  // (968 mm behind).
-  {
-    std::ifstream kicker_world(out / "estimate" / ("world_1_" + std::to_string(kicker) + ".jsonl"));
+  // (968 mm behind). Its next team message tells the teammates, whose
+  // estimates follow the ball as well (without it, 1300 mm behind at worst).
+  const auto worst_ball_error = [&](int player, double from_s, double to_s) {
+    std::ifstream world_log(out / "estimate" / ("world_1_" + std::to_string(player) + ".jsonl"));
     double worst = 0.0;
     int samples_rolling = 0;
-    for (std::string line; std::getline(kicker_world, line);) {
+    for (std::string line; std::getline(world_log, line);) {
       const auto j = nlohmann::json::parse(line);
       const double t = j["t"].get<double>();
-      if (t < kick_t + 0.1 || t > kick_t + 0.6 || !j.contains("ball")) continue;
-      const auto truth_ball = truth_at(ball, t);
+      if (t < from_s || t > to_s || !j.contains("ball")) continue;
       const auto& p = j["ball"]["position"];
-      worst = std::max(worst, distance(truth_ball, p[0].get<double>(), p[1].get<double>()));
+      worst = std::max(worst, distance(truth_at(ball, t), p[0].get<double>(), p[1].get<double>()));
       ++samples_rolling;
     }
-    EXPECT_GT(samples_rolling, 10);
-    EXPECT_LT(worst, 250.0) << "the kicker's ball estimate in the 0.5 s after its kick";
+    EXPECT_GT(samples_rolling, 10) << "player " << player;
+    return worst;
+  };
+  EXPECT_LT(worst_ball_error(kicker, kick_t + 0.1, kick_t + 0.6), 250.0)
+      << "the kicker's ball estimate in the 0.5 s after its kick";
+  for (int player = 1; player <= 3; ++player) {
+    EXPECT_LT(worst_ball_error(player, kick_t + 0.6, kick_t + 2.0), 250.0)
+        << "player " << player << "'s ball estimate 0.6-2 s after the kick (the kicker is " << kicker << ")";
   }
 
   // The penalised robot stops, and plays again after its penalty.
