@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <optional>
 #include <string>
@@ -202,5 +203,10 @@ TEST(Game, ReadySetPlayingKickAndPenaltyAsTheGameControllerSays) {
   EXPECT_EQ((*first_back)["keyframe"], 1);
   const auto& own = (*first_back)["own"];
   EXPECT_LT(distance(truth_at(truth[3], back_s), own[0].get<double>(), own[1].get<double>()), 300.0) << "at " << back_s;
-  fs::remove_all(out);
+  // A failed run stays for a look (the game is not repeatable under load).
+  if (HasFailure()) {
+    std::cerr << "the run is in " << out << "\n";
+  } else {
+    fs::remove_all(out);
+  }
 }
