@@ -255,26 +255,3 @@ TEST(DetectionEndToEnd, ABallBesideAPostAtTheCarpetsEdgeIsPlacedByItsBlackPatche
 
 }  // namespace
 }  // namespace slat::perception::detection
-namespace slat::perception::detection {
-TEST(ScratchBall, InGoal) {
-  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
-  const auto params = DetectionParams::load(config);
-  preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
-  const core::RobotPose pose(1503.0, -294.0, 2 * std::atan2(-0.0874229, 0.9961713));
-  const core::Point2<core::FieldFrame> ball(4985.0, -330.0);
-  for (double pitch : {0.1, 0.2, 0.3}) {
-    sim::render::RenderScene scene;
-    scene.ball = ball;
-    const test::Frame frame = test::render_frame(pose, true, 0.17, pitch, scene);
-    preprocessing::PreprocessingOutput candidates;
-    pre.run(frame.view(), frame.camera, candidates);
-    Detections det;
-    detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
-    const auto truth = frame.to_robot(ball);
-    const auto tp = frame.camera.project(core::Point3<core::RobotFrame>(truth.x, truth.y, 50.0));
-    std::fprintf(stderr, "pitch %.1f valid %d range %.0f truth %.0f px (%.1f %.1f) true (%.1f %.1f)\n", pitch, det.ball.valid,
-                 std::hypot(det.ball.position.x, det.ball.position.y), truth.norm(), double(det.ball.pixel.u), double(det.ball.pixel.v), tp->x(), tp->y());
-    debug_image(frame, pre, candidates, det, params, "/tmp/goal_" + std::to_string(int(pitch * 10)) + ".png");
-  }
-}
-}  // namespace slat::perception::detection
