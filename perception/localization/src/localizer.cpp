@@ -250,6 +250,17 @@ void Localizer::update_keyframe(core::Nanoseconds stamp, const Detections& detec
   }
 }
 
+bool Localizer::kicked_by(const Hypothesis& h, int slot) const {
+  // Our ball lies where the teammate could reach it (its pose and our ball
+  // each within about three sigmas): else it kicked a ball we do not know
+  // of, and setting ours rolling would only mislead.
+  const Eigen::Vector2d ball = ball_.state().head<2>();
+  const Eigen::Vector2d mate = h.ekf.robot_pose(slot).translation();
+  const double spread = std::sqrt(h.ekf.robot_covariance(slot).topLeftCorner<2, 2>().trace() +
+                                  ball_.covariance().topLeftCorner<2, 2>().trace());
+  return (ball - mate).norm() <= params_.ball.own_kick.ahead_max_mm + 3.0 * spread;
+}
+
 std::optional<BallKick> Localizer::own_kick(core::Nanoseconds stamp, bool left_foot) {
   if (!started_ || !ball_.valid()) return std::nullopt;
   const auto& kick = params_.ball.own_kick;
@@ -331,7 +342,7 @@ MessageResult Localizer::add_teammate_message(const net::TeamMeasurement& m) {
   ++stats_.teammate_messages;
   const auto& h = best();
   const int slot = h.slot_of(m.player);
-  if (m.kick_stamp_ns != 0) {
+  if (m.kick_stamp_ns != 0 && slot >= 0 && ball_.valid() && kicked_by(h, slot)) {
     // The teammate's kick, as it took it itself (its velocity in the field).
     BallKick kick;
     kick.stamp = m.kick_stamp_ns;

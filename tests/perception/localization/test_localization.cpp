@@ -592,12 +592,24 @@ TEST(TeammateMessages, ATeammatesKickSetsOurBallRolling) {
   for (std::size_t i = 0; i < 30; ++i) t.run.step({}, 1, {}, ball);
   for (std::size_t i = 0; i < 9; ++i) t.run.step({}, 1);  // 0.3 s out of view
   ASSERT_TRUE(loc.ball().resting());
-  auto m = t.message(1, t.run.stamp);
-  m.kick_stamp_ns = t.run.stamp - 200'000'000;
-  m.kick_vx_mm_s = 1500.0;
-  m.kick_vy_mm_s = 0.0;
-  m.kick_velocity_covariance = {300.0 * 300.0, 0.0, 100.0 * 100.0};
-  ASSERT_EQ(loc.add_teammate_message(m), MessageResult::applied);
+  auto kick_message = [&](std::uint32_t sequence) {
+    auto m = t.message(sequence, t.run.stamp);
+    m.kick_stamp_ns = t.run.stamp - 200'000'000;
+    m.kick_vx_mm_s = 1500.0;
+    m.kick_vy_mm_s = 0.0;
+    m.kick_velocity_covariance = {300.0 * 300.0, 0.0, 100.0 * 100.0};
+    return m;
+  };
+  // From 1.3 m away it cannot have been our ball: ours stays.
+  ASSERT_EQ(loc.add_teammate_message(kick_message(1)), MessageResult::applied);
+  EXPECT_TRUE(loc.ball().resting()) << "a kick out of reach of our ball";
+  // From just behind it, it was.
+  t.mate = core::RobotPose(-200.0, 300.0, 0.0);
+  loc.teammate_carried(3);  // (it went there faster than its messages say)
+  t.run.step({}, 1);
+  ASSERT_EQ(loc.add_teammate_message(t.message(2, t.run.stamp)), MessageResult::applied);
+  t.run.step({}, 1);
+  ASSERT_EQ(loc.add_teammate_message(kick_message(3)), MessageResult::applied);
   EXPECT_FALSE(loc.ball().resting());
   // Where it has rolled in those 0.2 s (the friction takes a little off).
   const auto w = loc.world_model();

@@ -117,7 +117,8 @@ class Localizer {
   void update_keyframe(core::Nanoseconds stamp, const Detections& detections, const ViewCone& view);
   void update_keyframe(core::Nanoseconds stamp, const Detections& detections);
   /// Per new message of a teammate (duplicates and out-of-order ones are
-  /// ignored); the ball tracker takes its kick, if it tells of one.
+  /// ignored); the ball tracker takes its kick, if it tells of one and our
+  /// ball lies within its reach.
   MessageResult add_teammate_message(const net::TeamMeasurement& message);
 
   /// The own kick reached the ball's place at `stamp` (the motion's
@@ -195,6 +196,8 @@ class Localizer {
   };
 
   void process(const Event& e);
+  /// Whether our ball lies within reach of the robot in `slot` (a teammate's kick).
+  bool kicked_by(const Hypothesis& h, int slot) const;
   void process_odometry(core::Nanoseconds to, const OdometryEvent& e);
   void process_keyframe(core::Nanoseconds stamp, const KeyframeEvent& e);
   void process_team(core::Nanoseconds stamp, const TeamEvent& e);
