@@ -85,7 +85,6 @@ ball:
   min_rolling_speed_mm_s: 100    # it rolls when at least this fast
   rolling_chi2: 9.21             # and its velocity is significant (2 dof, 99 %)
   own_kick:                      # the own kick: the ball leaves along the heading
-    contact_s: 0.95              # the swing's time into config/motions/kick_*.yaml
     speed_mm_s: 1800
     speed_sigma_mm_s: 450
     direction_sigma_deg: 8

@@ -2,6 +2,7 @@
 # draw back the right foot, swing it forward, put it down, back to standing.
 # (Poses from the kinematics; not yet tried on a robot.)
 stiffness: 0.9
+contact_s: 0.95   # the middle of the swing: the foot meets the ball
 keyframes:
   - duration_s: 0.5   # weight onto the left foot
     joints: {LHipRoll: -0.15, RHipRoll: -0.15, LAnkleRoll: 0.15, RAnkleRoll: 0.15}

@@ -33,6 +33,7 @@ KeyframeMotion parse_keyframe_motion(const core::ConfigNode& node, std::string n
     motion.keyframes.push_back(frame);
   }
   if (motion.keyframes.empty()) node.fail("keyframes", "needs at least one keyframe");
+  motion.contact_s = node.get<double>("contact_s", 0.0, core::in_closed(0.0, motion.duration_s()));
   node.check_no_unknown_keys();
   return motion;
 }

@@ -86,6 +86,7 @@ class BoardOut {
     state.request_version = version;
     state.action = static_cast<std::uint8_t>(engine.action());
     state.action_elapsed_s = engine.action_elapsed_s();
+    state.action_contact_s = engine.action_contact_s();
     history_buffer_.push(state.sample);
     state_.write(state, now);
     history_.write(history_buffer_, now);

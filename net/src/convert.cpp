@@ -53,6 +53,24 @@ bool list_from_idl(const std::vector<idl::RangeBearing>& in, std::array<RangeBea
   return true;
 }
 
+idl::BallKick kick_to_idl(const TeamMeasurement& m) {
+  idl::BallKick out;
+  out.stamp_ns(m.kick_stamp_ns);
+  out.vx_mm_s(f(m.kick_vx_mm_s));
+  out.vy_mm_s(f(m.kick_vy_mm_s));
+  out.var_vx(f(m.kick_velocity_covariance[0]));
+  out.cov_vx_vy(f(m.kick_velocity_covariance[1]));
+  out.var_vy(f(m.kick_velocity_covariance[2]));
+  return out;
+}
+
+void kick_from_idl(const idl::BallKick& k, TeamMeasurement& out) {
+  out.kick_stamp_ns = k.stamp_ns();
+  out.kick_vx_mm_s = k.vx_mm_s();
+  out.kick_vy_mm_s = k.vy_mm_s();
+  out.kick_velocity_covariance = {k.var_vx(), k.cov_vx_vy(), k.var_vy()};
+}
+
 idl::Pose2 pose(double x, double y, double theta) {
   idl::Pose2 p;
   p.x_mm(f(x));
@@ -78,14 +96,7 @@ idl::TeamMessage to_idl(const TeamMeasurement& m) {
   msg.robots(list_to_idl(m.robots, m.robot_count));
   msg.moving_objects(list_to_idl(m.moving_objects, m.moving_object_count));
   msg.ball(list_to_idl(m.ball, m.ball_count));
-  idl::BallKick kick;
-  kick.stamp_ns(m.kick_stamp_ns);
-  kick.vx_mm_s(f(m.kick_vx_mm_s));
-  kick.vy_mm_s(f(m.kick_vy_mm_s));
-  kick.var_vx(f(m.kick_velocity_covariance[0]));
-  kick.cov_vx_vy(f(m.kick_velocity_covariance[1]));
-  kick.var_vy(f(m.kick_velocity_covariance[2]));
-  msg.kick(kick);
+  msg.kick(kick_to_idl(m));
   return msg;
 }
 
@@ -105,11 +116,7 @@ bool from_idl(const idl::TeamMessage& msg, TeamMeasurement& out) {
   out.pose_covariance = {cov[0], cov[1], cov[2], cov[1], cov[3], cov[4], cov[2], cov[4], cov[5]};
   out.keyframe = msg.keyframe() ? 1 : 0;
   out.entropy = msg.entropy();
-  const auto& kick = msg.kick();
-  out.kick_stamp_ns = kick.stamp_ns();
-  out.kick_vx_mm_s = kick.vx_mm_s();
-  out.kick_vy_mm_s = kick.vy_mm_s();
-  out.kick_velocity_covariance = {kick.var_vx(), kick.cov_vx_vy(), kick.var_vy()};
+  kick_from_idl(msg.kick(), out);
   return list_from_idl(msg.landmarks(), out.landmarks, out.landmark_count) &&
          list_from_idl(msg.robots(), out.robots, out.robot_count) &&
          list_from_idl(msg.moving_objects(), out.moving_objects, out.moving_object_count) &&

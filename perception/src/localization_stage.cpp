@@ -70,9 +70,9 @@ bool LocalizationStage::frame(core::Nanoseconds stamp,
 
 void LocalizationStage::own_motion(const motion::MotionState& state) {
   const auto action = static_cast<motion::Action>(state.action);
-  const double contact_s = localizer_.params().ball.own_kick.contact_s;
+  const double contact_s = state.action_contact_s;
   const bool kicking = action == motion::Action::kick_left || action == motion::Action::kick_right;
-  const bool swung = kicking && state.action == last_action_ && last_action_elapsed_s_ < contact_s &&
+  const bool swung = kicking && contact_s > 0 && state.action == last_action_ && last_action_elapsed_s_ < contact_s &&
                      state.action_elapsed_s >= contact_s;
   last_action_ = state.action;
   last_action_elapsed_s_ = state.action_elapsed_s;

@@ -46,7 +46,8 @@ class LocalizationStage {
   /// already agrees): what it sees now is new to the filter.
   bool frame(core::Nanoseconds stamp, const core::Pose2D<core::OdometryFrame, core::RobotFrame>& odometry);
   /// Every frame: what the body does (motion board "state"). When a kick's
-  /// swing passes its contact time, the ball tracker takes the own kick.
+  /// swing passes its contact time (the motion's), the ball tracker takes
+  /// the own kick.
   void own_motion(const motion::MotionState& state);
   /// The own kick not yet told to the teammates, if it happened by `stamp`
   /// (the team message's); a kick older than the teammates would take is

@@ -44,7 +44,6 @@ BallScript parse_ball(const ConfigNode& n) {
     }
   }
   b.kick_speed_mm_s = n.get<double>("kick_speed_mm_s", b.kick_speed_mm_s, core::in_closed(0.0, 10000.0));
-  b.kick_contact_s = n.get<double>("kick_contact_s", b.kick_contact_s, core::in_closed(0.0, 5.0));
   b.body_radius_mm = n.get<double>("body_radius_mm", b.body_radius_mm, core::in_closed(0.0, 300.0));
   return b;
 }

@@ -63,6 +63,7 @@ void World::step_stack_robot(SimRobot& r, const std::optional<motion::MotionStat
   r.action = static_cast<motion::Action>(state->action);
   r.previous_action_elapsed_s = r.action_elapsed_s;
   r.action_elapsed_s = state->action_elapsed_s;
+  r.action_contact_s = state->action_contact_s;
   const auto& s = state->sample;
   r.body = {s.head_yaw, s.head_pitch, s.torso_height_mm, s.torso_roll, s.torso_pitch, s.stamp_ns};
   if (r.velocity.is_zero()) return;
@@ -85,8 +86,8 @@ void World::step_scripted_robot(SimRobot& r, double dt_s) {
 void World::kick_if_swinging(SimRobot& r) {
   const bool left = r.action == motion::Action::kick_left;
   if (!left && r.action != motion::Action::kick_right) return;
-  const double contact = scenario_.ball.kick_contact_s;
-  if (!(r.previous_action_elapsed_s < contact && r.action_elapsed_s >= contact)) return;
+  const double contact = r.action_contact_s;
+  if (contact <= 0 || !(r.previous_action_elapsed_s < contact && r.action_elapsed_s >= contact)) return;
   // The swinging foot reaches a ball in front of it: 100-280 mm ahead of
   // the robot's centre, within 90 mm of the foot's line (feet 50 mm off
   // the middle).

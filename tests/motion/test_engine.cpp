@@ -52,6 +52,12 @@ TEST(KeyframeMotions, BadFilesAreRefusedWithFileLineAndKey) {
     EXPECT_NE(std::string(e.what()).find("LKneePitch"), std::string::npos) << e.what();
   }
   EXPECT_THROW(parse_keyframe_motion(ConfigNode::parse("keyframes: []\n", "m.yaml"), "m"), ConfigError);
+  // A contact after the motion's end.
+  EXPECT_THROW(parse_keyframe_motion(
+                   ConfigNode::parse("contact_s: 0.6\nkeyframes:\n  - duration_s: 0.5\n    joints: {LKneePitch: 1}\n",
+                                     "m.yaml"),
+                   "m"),
+               ConfigError);
 }
 
 TEST(KeyframeMotions, ThePlayerReachesEachKeyframeAndKeepsUnnamedJoints) {
@@ -97,9 +103,12 @@ TEST(MotionEngine, AKickStopsTheWalkFirstAndEndsStanding) {
     kicked = e.action() == Action::kick_right;
   }
   EXPECT_TRUE(kicked);
+  // The kick says when its foot meets the ball (config/motions/kick_right.yaml).
+  EXPECT_DOUBLE_EQ(e.action_contact_s(), 0.95);
   EXPECT_FALSE(e.walk().walking());
   run(e, with_mode(MotionMode::stand), 3.0, t);
   EXPECT_EQ(e.action(), Action::stand);
+  EXPECT_EQ(e.action_contact_s(), 0.0);
 }
 
 TEST(MotionEngine, AFallGoesLimpAndTheRobotGetsUpFromItsFront) {

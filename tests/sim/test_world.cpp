@@ -188,11 +188,16 @@ TEST(World, BallBouncesOffTheCarpetEdge) {
 
 namespace {
 
+/// When config/motions/kick_*.yaml's foot meets the ball.
+constexpr double kKickContactS = 0.95;
+
 /// A stack robot's motion state: standing, or d seconds into a keyframe motion.
 motion::MotionState playing(motion::Action action, double elapsed_s) {
   motion::MotionState m;
   m.action = static_cast<std::uint8_t>(action);
   m.action_elapsed_s = elapsed_s;
+  const bool kick = action == motion::Action::kick_left || action == motion::Action::kick_right;
+  m.action_contact_s = kick ? kKickContactS : 0.0;
   return m;
 }
 
@@ -207,7 +212,7 @@ TEST(World, AKicksSwingSendsABallAtTheFootOffAlongTheRobotsHeading) {
   const auto s = sim::load_scenario(write_scenario("kick.yaml", kStackRobotAndBall), field());
   sim::World world(s, field());
   double elapsed = 0;
-  while (elapsed < s.ball.kick_contact_s + 0.05) {
+  while (elapsed < kKickContactS + 0.05) {
     elapsed += 0.01;
     world.step(0.01, [&](const sim::SimRobot&) { return playing(motion::Action::kick_left, elapsed); });
   }

@@ -114,7 +114,6 @@ void read_history(const ConfigNode& n, HistoryParams& p) {
 }
 
 void read_own_kick(const ConfigNode& n, BallParams::OwnKick& p) {
-  non_negative(n, "contact_s", p.contact_s);
   positive(n, "speed_mm_s", p.speed_mm_s);
   positive(n, "speed_sigma_mm_s", p.speed_sigma_mm_s);
   positive(n, "direction_sigma_deg", p.direction_sigma_deg);

@@ -50,7 +50,7 @@ struct MotionSample {
 
 struct MotionState {
   static constexpr std::string_view kTypeName = "MotionState";
-  static constexpr std::uint32_t kSchemaVersion = 2;
+  static constexpr std::uint32_t kSchemaVersion = 3;
 
   MotionSample sample;
   double vx_mm_s = 0;  // the walk as executed (after limits), robot frame
@@ -61,6 +61,7 @@ struct MotionState {
   std::uint64_t request_version = 0;  // the behavior request it executes
   std::uint8_t action = 0;            // motion::Action (engine.hpp), as in status
   double action_elapsed_s = 0;        // seconds into a keyframe motion (a kick's swing: the sim's ball)
+  double action_contact_s = 0;        // when that motion's foot meets the ball (a kick's; 0: never)
 
   static constexpr auto fields() {
     using S = MotionState;
@@ -72,7 +73,8 @@ struct MotionState {
                       shm::field("behavior_stale", &S::behavior_stale),
                       shm::field("request_version", &S::request_version),
                       shm::field("action", &S::action),
-                      shm::field("action_elapsed_s", &S::action_elapsed_s)};
+                      shm::field("action_elapsed_s", &S::action_elapsed_s),
+                      shm::field("action_contact_s", &S::action_contact_s)};
   }
 };
 

@@ -68,6 +68,8 @@ class MotionEngine {
   Action action() const { return action_; }
   /// Seconds into the keyframe motion being played (0 while walking or standing).
   double action_elapsed_s() const { return player_.playing() ? player_.elapsed_s() : 0.0; }
+  /// When the keyframe motion being played meets the ball (a kick's contact_s; 0: never).
+  double action_contact_s() const { return player_.playing() ? player_.contact_s() : 0.0; }
   FallState fall_state() const { return fall_.state(); }
   const LipmWalk& walk() const { return walk_; }
   LipmWalk& walk() { return walk_; }

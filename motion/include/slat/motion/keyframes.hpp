@@ -2,6 +2,7 @@
 // Special actions as timed joint keyframes (config/motions/<name>.yaml):
 //
 //   stiffness: 0.8            # default for the keyframes
+//   contact_s: 0.95           # optional, kicks: when the swinging foot meets a ball before it
 //   keyframes:
 //     - duration_s: 0.5       # time to reach this keyframe from the last
 //       stiffness: 0.9        # optional
@@ -30,6 +31,10 @@ struct Keyframe {
 struct KeyframeMotion {
   std::string name;
   std::vector<Keyframe> keyframes;
+  /// Kicks: seconds into the motion when the swinging foot meets a ball in
+  /// front of it (the sim kicks the ball then, perception tells its ball
+  /// tracker); 0: the motion kicks nothing.
+  double contact_s = 0.0;
   double duration_s() const;
 };
 
@@ -47,6 +52,8 @@ class KeyframePlayer {
   bool playing() const { return motion_ != nullptr && !done_; }
   /// Time since start (s): where in the motion the body is.
   double elapsed_s() const { return elapsed_; }
+  /// The motion's contact time (see KeyframeMotion::contact_s); 0 when none plays.
+  double contact_s() const { return motion_ != nullptr ? motion_->contact_s : 0.0; }
   const std::string& name() const;
   const JointArray& joints() const { return joints_; }
   double stiffness() const { return stiffness_; }

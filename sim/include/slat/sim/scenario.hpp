@@ -60,7 +60,6 @@ struct BallScript {
   std::vector<BallKick> kicks;
   // Stack robots touch it: a kick's swing sends it off, a walking body pushes it.
   double kick_speed_mm_s = 1800;  // the ball's speed after a kick (about 5 m on carpet)
-  double kick_contact_s = 0.95;   // the swing's time in config/motions/kick_*.yaml
   double body_radius_mm = 90;     // feet and shins, about the robot's centre
 };
 

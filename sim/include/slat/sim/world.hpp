@@ -41,6 +41,7 @@ struct SimRobot {
   motion::Action action = motion::Action::stand;
   double action_elapsed_s = 0;
   double previous_action_elapsed_s = 0;
+  double action_contact_s = 0;  // the motion's contact time (0: it kicks nothing)
   // Scripted robots only:
   std::optional<behavior::ScriptFollower> follower;
   motion::WalkController walk;

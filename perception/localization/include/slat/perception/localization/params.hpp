@@ -143,13 +143,13 @@ struct BallParams {
   double min_rolling_speed_mm_s = 100.0;
   double rolling_chi2 = 9.21;
   /// The own robot's kick, a control input as the odometry is for the
-  /// robot: when the kick motion reaches the ball (contact_s into it) with
+  /// robot: when the kick motion reaches the ball (its contact_s, on the
+  /// motion board) with
   /// the ball in front of the kicking foot, the ball leaves along the
   /// robot's heading at about speed_mm_s. Without it, a ball kicked while
   /// nobody looked is next seen far from where it lay, and the tracker has
   /// to explain the whole way by a velocity that grew from zero.
   struct OwnKick {
-    double contact_s = 0.95;  ///< the swing's time into config/motions/kick_*.yaml
     double speed_mm_s = 1800.0;
     double speed_sigma_mm_s = 450.0;
     double direction_sigma_deg = 8.0;
