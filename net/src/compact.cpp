@@ -139,6 +139,8 @@ constexpr unsigned kKickAgeBits = 8, kKickSpeedBits = 8, kKickDirectionBits = 8;
 constexpr std::int64_t kKickAgeUnitNs = 10'000'000;
 constexpr double kKickSpeedStepMmS = 40;
 constexpr LogScale kKickSigmaMmS{1, 1e4, 6};
+constexpr unsigned kViewBearingBits = 8, kViewHalfAngleBits = 6, kViewRangeBits = 6;
+constexpr double kViewHalfAngleStepRad = 0.025, kViewRangeStepMm = 200;
 
 void put_measurement(BitWriter& out, const RangeBearing& r) {
   out.put(r.kind, kKindBits);
@@ -194,6 +196,23 @@ void get_kick(BitReader& in, TeamMeasurement& m) {
   m.kick_vy_mm_s = speed * s;
   const double a2 = along * along, c2 = across * across;
   m.kick_velocity_covariance = {a2 * c * c + c2 * s * s, (a2 - c2) * c * s, a2 * s * s + c2 * c * c};
+}
+
+/// The view, or range 0 when robot measurements were dropped (the receiver
+/// would count them as robots the sender did not see).
+void put_view(BitWriter& out, const TeamMeasurement& m, bool robots_dropped) {
+  const bool sent = m.view_range_mm > 0 && !robots_dropped;
+  out.put(angle_code(sent ? m.view_bearing_rad : 0.0, kViewBearingBits), kViewBearingBits);
+  out.put(sent ? to_unsigned_steps(m.view_half_angle_rad, kViewHalfAngleStepRad, kViewHalfAngleBits) : 0u,
+          kViewHalfAngleBits);
+  out.put(sent ? to_unsigned_steps(m.view_range_mm, kViewRangeStepMm, kViewRangeBits) : 0u, kViewRangeBits);
+}
+
+void get_view(BitReader& in, TeamMeasurement& m) {
+  m.view_bearing_rad = angle_value(in.get(kViewBearingBits), kViewBearingBits);
+  m.view_half_angle_rad = static_cast<double>(in.get(kViewHalfAngleBits)) * kViewHalfAngleStepRad;
+  m.view_range_mm = static_cast<double>(in.get(kViewRangeBits)) * kViewRangeStepMm;
+  if (m.view_range_mm == 0) m.view_bearing_rad = m.view_half_angle_rad = 0;
 }
 
 /// How many of each list go into the packet: the ball, robots, landmarks,
@@ -298,6 +317,7 @@ std::optional<CompactPacket> encode_compact(const TeamMeasurement& m) {
   out.put(kept.ball, kBallCountBits);
   const bool kick = m.kick_stamp_ns != 0;
   out.put(kick ? 1u : 0u, 1);
+  put_view(out, m, p.dropped_robots + p.dropped_moving_objects > 0);
   if (kick) put_kick(out, m);
   for (std::uint32_t i = 0; i < kept.landmarks; ++i) put_measurement(out, m.landmarks[i]);
   for (std::uint32_t i = 0; i < kept.robots; ++i) put_measurement(out, m.robots[i]);
@@ -334,6 +354,7 @@ CompactDecode decode_compact(std::span<const std::byte> packet, std::int64_t now
   m.moving_object_count = in.get(kListCountBits);
   m.ball_count = in.get(kBallCountBits);
   const bool kick = in.get(1) != 0;
+  get_view(in, m);
   if (m.landmark_count > TeamMeasurement::kMaxLandmarks || m.robot_count > TeamMeasurement::kMaxRobots ||
       m.moving_object_count > TeamMeasurement::kMaxMovingObjects) {
     return CompactDecode::bad_count;

@@ -71,6 +71,20 @@ void kick_from_idl(const idl::BallKick& k, TeamMeasurement& out) {
   out.kick_velocity_covariance = {k.var_vx(), k.cov_vx_vy(), k.var_vy()};
 }
 
+idl::CameraView view_to_idl(const TeamMeasurement& m) {
+  idl::CameraView out;
+  out.bearing_rad(f(m.view_bearing_rad));
+  out.half_angle_rad(f(m.view_half_angle_rad));
+  out.range_mm(f(m.view_range_mm));
+  return out;
+}
+
+void view_from_idl(const idl::CameraView& v, TeamMeasurement& out) {
+  out.view_bearing_rad = v.bearing_rad();
+  out.view_half_angle_rad = v.half_angle_rad();
+  out.view_range_mm = v.range_mm();
+}
+
 idl::Pose2 pose(double x, double y, double theta) {
   idl::Pose2 p;
   p.x_mm(f(x));
@@ -97,6 +111,7 @@ idl::TeamMessage to_idl(const TeamMeasurement& m) {
   msg.moving_objects(list_to_idl(m.moving_objects, m.moving_object_count));
   msg.ball(list_to_idl(m.ball, m.ball_count));
   msg.kick(kick_to_idl(m));
+  msg.view(view_to_idl(m));
   return msg;
 }
 
@@ -117,6 +132,7 @@ bool from_idl(const idl::TeamMessage& msg, TeamMeasurement& out) {
   out.keyframe = msg.keyframe() ? 1 : 0;
   out.entropy = msg.entropy();
   kick_from_idl(msg.kick(), out);
+  view_from_idl(msg.view(), out);
   return list_from_idl(msg.landmarks(), out.landmarks, out.landmark_count) &&
          list_from_idl(msg.robots(), out.robots, out.robot_count) &&
          list_from_idl(msg.moving_objects(), out.moving_objects, out.moving_object_count) &&

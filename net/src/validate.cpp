@@ -66,6 +66,15 @@ bool kick_valid(const TeamMeasurement& m) {
          variance_ok(c[2]);
 }
 
+/// No view (range 0), or a cone of at most a half turn each side, out to at
+/// most a measurement's range.
+bool view_valid(const TeamMeasurement& m) {
+  if (m.view_range_mm == 0) return true;
+  return std::isfinite(m.view_range_mm) && m.view_range_mm > 0 && m.view_range_mm <= kMaxRangeMm &&
+         within(m.view_bearing_rad, kAngleLimit) && std::isfinite(m.view_half_angle_rad) &&
+         m.view_half_angle_rad >= 0 && m.view_half_angle_rad <= std::numbers::pi;
+}
+
 }  // namespace
 
 bool values_valid(const TeamMeasurement& m) {
@@ -73,7 +82,7 @@ bool values_valid(const TeamMeasurement& m) {
          m.entropy >= 0 && m.entropy <= kMaxEntropy && measurements_valid(m.landmarks, m.landmark_count) &&
          measurements_valid(m.robots, m.robot_count) &&
          measurements_valid(m.moving_objects, m.moving_object_count) &&
-         measurements_valid(m.ball, m.ball_count) && kick_valid(m);
+         measurements_valid(m.ball, m.ball_count) && kick_valid(m) && view_valid(m);
 }
 
 std::optional<RejectReason> check_message(const TeamMeasurement& m, const Identity& self,

@@ -207,9 +207,10 @@ class Pipeline {
       ++unusable_;  // the ring slot was reused while we worked on it: drop the results
       return;
     }
+    const auto view = view_of(*body, intrinsics);
     if (score.keyframe) {
       const auto update_start = std::chrono::steady_clock::now();
-      localization_.keyframe(image.stamp_ns, *detections_, view_of(*body, intrinsics));
+      localization_.keyframe(image.stamp_ns, *detections_, view);
       timing.localization_ms += ms_since(update_start);
       restart_gate_ = false;
     }
@@ -225,7 +226,7 @@ class Pipeline {
       last_keyframe_number_ = image.frame_number;
       detections_out_.write(*detections_, image.stamp_ns);
       // A penalised robot does not know where it stands: its measurements would mislead the team.
-      if (!localization_.penalised()) write_team_message(*body, image.stamp_ns, score.utility);
+      if (!localization_.penalised()) write_team_message(*body, image.stamp_ns, score.utility, view);
     }
     timing_out_.write(timing, image.stamp_ns);
     frame_out_.write(info, image.stamp_ns);  // last: readers take it as "this frame is complete"
@@ -288,13 +289,15 @@ class Pipeline {
   }
 
   /// The keyframe's message for the teammates, with the odometry since the
-  /// last one, the keyframe's utility e_t and the own kick since the last one.
-  void write_team_message(const motion::MotionSample& body, core::Nanoseconds stamp, double utility) {
+  /// last one, the keyframe's utility e_t, the own kick since the last one and what the camera covered.
+  void write_team_message(const motion::MotionSample& body, core::Nanoseconds stamp, double utility,
+                          const perception::localization::ViewCone& view) {
     std::optional<core::OdometryDelta> moved;
     if (last_message_odometry_) moved = last_message_odometry_->inverse() * body.odometry;
     last_message_odometry_ = body.odometry;
     auto message = perception::team_message(*detections_, stamp, moved, utility, localization_.world().own);
     if (const auto kick = localization_.take_kick_for_message(stamp)) perception::add_kick(message, *kick);
+    perception::add_view(message, view);
     outgoing_out_.write(message, stamp);
   }
 

@@ -458,6 +458,8 @@ class Simulation {
                         {"position", point(k.position)},
                         {"velocity", {std::round(flip * k.vx), std::round(flip * k.vy)}},
                         {"moving_probability", std::round(static_cast<double>(k.moving_probability) * 100) / 100},
+                        {"sigma_mm", std::round(std::sqrt(k.position_covariance[0] + k.position_covariance[3]))},
+                        {"log_odds", std::round(static_cast<double>(k.log_odds) * 100) / 100},
                         {"age_s", std::round(core::to_seconds(w.stamp_ns - k.last_seen_ns) * 1000) / 1000}});
     }
     if (w.ball.valid) {

@@ -45,6 +45,9 @@ TeamMeasurement small_message() {
   m.robots[0] = rb(MeasurementKind::teammate, 4, 3100, 2.9, 10000, -20, 0.002);
   m.ball_count = 1;
   m.ball[0] = rb(MeasurementKind::ball, 0, 1500, -0.1, 625, 0.2, 0.0009);
+  m.view_bearing_rad = -0.7;
+  m.view_half_angle_rad = 0.53;
+  m.view_range_mm = 4500;
   return m;
 }
 
@@ -84,14 +87,14 @@ std::vector<std::byte> encoded(const TeamMeasurement& m) {
 }  // namespace
 
 TEST(CompactEncoding, FixedPartAndMeasurementsFit128Bytes) {
-  EXPECT_EQ(compact_size(0), 28u);
-  EXPECT_EQ(kCompactMaxMeasurements, 17u);
-  EXPECT_EQ(compact_size(17), 127u);
-  EXPECT_GT(compact_size(18), kCompactMaxBytes);
+  EXPECT_EQ(compact_size(0), 30u);
+  EXPECT_EQ(kCompactMaxMeasurements, 16u);
+  EXPECT_EQ(compact_size(16), 124u);
+  EXPECT_GT(compact_size(17), kCompactMaxBytes);
   // A kick takes a measurement's room.
-  EXPECT_EQ(compact_max_measurements(true), 16u);
-  EXPECT_LE(compact_size(16, true), kCompactMaxBytes);
-  EXPECT_GT(compact_size(17, true), kCompactMaxBytes);
+  EXPECT_EQ(compact_max_measurements(true), 15u);
+  EXPECT_LE(compact_size(15, true), kCompactMaxBytes);
+  EXPECT_GT(compact_size(16, true), kCompactMaxBytes);
   const auto p = encode_compact(small_message());
   ASSERT_TRUE(p);
   EXPECT_EQ(p->size, compact_size(4));
@@ -123,6 +126,9 @@ TEST(CompactEncoding, RoundTripKeepsEveryFieldWithinItsStep) {
   ASSERT_EQ(back.robot_count, 1u);
   ASSERT_EQ(back.ball_count, 1u);
   EXPECT_EQ(back.moving_object_count, 0u);
+  EXPECT_LE(angle_error(back.view_bearing_rad, m.view_bearing_rad), kPi / 256 + 1e-9);
+  EXPECT_NEAR(back.view_half_angle_rad, m.view_half_angle_rad, 0.0125 + 1e-9);
+  EXPECT_NEAR(back.view_range_mm, m.view_range_mm, 100 + 1e-9);
   const auto& r = back.robots[0];
   EXPECT_EQ(r.kind, static_cast<std::uint8_t>(MeasurementKind::teammate));
   EXPECT_EQ(r.id, 4);
@@ -216,13 +222,16 @@ TEST(CompactEncoding, WhatDoesNotFitIsDroppedInOrder) {
   ASSERT_TRUE(p);
   EXPECT_LE(p->size, kCompactMaxBytes);
   EXPECT_EQ(p->dropped_robots, 0u);
-  EXPECT_EQ(p->dropped_landmarks, 8u);        // 1 ball + 8 robots + 8 landmarks = 17
+  EXPECT_EQ(p->dropped_landmarks, 9u);        // 1 ball + 8 robots + 7 landmarks = 16
   EXPECT_EQ(p->dropped_moving_objects, 8u);
   const auto back = round_trip(m);
   EXPECT_EQ(back.ball_count, 1u);
   EXPECT_EQ(back.robot_count, 8u);
-  EXPECT_EQ(back.landmark_count, 8u);
+  EXPECT_EQ(back.landmark_count, 7u);
   EXPECT_EQ(back.moving_object_count, 0u);
+  // Robots the receiver does not get must not count as not seen: no view.
+  EXPECT_EQ(back.view_range_mm, 0);
+  EXPECT_EQ(back.view_half_angle_rad, 0);
   for (std::uint32_t i = 0; i < back.landmark_count; ++i) {
     EXPECT_EQ(back.landmarks[i].id, m.landmarks[i].id);  // the head of the list
     EXPECT_NEAR(back.landmarks[i].range_mm, m.landmarks[i].range_mm, 2);

@@ -46,6 +46,9 @@ TeamMeasurement full_message() {
   m.kick_vx_mm_s = 1700;
   m.kick_vy_mm_s = -200;
   m.kick_velocity_covariance = {200'000, -300, 60'000};
+  m.view_bearing_rad = 0.8;
+  m.view_half_angle_rad = 0.53;
+  m.view_range_mm = 4500;
   return m;
 }
 
@@ -57,7 +60,8 @@ const StampLimits kLimits{};
 TEST(TeamMessageWire, FitsOneDatagram) {
   EXPECT_LT(max_serialized_size(), 1400u);
   EXPECT_LE(serialized_size(full_message()), max_serialized_size());
-  EXPECT_LT(serialized_size(TeamMeasurement{}), 128u);
+  // Without measurements, the fixed part: header, poses, kick and view.
+  EXPECT_EQ(serialized_size(TeamMeasurement{}), 132u);
 }
 
 TEST(TeamMessageWire, RoundTripKeepsEverything) {
@@ -78,6 +82,9 @@ TEST(TeamMessageWire, RoundTripKeepsEverything) {
   EXPECT_EQ(back.kick_stamp_ns, m.kick_stamp_ns);
   EXPECT_FLOAT_EQ(static_cast<float>(back.kick_vx_mm_s), 1700.f);
   EXPECT_FLOAT_EQ(static_cast<float>(back.kick_velocity_covariance[1]), -300.f);
+  EXPECT_FLOAT_EQ(static_cast<float>(back.view_bearing_rad), 0.8f);
+  EXPECT_FLOAT_EQ(static_cast<float>(back.view_half_angle_rad), 0.53f);
+  EXPECT_FLOAT_EQ(static_cast<float>(back.view_range_mm), 4500.f);
   EXPECT_TRUE(values_valid(back));
 }
 
@@ -189,6 +196,12 @@ TEST(Validate, RejectsEachBadKind) {
   EXPECT_EQ(with([&](TeamMeasurement& m) { m.kick_velocity_covariance[2] = nan; }), RejectReason::invalid_value);
   EXPECT_EQ(with([](TeamMeasurement& m) { m.kick_velocity_covariance[0] = -1; }), RejectReason::invalid_value);
   EXPECT_EQ(with([](TeamMeasurement& m) { m.kick_stamp_ns = 0; }), std::nullopt) << "no kick is fine";
+  // A view of a negative or endless range, or wider than all around.
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.view_range_mm = -1; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.view_range_mm = 1e6; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.view_half_angle_rad = 4; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([&](TeamMeasurement& m) { m.view_bearing_rad = nan; }), RejectReason::invalid_value);
+  EXPECT_EQ(with([](TeamMeasurement& m) { m.view_range_mm = 0; }), std::nullopt) << "no view is fine";
   EXPECT_EQ(with([](TeamMeasurement& m) { m.stamp_ns = kNow + 1'000'000'000; }), RejectReason::from_future);
   EXPECT_EQ(with([](TeamMeasurement& m) {
               m.stamp_ns = kNow - 5'000'000'000;

@@ -600,6 +600,12 @@ void Localizer::process_team(core::Nanoseconds stamp, const TeamEvent& e) {
   }
   if (slot < 0) return;
   run_update(stamp, team_observations(m, slot), nullptr);
+  if (m.view_range_mm > 0) {
+    const ViewCone view{m.view_bearing_rad, m.view_half_angle_rad, m.view_range_mm};
+    for (auto& h : hypotheses_) {
+      if (const int observer = h.slot_of(m.player); observer > 0) miss_unseen_tracks(h, observer, view);
+    }
+  }
 }
 
 void Localizer::run_update(core::Nanoseconds stamp, const std::vector<Observation>& observations,
@@ -618,7 +624,7 @@ void Localizer::run_update(core::Nanoseconds stamp, const std::vector<Observatio
   const auto& ap = params_.association;
   for (auto& h : all) {
     if (own_view) {
-      miss_unseen_tracks(h, *own_view);
+      miss_unseen_tracks(h, 0, *own_view);
       if (h.tally.map_measurements >= ap.lost_min_measurements) {
         const bool lost = static_cast<double>(h.tally.map_associated) <
                           ap.lost_association_ratio * static_cast<double>(h.tally.map_measurements);
@@ -940,15 +946,15 @@ void Localizer::unassociated(Hypothesis& h, const Observation& o, core::Nanoseco
   }
 }
 
-void Localizer::miss_unseen_tracks(Hypothesis& h, const ViewCone& view) {
-  const core::RobotPose own = h.ekf.robot_pose(0);
+void Localizer::miss_unseen_tracks(Hypothesis& h, int observer, const ViewCone& view) {
+  const core::RobotPose pose = h.ekf.robot_pose(observer);
   for (std::size_t j = 0; j < h.tracks.size(); ++j) {
     Track& t = h.tracks[j];
     if (t.seen) continue;
     // Occlusion is not modelled: a track behind another one also counts as
     // should-have-been-seen (it recovers when it reappears).
     const Eigen::Vector2d p = track_estimate(h, j).state.head<2>();
-    const auto local = own.inverse() * core::Point2<core::FieldFrame>(p);
+    const auto local = pose.inverse() * core::Point2<core::FieldFrame>(p);
     if (local.norm() <= view.max_range_mm &&
         std::abs(core::angle_difference(local.angle(), view.centre_bearing_rad)) <= view.half_angle_rad) {
       t.log_odds -= params_.tracks.log_odds_miss;

@@ -79,4 +79,10 @@ void add_kick(net::TeamMeasurement& m, const localization::BallKick& kick) {
                                 kick.velocity_covariance(1, 1)};
 }
 
+void add_view(net::TeamMeasurement& m, const localization::ViewCone& view) {
+  m.view_bearing_rad = view.centre_bearing_rad;
+  m.view_half_angle_rad = view.half_angle_rad;
+  m.view_range_mm = view.max_range_mm;
+}
+
 }  // namespace slat::perception

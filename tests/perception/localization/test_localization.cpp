@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <set>
 
 namespace slat::perception::localization {
@@ -77,6 +78,7 @@ net::TeamMeasurement teammate_message(SyntheticWorld& world, int player, std::ui
                                       const ViewCone& view) {
   const Detections d = world.see(pose, view, robots);
   net::TeamMeasurement m = team_message(d, stamp, odometry, 0.5);
+  add_view(m, view);
   m.team = 1;
   m.player = player;
   m.sequence = sequence;
@@ -616,6 +618,37 @@ TEST(TeammateMessages, ATeammatesKickSetsOurBallRolling) {
   EXPECT_NEAR(w.ball.position.x, 1500.0 * 0.2, 30.0);
   EXPECT_NEAR(w.ball.position.y, 300.0, 30.0);
   EXPECT_NEAR(w.ball.vx, 1500.0 - 0.2 * t.run.params.ball.friction_deceleration_mm_s2, 20.0);
+}
+
+TEST(TeammateMessages, ATrackInATeammatesViewThatItDoesNotSeeIsRemoved) {
+  // We saw a robot 1.5 m ahead, then turned away, and it left. The teammate
+  // facing the spot sees nobody there: the track should have been seen and
+  // was not. A teammate looking elsewhere says nothing about it, and the
+  // track stays until no one has seen it for forget_after_s.
+  auto seconds_until_gone = [](double mate_view_bearing) {
+    TeamRun t;
+    t.mate = core::RobotPose(1500.0, 300.0, core::kPi);
+    auto& loc = t.run.localizer;
+    const core::Point2<core::FieldFrame> opponent(0.0, 300.0);
+    for (std::size_t i = 0; i < 30; ++i) t.run.step({}, 1, {{opponent, kOpponentJersey}});
+    EXPECT_EQ(loc.world_model().track_count, 1u);
+    for (std::size_t i = 0; i < 15; ++i) t.run.step({0.0, 0.0, core::kPi / 15.0}, 1);
+    EXPECT_EQ(loc.world_model().track_count, 1u) << "the own misses while turning do not remove it";
+    const ViewCone view{mate_view_bearing, 0.5, 4500.0};
+    for (std::uint32_t i = 1; i <= 100; ++i) {
+      t.run.step({}, 1);
+      if (i % 3 == 0) {
+        const auto m = teammate_message(t.mate_world, 3, i, t.run.stamp, t.mate, {}, {}, view);
+        EXPECT_EQ(loc.add_teammate_message(m), MessageResult::applied);
+      }
+      if (loc.world_model().track_count == 0) return static_cast<double>(i) / 30.0;
+    }
+    return std::numeric_limits<double>::infinity();
+  };
+  const double looking = seconds_until_gone(0.0);
+  EXPECT_LT(looking, 2.5) << "the teammate looked at it for " << looking << " s";
+  EXPECT_EQ(seconds_until_gone(core::kPi / 2.0), std::numeric_limits<double>::infinity())
+      << "a teammate looking away removed it";
 }
 
 TEST(TeammateMessages, ACarriedTeammateLeavesTheStateUntilItsNextMessage) {

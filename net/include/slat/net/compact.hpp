@@ -20,7 +20,12 @@
 //   counts       14  landmarks 0..16 (5), robots 0..8 (4), moving objects 0..8 (4),
 //                    ball 0..1 (1)
 //   kick flag     1  the sender kicked since its last message
-//   = 217 bits of fixed part, then with the kick flag 36 bits of kick: its age
+//   view         20  what the camera covered: its centre's bearing (8 bits, wrapped
+//                    to [-pi, pi)), half angle (6 bits of 0.025 rad, 0..1.575 rad),
+//                    range (6 bits of 200 mm, 0..12.6 m; 0: not sent). It is not
+//                    sent when robots or moving objects were dropped: the
+//                    receiver would take them for robots not seen.
+//   = 237 bits of fixed part, then with the kick flag 36 bits of kick: its age
 //   before the stamp (8 bits of 10 ms, 0..2.55 s), the ball's speed (8 bits
 //   of 40 mm/s) and direction (8 bits, wrapped to [-pi, pi)), the velocity's
 //   sigma along and across its direction (6 bits log over [1, 1e4] mm/s each;
@@ -31,8 +36,8 @@
 //   (6.1 mrad), sigma_range 6 bits log over [1 mm, 10 m] (+-7.6 %),
 //   sigma_bearing 6 bits log over [1e-4, pi] rad (+-8.7 %), the correlation
 //   5 bits rounded toward zero (1/15).
-// So at most 17 of the 33 measurements a TeamMeasurement can hold fit
-// (217 + 17 * 47 = 1016 bits = 127 bytes), 16 with a kick. What does not fit is dropped in
+// So at most 16 of the 33 measurements a TeamMeasurement can hold fit
+// (237 + 16 * 47 = 989 bits = 124 bytes), 15 with a kick. What does not fit is dropped in
 // this order of keeping: the ball, then the robots, then the landmarks (in
 // the order perception listed them: landmarks before lines), then the moving
 // objects; each list keeps its head. Dropped as well: the sequence number's
@@ -53,15 +58,15 @@ namespace slat::net {
 
 inline constexpr std::size_t kCompactMaxBytes = 128;
 inline constexpr std::uint8_t kCompactMagic = 0xA7;
-inline constexpr std::uint8_t kCompactVersion = 2;
-inline constexpr std::size_t kCompactFixedBits = 217;
+inline constexpr std::uint8_t kCompactVersion = 3;
+inline constexpr std::size_t kCompactFixedBits = 237;
 inline constexpr std::size_t kCompactKickBits = 36;
 inline constexpr std::size_t kCompactMeasurementBits = 47;
 /// How many measurements fit, with a kick or without.
 constexpr std::size_t compact_max_measurements(bool kick) {
   return (kCompactMaxBytes * 8 - kCompactFixedBits - (kick ? kCompactKickBits : 0)) / kCompactMeasurementBits;
 }
-inline constexpr std::size_t kCompactMaxMeasurements = compact_max_measurements(false);  // 17
+inline constexpr std::size_t kCompactMaxMeasurements = compact_max_measurements(false);  // 16
 inline constexpr std::int64_t kCompactStampUnitNs = 10'000;
 
 /// Bytes of a compact message with `measurements` range/bearing measurements.

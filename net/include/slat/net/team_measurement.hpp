@@ -52,7 +52,7 @@ struct RangeBearing {
 
 struct TeamMeasurement {
   static constexpr std::string_view kTypeName = "TeamMeasurement";
-  static constexpr std::uint32_t kSchemaVersion = 2;
+  static constexpr std::uint32_t kSchemaVersion = 3;
   static constexpr std::uint32_t kMaxLandmarks = 16;
   static constexpr std::uint32_t kMaxRobots = 8;
   static constexpr std::uint32_t kMaxMovingObjects = 8;
@@ -89,6 +89,13 @@ struct TeamMeasurement {
   double kick_vx_mm_s = 0;
   double kick_vy_mm_s = 0;
   std::array<double, 3> kick_velocity_covariance{};
+  // What the keyframe's camera covered, in the sender's frame: a cone of
+  // half angle view_half_angle_rad around view_bearing_rad, out to
+  // view_range_mm (0: not sent). A teammate's track there that none of the
+  // robot measurements hit should have been seen and was not.
+  double view_bearing_rad = 0;
+  double view_half_angle_rad = 0;
+  double view_range_mm = 0;
 
   static constexpr auto fields() {
     using S = TeamMeasurement;
@@ -116,7 +123,10 @@ struct TeamMeasurement {
                       shm::field("kick_stamp_ns", &S::kick_stamp_ns),
                       shm::field("kick_vx_mm_s", &S::kick_vx_mm_s),
                       shm::field("kick_vy_mm_s", &S::kick_vy_mm_s),
-                      shm::field("kick_velocity_covariance", &S::kick_velocity_covariance)};
+                      shm::field("kick_velocity_covariance", &S::kick_velocity_covariance),
+                      shm::field("view_bearing_rad", &S::view_bearing_rad),
+                      shm::field("view_half_angle_rad", &S::view_half_angle_rad),
+                      shm::field("view_range_mm", &S::view_range_mm)};
   }
 };
 

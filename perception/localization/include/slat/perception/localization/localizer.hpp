@@ -28,6 +28,7 @@
 #include "slat/perception/localization/initial_poses.hpp"
 #include "slat/perception/localization/object_models.hpp"
 #include "slat/perception/localization/params.hpp"
+#include "slat/perception/localization/view_cone.hpp"
 #include "slat/perception/representations.hpp"
 #include "slat/perception/world_model.hpp"
 
@@ -41,14 +42,6 @@
 #include <vector>
 
 namespace slat::perception::localization {
-
-/// What the camera covered at a keyframe, in the robot frame: a track whose
-/// prediction falls inside and was not seen loses log-odds.
-struct ViewCone {
-  double centre_bearing_rad = 0.0;
-  double half_angle_rad = 0.5;
-  double max_range_mm = 4500.0;
-};
 
 /// A moving-object track of a hypothesis: an IMM of two models, the moving
 /// one's estimate in the EKF, the standing one's here.
@@ -217,7 +210,9 @@ class Localizer {
   void manage_tracks(Hypothesis& h, double dt);
   /// A track's two models combined (what it tells: the output, its place).
   static MovingEstimate track_estimate(const Hypothesis& h, std::size_t track);
-  void miss_unseen_tracks(Hypothesis& h, const ViewCone& view);
+  /// Tracks in the view of robot `observer` (0: this one) that this update
+  /// did not hit lose log-odds.
+  void miss_unseen_tracks(Hypothesis& h, int observer, const ViewCone& view);
   void manage_hypotheses();
   void take_snapshot_if_due(const EventKey& next);
   void forget_old_history();

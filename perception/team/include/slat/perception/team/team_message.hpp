@@ -9,6 +9,7 @@
 #include "slat/core/time.hpp"
 #include "slat/net/team_measurement.hpp"
 #include "slat/perception/localization/ball_tracker.hpp"
+#include "slat/perception/localization/view_cone.hpp"
 #include "slat/perception/representations.hpp"
 #include "slat/perception/world_model.hpp"
 
@@ -24,5 +25,9 @@ net::TeamMeasurement team_message(const Detections& detections, core::Nanosecond
 /// Tells the teammates of the own kick: when, and the velocity (field
 /// frame) the ball left with, with its covariance.
 void add_kick(net::TeamMeasurement& m, const localization::BallKick& kick);
+
+/// Tells the teammates what the keyframe's camera covered, so that their
+/// tracks there which none of its robot measurements hit count a miss.
+void add_view(net::TeamMeasurement& m, const localization::ViewCone& view);
 
 }  // namespace slat::perception
