@@ -256,15 +256,22 @@ bool stands_on_field(const MovingObjectCandidate& c, const YuyvView& image, cons
 
 /// The row where the robot meets the carpet: from the region's bottom down
 /// while the box's middle columns still show no carpet (a segmentation may
-/// cut a robot short at its white shins, or split off its feet). nullopt if
-/// that runs out of the image (the feet are not in view).
+/// cut a robot short at its white shins, or split off its feet), and no
+/// ball's black patch (a ball in front hides the feet; through it, the feet
+/// were found at the ball's bottom, 13 % too near). nullopt if that runs out
+/// of the image (the feet are not in view).
 std::optional<int> foot_row(const MovingObjectCandidate& c, const YuyvView& image, const DetectionParams& params) {
   if (!image.valid()) return c.v1;
   const int margin = (c.u1 - c.u0) / 4;
   const int limit = std::min(image.height - 1, c.v1 + 2 * (c.v1 - c.v0 + 1) + 8);
   auto field = [&](const YuyvView::Yuv& p) { return internal::is_field(p, params.color); };
+  auto black = [&](const YuyvView::Yuv& p) { return internal::is_black(p, params.color); };
   int v = c.v1;
-  while (v < limit && internal::share(image, Box{c.u0 + margin, v + 1, c.u1 - margin, v + 1}, 1, field) < 0.7) ++v;
+  while (v < limit) {
+    const Box below{c.u0 + margin, v + 1, c.u1 - margin, v + 1};
+    if (internal::share(image, below, 1, field) >= 0.7 || internal::share(image, below, 1, black) > 0.0) break;
+    ++v;
+  }
   if (v >= limit || v + 3 >= image.height) return std::nullopt;
   return v;
 }

@@ -440,20 +440,39 @@ void Localizer::process_odometry(core::Nanoseconds to, const OdometryEvent& e) {
 
 void Localizer::manage_tracks(Hypothesis& h, double dt) {
   const auto& tp = params_.tracks;
+  std::vector<MovingEstimate> estimates;
+  estimates.reserve(h.tracks.size());
+  for (std::size_t j = 0; j < h.tracks.size(); ++j) estimates.push_back(track_estimate(h, j));
+  std::vector<bool> duplicate(h.tracks.size(), false);
+  for (std::size_t j = 0; j < h.tracks.size(); ++j) duplicate[j] = stale_duplicate(h, estimates, j);
   for (std::size_t j = h.tracks.size(); j-- > 0;) {
     Track& t = h.tracks[j];
     t.below_zero_s = t.log_odds < 0.0 ? t.below_zero_s + dt : 0.0;
-    const MovingEstimate e = track_estimate(h, j);
+    const MovingEstimate& e = estimates[j];
     const double sigma = std::sqrt(std::max(e.covariance(0, 0), e.covariance(1, 1)));
     // No robot stands beyond the carpet: a track predicted there has left.
     const core::Point2<core::FieldFrame> at(e.state.head<2>());
     if (t.below_zero_s >= tp.removal_time_s || t.since_hit_s >= tp.forget_after_s ||
-        sigma > tp.max_position_sigma_mm || !carpet_.contains(at)) {
+        sigma > tp.max_position_sigma_mm || !carpet_.contains(at) || duplicate[j]) {
       h.ekf.remove_object(static_cast<int>(j));
       h.tracks.erase(h.tracks.begin() + static_cast<std::ptrdiff_t>(j));
       if (!replaying_ && &h == &hypotheses_.front()) ++stats_.tracks_removed;
     }
   }
+}
+
+bool Localizer::stale_duplicate(const Hypothesis& h, const std::vector<MovingEstimate>& estimates,
+                                std::size_t j) const {
+  const auto& tp = params_.tracks;
+  const Track& stale = h.tracks[j];
+  if (stale.since_hit_s < tp.duplicate_after_s) return false;
+  for (std::size_t k = 0; k < h.tracks.size(); ++k) {
+    if (k == j || h.tracks[k].since_hit_s >= tp.duplicate_after_s) continue;
+    const Eigen::Vector2d d = estimates[j].state.head<2>() - estimates[k].state.head<2>();
+    const Eigen::Matrix2d S = estimates[j].covariance.topLeftCorner<2, 2>() + estimates[k].covariance.topLeftCorner<2, 2>();
+    if (d.dot(S.ldlt().solve(d)) <= params_.association.gate) return true;
+  }
+  return false;
 }
 
 // --- measurement updates ----------------------------------------------------

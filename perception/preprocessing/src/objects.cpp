@@ -256,24 +256,29 @@ void merge_fragments(std::vector<Component>& comps, const CellGrid& g, const cor
   }
 }
 
-/// The row where the object meets the carpet, below its lowest cells:
-/// follow non-field pixels down (at most the component's height again), so
-/// that a robot's white shins and soles count, but not through a ball at its
-/// feet (black).
+/// The row where the object meets the carpet, from its lowest cells down:
+/// the last non-field pixel of each column, following non-field pixels below
+/// the cells (at most the component's height again), so that a robot's white
+/// shins and soles count, but not through a ball at its feet (black). The
+/// pixels, not the cell's last row: a cell is 8 rows, which at 6 m is 300 mm
+/// of range.
 int foot_row(const ClassImage& img, const CellGrid& g, const Component& comp) {
   const int row_begin = comp.bottom_r * g.cell_rows;
+  const int cell_end = std::min(img.height, row_begin + g.cell_rows);
   const int reach = std::max(2, comp.bottom_r - comp.r0 + 1) * g.cell_rows;
   const int row_end = std::min(img.height, row_begin + reach);
-  int foot = std::min(img.height - 1, row_begin + g.cell_rows - 1);
+  int foot = row_begin;  // the bottom cells hold some of the object
   for (int pair = comp.bottom_c0 * g.cell_pairs; pair < (comp.bottom_c1 + 1) * g.cell_pairs; ++pair) {
+    bool met = false;  // a column of carpet (between the legs) looks no further than its cell
     int field_run = 0;
-    for (int row = row_begin; row < row_end; ++row) {
+    for (int row = row_begin; row < (met ? row_end : cell_end); ++row) {
       const ColorClass c = img.at(pair, row);
       // A ball at the feet is black-patched; the feet are not.
       if (c == ColorClass::black && comp.kind != kBlack) break;
       if (c == ColorClass::field) {
-        if (++field_run >= 2) break;
+        if (met && ++field_run >= 2) break;
       } else {
+        met = true;
         field_run = 0;
         foot = std::max(foot, row);
       }

@@ -99,8 +99,10 @@ TEST(DetectionEndToEnd, PreprocessingCandidatesOnRenderedFrames) {
   // (measured on these 100 frames: lines 93.9% within 2 px, circle error
   // max 4 mm, ball error median 0.68%, p95 2.3%, max 3.8% (0.98, 3.8 and
   // 5.7% before boxes that hold more than the ball were refined by its
-  // black patches; 500 frames: 0.68, 2.5 and 10.6%, the maximum a ball cut
-  // by the image's edge, against 1.08, 4.9 and 10.6%), robot precision 98.8%).
+  // black patches; 500 frames: 0.67, 1.9 and 13.3%, the maximum a ball cut
+  // by the image's top edge beside a robot's legs, against 1.08, 4.9 and
+  // 10.6% before the refinement and 0.68, 2.5 and 10.6% before the feet's
+  // rows were found in their pixels), robot precision 100% (500: 98.8%)).
   EXPECT_GE(scores.line_share_within(2.0), 0.90);
   ASSERT_GT(scores.circles_truth, 10);
   EXPECT_LE(test::percentile(scores.circle_error_mm, 1.0), 100.0);
@@ -112,11 +114,14 @@ TEST(DetectionEndToEnd, PreprocessingCandidatesOnRenderedFrames) {
   EXPECT_LE(test::percentile(scores.ball_rel_error, 1.0), 0.10);
   // The robot targets. A detection counts for one robot at most
   // (the nearest pairs first, over every robot in the picture). Recall
-  // 90.5% (57/63; 500 frames: 90.3%, 371/411); what is missed: robots
+  // 90.5% (57/63; 500 frames: 90.0%, 370/411); what is missed: robots
   // half hidden behind nearer ones, feet split off as fragments, robots cut
-  // by the image's edge. 95% of the robots are within 7.3% of their
-  // distance (500 frames: 7.3%): a robot standing on a line or the centre
-  // circle has its feet above it (ARobotStandingOnALineHasItsFeetAboveIt).
+  // by the image's edge. 95% of the robots are within 6.5% of their
+  // distance (500 frames: 6.1%), the median 1.5% (500: 1.4%; 1.9 and 2.0%
+  // while the feet were found at the bottom of their cells, 8 rows, see
+  // AFarRobotsFeetAreFoundInItsPixelsNotItsCells): a robot standing on a
+  // line or the centre circle has its feet above it
+  // (ARobotStandingOnALineHasItsFeetAboveIt).
   EXPECT_GE(scores.robots_found * 100, scores.robots_truth * 90);
   EXPECT_LE(test::percentile(scores.robot_rel_error, 0.95), 0.10);
 }
@@ -178,6 +183,57 @@ TEST(DetectionEndToEnd, ARobotStandingOnALineHasItsFeetAboveIt) {
     }
     EXPECT_LT(nearest, 0.1 * c.truth.norm()) << "seed " << c.seed;
   }
+}
+
+TEST(DetectionEndToEnd, AFarRobotsFeetAreFoundInItsPixelsNotItsCells) {
+  // The keeper's view down the field: a robot 4-7 m away. The candidate's
+  // foot row was the last row of its lowest 8-row cell, which is up to
+  // 300 mm of range at 6 m (4000: 207 mm short, 6500: 525 mm, 7500: 505 mm;
+  // the default game's detections 6-8 m away were 200-430 mm short).
+  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto params = DetectionParams::load(config);
+  preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
+  const core::RobotPose keeper(-4200.0, 0.0, 0.0);
+  for (const double ahead : {4000.0, 5000.0, 6000.0, 6500.0, 7000.0}) {
+    for (const double facing : {0.0, core::kPi}) {
+      const std::vector<sim::render::RenderRobot> robots = {{core::RobotPose(keeper.x() + ahead, 1200.0, facing), 2, 2, true}};
+      sim::render::RenderScene scene;
+      scene.robots = robots;
+      const test::Frame frame = test::render_frame(keeper, true, 0.0, 0.2, scene);
+      preprocessing::PreprocessingOutput candidates;
+      pre.run(frame.view(), frame.camera, candidates);
+      Detections det;
+      detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+      const auto truth = frame.to_robot(core::Point2<core::FieldFrame>(robots[0].pose.translation()));
+      ASSERT_EQ(det.robot_count, 1u) << ahead << " mm ahead, facing " << facing;
+      const double range = det.robots[0].position.vec().norm();
+      EXPECT_LT(std::abs(range - truth.norm()), 0.02 * truth.norm())
+          << ahead << " mm ahead, facing " << facing << ": " << range << " mm, truth " << truth.norm() << " mm";
+    }
+  }
+}
+
+TEST(DetectionEndToEnd, ARobotBehindABallIsNotPlacedAtTheBallsBottom) {
+  // Figure 5.1(b) at 9 s: the opponent walks past the ball on the centre
+  // mark, which hides its feet. Looking down through the ball for the carpet
+  // placed the feet at the ball's bottom: 2335 mm for a truth of 2680 (13 %).
+  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto params = DetectionParams::load(config);
+  preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
+  const std::vector<sim::render::RenderRobot> robots = {{core::RobotPose(500.0, 86.0, -core::kPi / 2), 2, 1, true}};
+  sim::render::RenderScene scene;
+  scene.robots = robots;
+  scene.ball = core::Point2<core::FieldFrame>(0.0, 0.0);
+  const test::Frame frame = test::render_frame(core::RobotPose(-2161.0, -246.0, 0.085), true, 0.0, 0.2094, scene);
+  preprocessing::PreprocessingOutput candidates;
+  pre.run(frame.view(), frame.camera, candidates);
+  Detections det;
+  detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+  const auto truth = frame.to_robot(core::Point2<core::FieldFrame>(robots[0].pose.translation()));
+  ASSERT_EQ(det.robot_count, 1u);
+  const double range = det.robots[0].position.vec().norm();
+  EXPECT_LT(std::abs(range - truth.norm()), 0.05 * truth.norm()) << range << " mm, truth " << truth.norm() << " mm";
+  EXPECT_TRUE(det.ball.valid);
 }
 
 /// The five real NAO v6 images (nao-v6-field-poses, read from
@@ -255,3 +311,4 @@ TEST(DetectionEndToEnd, ABallBesideAPostAtTheCarpetsEdgeIsPlacedByItsBlackPatche
 
 }  // namespace
 }  // namespace slat::perception::detection
+

@@ -540,10 +540,10 @@ TEST(Ball, TheOwnKickSetsTheBallRollingWhenItLiesInFrontOfTheKickingFoot) {
 // --- teammates' messages -----------------------------------------------------
 
 struct TeamRun {
-  Walk run{31, core::RobotPose(-1500.0, 0.0, 0.0)};
+  Walk run;
   SyntheticWorld mate_world{77};  // what the teammate sees (its own noise)
   core::RobotPose mate{-500.0, 1500.0, -2.0};
-  TeamRun() {
+  explicit TeamRun(const LocalizationParams& params = {}) : run(31, core::RobotPose(-1500.0, 0.0, 0.0), params) {
     run.head_scans = false;
     run.localizer.reset({{run.truth, pose_covariance(50.0, 50.0, 0.03)}}, run.stamp);
     for (std::size_t i = 0; i < 3; ++i) run.step({}, 1);
@@ -649,6 +649,44 @@ TEST(TeammateMessages, ATrackInATeammatesViewThatItDoesNotSeeIsRemoved) {
   EXPECT_LT(looking, 2.5) << "the teammate looked at it for " << looking << " s";
   EXPECT_EQ(seconds_until_gone(core::kPi / 2.0), std::numeric_limits<double>::infinity())
       << "a teammate looking away removed it";
+}
+
+TEST(TeammateMessages, ATrackBesideOneThatIsSeenWhileItIsNotIsADuplicate) {
+  // The teammate reports two robots 600 mm apart once (a robot and a false
+  // detection beside it), then only the one. We look the other way and the
+  // teammate sends no view, so no miss counts against the other: it would
+  // stay until no one had seen it for forget_after_s. Within the gate of
+  // the track that is seen, it is a duplicate, and goes after
+  // duplicate_after_s.
+  auto seconds_until_one_track = [](double duplicate_after_s) {
+    LocalizationParams p;
+    p.tracks.duplicate_after_s = duplicate_after_s;
+    TeamRun t(p);
+    t.mate = core::RobotPose(-1500.0, 500.0, core::kPi / 2);
+    auto& loc = t.run.localizer;
+    const SeenRobot seen{{-1500.0, 2500.0}, kOpponentJersey};
+    const SeenRobot beside{{-900.0, 2500.0}, kOpponentJersey};
+    const ViewCone view{0.0, 0.5, 4500.0};
+    auto send = [&](std::uint32_t sequence, const std::vector<SeenRobot>& robots) {
+      auto m = teammate_message(t.mate_world, 3, sequence, t.run.stamp, t.mate, {}, robots, view);
+      m.view_range_mm = 0;  // no view: its misses do not count
+      EXPECT_EQ(loc.add_teammate_message(m), MessageResult::applied);
+    };
+    send(1, {});  // anchors the teammate
+    t.run.step({}, 1);
+    send(2, {seen, beside});
+    EXPECT_EQ(loc.world_model().track_count, 2u);
+    for (std::uint32_t i = 1; i <= 150; ++i) {
+      t.run.step({}, 1);
+      if (i % 3 == 0) send(2 + i, {seen});
+      if (loc.world_model().track_count == 1) return static_cast<double>(i) / 30.0;
+    }
+    return std::numeric_limits<double>::infinity();
+  };
+  const double with_rule = seconds_until_one_track(1.0);
+  const double without = seconds_until_one_track(100.0);
+  EXPECT_LT(with_rule, 1.5);
+  EXPECT_GT(without, 3.5) << "forget_after_s removes it";
 }
 
 TEST(TeammateMessages, ACarriedTeammateLeavesTheStateUntilItsNextMessage) {

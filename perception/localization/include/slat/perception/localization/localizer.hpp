@@ -208,6 +208,10 @@ class Localizer {
   bool may_be_a_robot(const BallMeasurement& at) const;
   bool on_the_map(const Hypothesis& h, const Observation& o) const;
   void manage_tracks(Hypothesis& h, double dt);
+  /// Track j has not been hit for duplicate_after_s and lies within the gate
+  /// of a track hit since: the same robot, seen anew after j's prediction
+  /// went astray (and j out of every view that would count its misses).
+  bool stale_duplicate(const Hypothesis& h, const std::vector<MovingEstimate>& estimates, std::size_t j) const;
   /// A track's two models combined (what it tells: the output, its place).
   static MovingEstimate track_estimate(const Hypothesis& h, std::size_t track);
   /// Tracks in the view of robot `observer` (0: this one) that this update

@@ -77,9 +77,12 @@ struct TrackParams {
   double log_odds_max = 4.0;
   double removal_time_s = 1.0;        ///< below zero this long: marginalised out
   /// Observed by no one this long: marginalised out. Misses lower the
-  /// log-odds only in the own view, so a track that a teammate reported where
-  /// this robot never looks would otherwise stay for good.
+  /// log-odds only in a view (the own one, and those teammates send), so a
+  /// track where no one looks would otherwise stay for good.
   double forget_after_s = 4.0;
+  /// Not hit this long and within the association gate of a track hit since:
+  /// a duplicate of that one, marginalised out.
+  double duplicate_after_s = 1.0;
   double max_position_sigma_mm = 1500.0;  ///< lost track: marginalised out
   std::size_t max_tracks = 10;
   double new_track_min_distance_mm = 500.0;  ///< no new track this close to an existing one
