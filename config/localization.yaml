@@ -31,6 +31,7 @@ tracks:                       # log-odds track management
   removal_time_s: 1.0         # below zero this long: marginalised out
   forget_after_s: 4.0         # seen by no one this long: marginalised out
   duplicate_after_s: 1.0      # not seen this long and within the gate of a track seen since: a duplicate
+  report_min_log_odds: 0.0    # less likely to exist than this: kept, not reported
   max_position_sigma_mm: 1500 # lost: marginalised out
   max_tracks: 10
   new_track_min_distance_mm: 500  # no new track this close to an existing one

@@ -1034,6 +1034,7 @@ WorldModel Localizer::world_model() const {
   }
   for (std::size_t j = 0; j < h.tracks.size() && w.track_count < WorldModel::kMaxTracks; ++j) {
     const Track& t = h.tracks[j];
+    if (t.log_odds < params_.tracks.report_min_log_odds) continue;
     auto& out = w.tracks[w.track_count++];
     const MovingEstimate e = track_estimate(h, j);
     const Eigen::Vector4d& x = e.state;

@@ -68,6 +68,7 @@ void read_tracks(const ConfigNode& n, TrackParams& p) {
   positive(n, "removal_time_s", p.removal_time_s);
   positive(n, "forget_after_s", p.forget_after_s);
   positive(n, "duplicate_after_s", p.duplicate_after_s);
+  p.report_min_log_odds = n.get<double>("report_min_log_odds", p.report_min_log_odds);
   positive(n, "max_position_sigma_mm", p.max_position_sigma_mm);
   positive(n, "max_tracks", p.max_tracks);
   non_negative(n, "new_track_min_distance_mm", p.new_track_min_distance_mm);

@@ -419,6 +419,28 @@ TEST(Tracks, AFalseDetectionSeenOnceIsRemoved) {
   EXPECT_EQ(run.localizer.world_model().track_count, 0u);
 }
 
+TEST(Tracks, ATrackMissedBelowEvenOddsIsKeptButNotReported) {
+  // Seen once, then missed twice in view: less likely to exist than not,
+  // so the world model does not show it (in the default game such tracks,
+  // born of false detections beside a robot, were 600-900 mm off it), but
+  // the filter keeps it for removal_time_s: seen again, it is back with its id.
+  Walk run(4, core::RobotPose(0.0, 0.0, 0.0));
+  run.head_scans = false;
+  run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
+  const SeenRobot robot{{2500.0, 300.0}, kOpponentJersey};
+  run.step({}, 1, {robot});
+  ASSERT_EQ(run.localizer.world_model().track_count, 1u);
+  const std::uint32_t id = run.localizer.world_model().tracks[0].id;
+  for (std::size_t i = 0; i < 2; ++i) run.step({}, 1);
+  EXPECT_EQ(run.localizer.world_model().track_count, 0u);
+  EXPECT_EQ(run.localizer.best().tracks.size(), 1u);
+  EXPECT_LT(run.localizer.best().tracks[0].log_odds, run.params.tracks.report_min_log_odds);
+  run.step({}, 1, {robot});
+  const auto w = run.localizer.world_model();
+  ASSERT_EQ(w.track_count, 1u);
+  EXPECT_EQ(w.tracks[0].id, id);
+}
+
 TEST(Tracks, TwoCrossingRobotsKeepTheirIdentities) {
   std::size_t kept = 0;
   constexpr std::size_t kCrossings = 10;

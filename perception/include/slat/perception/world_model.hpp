@@ -159,6 +159,8 @@ struct WorldModel {
   std::int64_t stamp_ns = 0;
   PoseEstimate own;
   std::array<TeammateEstimate, kMaxTeammates> teammates{};
+  // The tracks more likely to exist than not (log-odds at least the
+  // tracks' report_min_log_odds); doubtful ones are kept, not reported.
   std::uint32_t track_count = 0;
   std::array<TrackEstimate, kMaxTracks> tracks{};
   BallEstimate ball;

@@ -83,6 +83,10 @@ struct TrackParams {
   /// Not hit this long and within the association gate of a track hit since:
   /// a duplicate of that one, marginalised out.
   double duplicate_after_s = 1.0;
+  /// Tracks with less are kept (they may be seen again) but not reported:
+  /// at 0, a track less likely to exist than not (missed since it was
+  /// born of a false detection, or a robot that left).
+  double report_min_log_odds = 0.0;
   double max_position_sigma_mm = 1500.0;  ///< lost track: marginalised out
   std::size_t max_tracks = 10;
   double new_track_min_distance_mm = 500.0;  ///< no new track this close to an existing one
