@@ -2,6 +2,7 @@
 
 #include "slat/core/angle.hpp"
 #include "slat/core/chi_square.hpp"
+#include "slat/perception/localization/pose_from_one_frame.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -189,6 +190,7 @@ void Localizer::relocalize(bool with_mirror) {
   base.ekf.reset_robot(0, pose, wide);
   base.log_weight = 0.0;
   base.lost_streak = 0;
+  base.lost_streak_measurements = 0;
   hypotheses_ = {base};
   if (with_mirror) {
     Hypothesis mirror = std::move(base);
@@ -583,6 +585,34 @@ void Localizer::teammate_carried(int player) {
 
 void Localizer::process_keyframe(core::Nanoseconds stamp, const KeyframeEvent& e) {
   run_update(stamp, own_observations(*e.detections), &e.view);
+  const auto& ap = params_.association;
+  if (best().lost_streak >= ap.lost_keyframes && best().lost_streak_measurements >= ap.lost_min_measurements) {
+    relocalize_near(*e.detections, e.view);
+  }
+}
+
+void Localizer::relocalize_near(const Detections& d, const ViewCone& view) {
+  // Lost while walking: the robot is still near where it was believed, not
+  // on the mirrored field (that takes being carried), so no mirror here.
+  relocalize(false);
+  // One widened Gaussian snaps to whichever explanation of the next frame
+  // lies nearest its drifted mean (on a goal line, a T corner one metre
+  // off). The explanations of this frame near it are hypotheses of their
+  // own, and the next keyframes weigh them.
+  const auto& ap = params_.association;
+  const Hypothesis base = hypotheses_.front();
+  const core::RobotPose at = base.ekf.robot_pose(0);
+  const double reach = 2.0 * ap.relocalize_sigma_mm;
+  OneFrameSearch search;
+  search.area = {at.x() - reach, at.x() + reach, at.y() - reach, at.y() + reach};
+  search.heading_rad = at.theta();
+  search.heading_half_range_rad = 2.0 * ap.relocalize_sigma_rad;
+  for (const auto& found : poses_from_one_frame(params_, *field_, d, view, search)) {
+    if (hypotheses_.size() >= ap.max_hypotheses) break;
+    Hypothesis h = base;
+    h.ekf.reset_robot(0, found.pose, 4.0 * found.covariance);
+    hypotheses_.push_back(std::move(h));
+  }
 }
 
 void Localizer::process_team(core::Nanoseconds stamp, const TeamEvent& e) {
@@ -644,10 +674,16 @@ void Localizer::run_update(core::Nanoseconds stamp, const std::vector<Observatio
   for (auto& h : all) {
     if (own_view) {
       miss_unseen_tracks(h, 0, *own_view);
-      if (h.tally.map_measurements >= ap.lost_min_measurements) {
+      // A keyframe that measured nothing of the field leaves the streak as
+      // it is; one or two measurements count too, summed over the streak
+      // (near a goal one sees a corner and a line: a robot pushed there
+      // stood 1 m off with a 15 mm sigma while each keyframe was too small
+      // to count).
+      if (h.tally.map_measurements > 0) {
         const bool lost = static_cast<double>(h.tally.map_associated) <
                           ap.lost_association_ratio * static_cast<double>(h.tally.map_measurements);
         h.lost_streak = lost ? h.lost_streak + 1 : 0;
+        h.lost_streak_measurements = lost ? h.lost_streak_measurements + h.tally.map_measurements : 0;
       }
     }
     h.ekf.symmetrize();
@@ -668,9 +704,6 @@ void Localizer::run_update(core::Nanoseconds stamp, const std::vector<Observatio
       stats_.nis_per_dof_mean += (per_dof - stats_.nis_per_dof_mean) / static_cast<double>(stats_.keyframes);
     }
   }
-  // Lost while walking: the robot is still near where it was believed, not
-  // on the mirrored field (that takes being carried), so no mirror here.
-  if (best().lost_streak >= ap.lost_keyframes) relocalize(false);
 }
 
 void Localizer::associate(Hypothesis& h, const std::vector<Observation>& obs, std::size_t start,

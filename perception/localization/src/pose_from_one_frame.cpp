@@ -33,9 +33,9 @@ bool better(const OneFramePose& a, const OneFramePose& b) {
 
 }  // namespace
 
-std::optional<OneFramePose> pose_from_one_frame(const LocalizationParams& params, const core::FieldModel& field,
-                                                const Detections& detections, const ViewCone& view,
-                                                const OneFrameSearch& search) {
+std::vector<OneFramePose> poses_from_one_frame(const LocalizationParams& params, const core::FieldModel& field,
+                                               const Detections& detections, const ViewCone& view,
+                                               const OneFrameSearch& search) {
   LocalizationParams p = params;
   p.association.max_branches_per_update = 0;  // one association per guess: the grid is the search
   // A guess's spread covers its grid cell, so that a pose between grid
@@ -43,10 +43,14 @@ std::optional<OneFramePose> pose_from_one_frame(const LocalizationParams& params
   const Eigen::Matrix3d cell = pose_covariance(search.grid_mm, search.grid_mm, search.grid_rad);
   std::vector<OneFramePose> found;
   const auto& a = search.area;
+  // All around: [-pi, pi); a window: both its ends.
+  const double half = std::min(search.heading_half_range_rad, core::kPi);
+  const double end = half < core::kPi ? half + 1e-9 : half;
   for (double x = a.x_min + search.grid_mm / 2; x < a.x_max; x += search.grid_mm) {
     for (double y = a.y_min + search.grid_mm / 2; y < a.y_max; y += search.grid_mm) {
-      for (double t = -core::kPi; t < core::kPi; t += search.grid_rad) {
-        const OneFramePose f = update_from(p, field, detections, view, {core::RobotPose(x, y, t), cell});
+      for (double dt = -half; dt < end; dt += search.grid_rad) {
+        const core::RobotPose guess(x, y, core::normalize_angle(search.heading_rad + dt));
+        const OneFramePose f = update_from(p, field, detections, view, {guess, cell});
         if (a.contains(f.pose.position())) found.push_back(f);
       }
     }
@@ -56,12 +60,29 @@ std::optional<OneFramePose> pose_from_one_frame(const LocalizationParams& params
   found.resize(keep);
   // The second update starts where the first one ended, with a spread of a
   // few of its sigmas: the associations it makes there are the final ones.
-  std::optional<OneFramePose> best;
+  std::vector<OneFramePose> refined;
   for (const auto& f : found) {
     const OneFramePose r = update_from(p, field, detections, view, {f.pose, 4.0 * f.covariance});
-    if (r.associated >= 2 && (!best || better(r, *best))) best = r;
+    if (r.associated >= 2) refined.push_back(r);
   }
-  return best;
+  std::sort(refined.begin(), refined.end(), better);
+  std::vector<OneFramePose> distinct;
+  for (const auto& r : refined) {
+    const bool seen = std::any_of(distinct.begin(), distinct.end(), [&](const OneFramePose& d) {
+      return core::distance(d.pose.position(), r.pose.position()) < search.grid_mm / 2 &&
+             std::abs(core::angle_difference(d.pose.theta(), r.pose.theta())) < search.grid_rad / 2;
+    });
+    if (!seen) distinct.push_back(r);
+  }
+  return distinct;
+}
+
+std::optional<OneFramePose> pose_from_one_frame(const LocalizationParams& params, const core::FieldModel& field,
+                                                const Detections& detections, const ViewCone& view,
+                                                const OneFrameSearch& search) {
+  const auto all = poses_from_one_frame(params, field, detections, view, search);
+  if (all.empty()) return std::nullopt;
+  return all.front();
 }
 
 }  // namespace slat::perception::localization

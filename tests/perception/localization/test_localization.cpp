@@ -224,6 +224,36 @@ TEST(Localizer, RelocalizesWhenItsPoseIsLost) {
   EXPECT_LT(run.heading_error(), core::deg_to_rad(6.0));
 }
 
+TEST(Localizer, RelocalizesOnTheGoalLineWhereACornerHasTwoExplanations) {
+  // The striker stands on the goal line looking along it and sees little
+  // (2 m): a T corner, the line, now and then a post. Pushed 1 m along the
+  // line and turned 0.2 rad, it is lost. Before, two things went wrong:
+  // its keyframes held one or two field measurements, too few to count
+  // towards being lost, so it stood 1 m off with a 15 mm sigma for good; and
+  // once lost, the one widened Gaussian took the T for the next one along
+  // the line, 900 mm on (11 of 20 seeds ended 1.6 m off). The frame's
+  // explanations near the estimate are now hypotheses of their own.
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    Walk run(seed, core::RobotPose(4600.0, 300.0, -core::kPi / 2));
+    run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
+    double worst_late = 0.0;
+    for (std::size_t i = 0; i < 450; ++i) {  // 15 s, pushed after 2 s
+      if (i == 60) run.truth = core::RobotPose(run.truth.x(), run.truth.y() + 1000.0, run.truth.theta() + 0.2);
+      run.stamp += kFrame;
+      ++run.frame;
+      run.localizer.predict(run.stamp, run.world.odometry({}, core::to_seconds(kFrame)));
+      if (run.frame % 3 != 0) continue;
+      ViewCone v = run.view();
+      v.max_range_mm = 2000.0;
+      run.localizer.update_keyframe(run.stamp, run.world.see(run.truth, v), v);
+      if (i >= 300) worst_late = std::max(worst_late, run.position_error());
+    }
+    EXPECT_GE(run.localizer.statistics().relocalizations, 1u) << "seed " << seed;
+    EXPECT_LT(worst_late, 150.0) << "seed " << seed;
+    EXPECT_LT(run.heading_error(), core::deg_to_rad(3.0)) << "seed " << seed;
+  }
+}
+
 /// What detection also reports in front of a goal: its frame on the ground
 /// (the back bar 500 mm behind the line, the side bars, their corners) and
 /// goal-area lines that run on into the net behind the goal line.

@@ -75,7 +75,8 @@ struct Hypothesis {
   std::vector<int> players;  // player number of each robot slot; slot 0 is the own robot
   std::vector<Track> tracks;  // one per object slot
   double log_weight = 0.0;
-  std::size_t lost_streak = 0;
+  std::size_t lost_streak = 0;               // own keyframes in a row whose field measurements mostly failed
+  std::size_t lost_streak_measurements = 0;  // their field measurements
   UpdateTally tally;  // of the latest update
 
   int slot_of(int player) const;
@@ -207,6 +208,9 @@ class Localizer {
   bool in_clutter(const Eigen::Vector2d& at, const GoalClutterZone& zone) const;
   bool may_be_a_robot(const BallMeasurement& at) const;
   bool on_the_map(const Hypothesis& h, const Observation& o) const;
+  /// Lost at a keyframe: the widened estimate and the poses near it that
+  /// explain the keyframe's detections, each a hypothesis.
+  void relocalize_near(const Detections& d, const ViewCone& view);
   void manage_tracks(Hypothesis& h, double dt);
   /// Track j has not been hit for duplicate_after_s and lies within the gate
   /// of a track hit since: the same robot, seen anew after j's prediction

@@ -116,8 +116,9 @@ struct AssociationParams {
   double merge_distance_mm = 150.0;
   double merge_angle_rad = 0.1;
   double unassociated_log_penalty = 4.0;
-  /// The own pose is lost after this many keyframes in a row with at least
-  /// min_measurements field measurements of which less than the ratio associate.
+  /// The own pose is lost after this many keyframes in a row whose field
+  /// measurements associate less than the ratio (keyframes without any do
+  /// not break the row), with at least min_measurements of them in the row.
   std::size_t lost_keyframes = 4;
   std::size_t lost_min_measurements = 3;
   double lost_association_ratio = 0.34;

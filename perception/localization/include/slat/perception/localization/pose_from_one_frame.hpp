@@ -7,11 +7,14 @@
 #include "slat/perception/localization/localizer.hpp"
 
 #include <optional>
+#include <vector>
 
 namespace slat::perception::localization {
 
 struct OneFrameSearch {
   core::FieldRect area{0.0, 4500.0, -3000.0, 3000.0};  // where the robot may stand (the opponent half)
+  double heading_rad = 0.0;             // the headings searched: this one
+  double heading_half_range_rad = core::kPi;  // and this far either side (pi: all)
   double grid_mm = 500.0;
   double grid_rad = core::kPi / 8.0;
   std::size_t refined = 8;  // best guesses given a second update
@@ -25,7 +28,16 @@ struct OneFramePose {
   double nis_per_dof = 0.0;
 };
 
-/// nullopt when no guess explains at least two measurements.
+/// The refined guesses that explain at least two measurements, best first,
+/// each at least half a grid step (in position or heading) from the better
+/// ones: the frame's distinct explanations (a view of one corner and a line
+/// has several).
+std::vector<OneFramePose> poses_from_one_frame(const LocalizationParams& params, const core::FieldModel& field,
+                                               const Detections& detections, const ViewCone& view,
+                                               const OneFrameSearch& search = {});
+
+/// The best of poses_from_one_frame; nullopt when no guess explains at
+/// least two measurements.
 std::optional<OneFramePose> pose_from_one_frame(const LocalizationParams& params, const core::FieldModel& field,
                                                 const Detections& detections, const ViewCone& view,
                                                 const OneFrameSearch& search = {});
