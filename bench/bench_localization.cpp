@@ -8,6 +8,7 @@
 #include "../tests/perception/localization/synthetic.hpp"
 
 #include "slat/perception/localization/localizer.hpp"
+#include "slat/perception/localization/pose_from_one_frame.hpp"
 #include "slat/perception/team/team_message.hpp"
 
 #include <benchmark/benchmark.h>
@@ -229,8 +230,31 @@ void BM_RangeBearingUpdate(benchmark::State& state) {
   state.SetLabel(dense ? "dense textbook EKF (baseline)" : "sparse AugmentedEkf");
 }
 
+/// What a relocalization costs once: the keyframe's explanations over
+/// +-2 sigma of the widened pose (1.6 m, 1.2 rad) from a 500 mm, pi/8 grid,
+/// against the whole field half of a robot that knows nothing (baseline).
+void BM_PosesFromOneFrame(benchmark::State& state) {
+  Setup& s = setup(0, 1);
+  const bool local = state.range(0) != 0;
+  OneFrameSearch search;
+  if (local) {
+    const auto& ap = s.params.association;
+    const double reach = 2.0 * ap.relocalize_sigma_mm;
+    search.area = {s.truth.x() - reach, s.truth.x() + reach, s.truth.y() - reach, s.truth.y() + reach};
+    search.heading_rad = s.truth.theta();
+    search.heading_half_range_rad = 2.0 * ap.relocalize_sigma_rad;
+  } else {
+    search.area = {-4500.0, 0.0, -3000.0, 3000.0};
+  }
+  std::size_t found = 0;
+  for (auto _ : state) found = poses_from_one_frame(s.params, s.world.field(), s.keyframe, s.view, search).size();
+  state.counters["found"] = static_cast<double>(found);
+  state.SetLabel(local ? "relocalization: near the estimate" : "field half (baseline)");
+}
+
 }  // namespace
 
+BENCHMARK(BM_PosesFromOneFrame)->ArgName("local")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Predict)->ArgNames({"tracks", "hyps"})->Args({5, 1})->Args({5, 8})->Args({0, 8})->Args({10, 8})->Args({5, 2})->Args({5, 4})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KeyframeUpdate)->ArgNames({"tracks", "hyps"})
     ->Args({5, 1})->Args({5, 2})->Args({5, 4})->Args({5, 8})->Args({0, 8})->Args({10, 8})->Args({0, 1})->Args({10, 1})
