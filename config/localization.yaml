@@ -61,8 +61,8 @@ association:                  # data association and multiple hypothesis trackin
   merge_distance_mm: 150
   merge_angle_rad: 0.1
   unassociated_log_penalty: 4.0
-  lost_keyframes: 4
-  lost_min_measurements: 3
+  lost_keyframes: 4           # lost: this many keyframes in a row whose field measurements mostly fail,
+  lost_min_measurements: 6    # with at least this many of them in the row
   lost_association_ratio: 0.34
   map_clutter:                # lines and corners here are the goal's frame on the ground:
     post_radius_mm: 200       # not on the map, so neither used nor counted as unassociated

@@ -269,7 +269,7 @@ std::optional<int> foot_row(const MovingObjectCandidate& c, const YuyvView& imag
   int v = c.v1;
   while (v < limit) {
     const Box below{c.u0 + margin, v + 1, c.u1 - margin, v + 1};
-    if (internal::share(image, below, 1, field) >= 0.7 || internal::share(image, below, 1, black) > 0.0) break;
+    if (internal::share(image, below, 1, field) >= 0.7 || internal::share(image, below, 1, black) >= 0.15) break;
     ++v;
   }
   if (v >= limit || v + 3 >= image.height) return std::nullopt;

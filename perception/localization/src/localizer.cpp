@@ -469,7 +469,10 @@ bool Localizer::stale_duplicate(const Hypothesis& h, const std::vector<MovingEst
   const Track& stale = h.tracks[j];
   if (stale.since_hit_s < tp.duplicate_after_s) return false;
   for (std::size_t k = 0; k < h.tracks.size(); ++k) {
-    if (k == j || h.tracks[k].since_hit_s >= tp.duplicate_after_s) continue;
+    // The fresh one must have been seen more than at its birth: one false
+    // detection beside a robot that is hidden for a moment does not replace it.
+    const Track& fresh = h.tracks[k];
+    if (k == j || fresh.since_hit_s >= tp.duplicate_after_s || fresh.log_odds <= tp.log_odds_initial) continue;
     const Eigen::Vector2d d = estimates[j].state.head<2>() - estimates[k].state.head<2>();
     const Eigen::Matrix2d S = estimates[j].covariance.topLeftCorner<2, 2>() + estimates[k].covariance.topLeftCorner<2, 2>();
     if (d.dot(S.ldlt().solve(d)) <= params_.association.gate) return true;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace slat::perception::localization {
@@ -38,17 +39,24 @@ std::vector<OneFramePose> poses_from_one_frame(const LocalizationParams& params,
                                                const OneFrameSearch& search) {
   LocalizationParams p = params;
   p.association.max_branches_per_update = 0;  // one association per guess: the grid is the search
+  // A guess's filter never relocalizes (that would search again, from within the search).
+  p.association.lost_keyframes = std::numeric_limits<std::size_t>::max();
   // A guess's spread covers its grid cell, so that a pose between grid
   // points is still within the gates.
   const Eigen::Matrix3d cell = pose_covariance(search.grid_mm, search.grid_mm, search.grid_rad);
   std::vector<OneFramePose> found;
   const auto& a = search.area;
-  // All around: [-pi, pi); a window: both its ends.
-  const double half = std::min(search.heading_half_range_rad, core::kPi);
-  const double end = half < core::kPi ? half + 1e-9 : half;
+  // All around: n headings a step apart; a window: both its ends and
+  // steps of at most grid_rad between them.
+  const bool all_around = search.heading_half_range_rad >= core::kPi - 1e-9;
+  const double span = all_around ? 2.0 * core::kPi : 2.0 * search.heading_half_range_rad;
+  const int steps = std::max(1, static_cast<int>(std::ceil(span / search.grid_rad - 1e-9)));
+  const int headings = all_around ? steps : steps + 1;
+  const double first = all_around ? -core::kPi : -search.heading_half_range_rad;
   for (double x = a.x_min + search.grid_mm / 2; x < a.x_max; x += search.grid_mm) {
     for (double y = a.y_min + search.grid_mm / 2; y < a.y_max; y += search.grid_mm) {
-      for (double dt = -half; dt < end; dt += search.grid_rad) {
+      for (int k = 0; k < headings; ++k) {
+        const double dt = first + span * static_cast<double>(k) / static_cast<double>(steps);
         const core::RobotPose guess(x, y, core::normalize_angle(search.heading_rad + dt));
         const OneFramePose f = update_from(p, field, detections, view, {guess, cell});
         if (a.contains(f.pose.position())) found.push_back(f);

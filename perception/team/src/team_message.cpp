@@ -64,8 +64,15 @@ net::TeamMeasurement team_message(const Detections& d, core::Nanoseconds stamp_n
   for (std::uint32_t i = 0; i < d.line_count && m.landmark_count < net::TeamMeasurement::kMaxLandmarks; ++i) {
     m.landmarks[m.landmark_count++] = wire(d.lines[i].closest, net::MeasurementKind::line);
   }
-  for (std::uint32_t i = 0; i < d.robot_count && m.robot_count < net::TeamMeasurement::kMaxRobots; ++i) {
-    m.robots[m.robot_count++] = wire(d.robots[i].measurement, net::MeasurementKind::robot, d.robots[i].team);
+  // Robots beyond the message's 8 go as moving objects (robots of unknown
+  // team): a robot left out would count as not seen where the view says the
+  // sender looked.
+  for (std::uint32_t i = 0; i < d.robot_count; ++i) {
+    if (m.robot_count < net::TeamMeasurement::kMaxRobots) {
+      m.robots[m.robot_count++] = wire(d.robots[i].measurement, net::MeasurementKind::robot, d.robots[i].team);
+    } else if (m.moving_object_count < net::TeamMeasurement::kMaxMovingObjects) {
+      m.moving_objects[m.moving_object_count++] = wire(d.robots[i].measurement, net::MeasurementKind::robot);
+    }
   }
   if (d.ball.valid) m.ball[m.ball_count++] = wire(d.ball.measurement, net::MeasurementKind::ball);
   return m;

@@ -693,7 +693,7 @@ TEST(TeammateMessages, ATrackInATeammatesViewThatItDoesNotSeeIsRemoved) {
         const auto m = teammate_message(t.mate_world, 3, i, t.run.stamp, t.mate, {}, {}, view);
         EXPECT_EQ(loc.add_teammate_message(m), MessageResult::applied);
       }
-      if (loc.world_model().track_count == 0) return static_cast<double>(i) / 30.0;
+      if (loc.best().tracks.empty()) return static_cast<double>(i) / 30.0;  // removed, not only unreported
     }
     return std::numeric_limits<double>::infinity();
   };
@@ -731,7 +731,12 @@ TEST(TeammateMessages, ATrackBesideOneThatIsSeenWhileItIsNotIsADuplicate) {
     for (std::uint32_t i = 1; i <= 150; ++i) {
       t.run.step({}, 1);
       if (i % 3 == 0) send(2 + i, {seen});
-      if (loc.world_model().track_count == 1) return static_cast<double>(i) / 30.0;
+      if (loc.best().tracks.size() == 1) {
+        const auto w = loc.world_model();
+        EXPECT_EQ(w.track_count, 1u);
+        if (w.track_count == 1) EXPECT_LT(core::distance(w.tracks[0].position, seen.position), 250.0) << "the seen one stays";
+        return static_cast<double>(i) / 30.0;
+      }
     }
     return std::numeric_limits<double>::infinity();
   };

@@ -44,6 +44,19 @@ TEST(TeamMessage, FirstMessageHasNoOdometryAndFullListsAreCut) {
   EXPECT_EQ(m.landmark_count, net::TeamMeasurement::kMaxLandmarks);
 }
 
+TEST(TeamMessage, RobotsBeyondTheMessagesEightGoAsMovingObjects) {
+  // None is left out: with the view the message carries, a robot left out
+  // would count as not seen by the teammates' trackers.
+  perception::Detections d;
+  d.robot_count = perception::Detections::kMaxRobots;
+  for (std::uint32_t i = 0; i < d.robot_count; ++i) d.robots[i].measurement.range_mm = 1000.0f + 100.0f * static_cast<float>(i);
+  const auto m = perception::team_message(d, 1, std::nullopt, 0.0);
+  ASSERT_EQ(m.robot_count, net::TeamMeasurement::kMaxRobots);
+  ASSERT_EQ(m.robot_count + m.moving_object_count, perception::Detections::kMaxRobots);
+  EXPECT_DOUBLE_EQ(m.moving_objects[0].range_mm, 1000.0 + 100.0 * net::TeamMeasurement::kMaxRobots);
+  EXPECT_EQ(m.moving_objects[0].kind, static_cast<std::uint8_t>(net::MeasurementKind::robot));
+}
+
 TEST(TeamMessage, CarriesTheOwnPoseEstimateOfLocalization) {
   perception::PoseEstimate own;
   own.valid = 1;

@@ -213,8 +213,9 @@ class Localizer {
   void relocalize_near(const Detections& d, const ViewCone& view);
   void manage_tracks(Hypothesis& h, double dt);
   /// Track j has not been hit for duplicate_after_s and lies within the gate
-  /// of a track hit since: the same robot, seen anew after j's prediction
-  /// went astray (and j out of every view that would count its misses).
+  /// of a track hit since and more than once: the same robot, seen anew
+  /// after j's prediction went astray (out of every view that would have
+  /// counted j's misses, or it would have gone by its log-odds).
   bool stale_duplicate(const Hypothesis& h, const std::vector<MovingEstimate>& estimates, std::size_t j) const;
   /// A track's two models combined (what it tells: the output, its place).
   static MovingEstimate track_estimate(const Hypothesis& h, std::size_t track);

@@ -118,9 +118,11 @@ struct AssociationParams {
   double unassociated_log_penalty = 4.0;
   /// The own pose is lost after this many keyframes in a row whose field
   /// measurements associate less than the ratio (keyframes without any do
-  /// not break the row), with at least min_measurements of them in the row.
+  /// not break the row), with at least min_measurements of them in the row:
+  /// more than one per keyframe, so that a false line now and then does not
+  /// widen a pose that is right.
   std::size_t lost_keyframes = 4;
-  std::size_t lost_min_measurements = 3;
+  std::size_t lost_min_measurements = 6;
   double lost_association_ratio = 0.34;
   /// Lines and corners there (the goal's frame on the ground) are not on
   /// the map: they neither update nor count towards being lost. Goal
