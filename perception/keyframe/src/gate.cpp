@@ -65,6 +65,7 @@ class EntropyGate final : public FrameGate {
       score.frames_since_keyframe = ++frames_since_;
       const int cap = params_.max_frames_between;
       if (cap > 0 && frames_since_ >= cap) score.keyframe = true;
+      if (walked_far(score.odometry_since_keyframe)) score.keyframe = true;
     } else {
       score.keyframe = true;  // the first frame
       score.threshold = threshold_for(params_.threshold, !frame.moving.empty());
@@ -85,6 +86,11 @@ class EntropyGate final : public FrameGate {
   }
 
  private:
+  bool walked_far(const core::OdometryDelta& since) const {
+    const double walk = params_.max_walk_between_mm, turn = params_.max_turn_between_rad;
+    return (walk > 0 && std::hypot(since.x(), since.y()) >= walk) || (turn > 0 && std::abs(since.theta()) >= turn);
+  }
+
   EntropyGateParams params_;
   std::optional<KeyframeReference> reference_;
   int frames_since_ = 0;

@@ -156,6 +156,28 @@ TEST(Gate, AtMostMaxFramesBetweenKeyframesWhenAsked) {
   }
 }
 
+TEST(Gate, AKeyframeOnceTheRobotWalkedMaxWalkBetweenWhenAsked) {
+  // Walking towards a line, each frame registered against the keyframe:
+  // the thesis's gate passes nothing, while odometry drifts with the way.
+  for (const double cap : {0.0, 100.0}) {
+    GateParams params;
+    params.entropy.max_walk_between_mm = cap;
+    auto gate = make_gate(params);
+    EXPECT_TRUE(gate->decide(frame_of({}, a_line(2000))).keyframe);
+    for (int i = 1; i <= 3; ++i) {
+      EXPECT_FALSE(gate->decide(frame_of({}, a_line(2000 - 25 * i), OdometryPose(25 * i, 0, 0))).keyframe) << i;
+    }
+    EXPECT_EQ(gate->decide(frame_of({}, a_line(1900), OdometryPose(100, 0, 0))).keyframe, cap > 0) << "cap " << cap;
+  }
+  // Turning on the spot counts by its own cap.
+  GateParams turning;
+  turning.entropy.max_turn_between_rad = 0.3;
+  auto gate = make_gate(turning);
+  EXPECT_TRUE(gate->decide(frame_of({}, {})).keyframe);
+  EXPECT_FALSE(gate->decide(frame_of({}, {}, OdometryPose(0, 0, 0.2))).keyframe);
+  EXPECT_TRUE(gate->decide(frame_of({}, {}, OdometryPose(0, 0, -0.3))).keyframe);
+}
+
 TEST(Gate, WalkingPastNewLinesMakesAKeyframe) {
   auto gate = make_gate({});
   const auto lines = a_line(2000), lines_closer = a_line(1900);
@@ -205,6 +227,11 @@ TEST(GateParams, ReadsAdaptiveAndRefusesBadValues) {
   EXPECT_EQ(parse_gate_params(core::ConfigNode::parse("entropy:\n  max_frames_between: 15\n", "k.yaml"))
                 .entropy.max_frames_between,
             15);
+  EXPECT_NE(error_of("entropy:\n  max_walk_between_mm: -1\n").find("k.yaml:2: entropy.max_walk_between_mm"),
+            std::string::npos);
+  EXPECT_EQ(parse_gate_params(core::ConfigNode::parse("entropy:\n  max_turn_between_rad: 0.2\n", "k.yaml"))
+                .entropy.max_turn_between_rad,
+            0.2);
 }
 
 TEST(Baselines, FixedRatePassesEveryNthFrame) {

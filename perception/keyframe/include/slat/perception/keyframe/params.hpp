@@ -37,6 +37,12 @@ struct EntropyGateParams {
   /// frames after the last one (ORB-SLAM's rule), so that localization does
   /// not predict from odometry alone for seconds while the view stays alike.
   int max_frames_between = 0;
+  /// Our addition, 0 (off) by default: a keyframe at the latest once the
+  /// robot has walked this far (mm) or turned this much (rad) since the last
+  /// one: odometry drifts with the way walked, not with the frames, and
+  /// walking along a line the view does not change.
+  double max_walk_between_mm = 0.0;
+  double max_turn_between_rad = 0.0;
   /// Our addition, off by default: with moving-object candidates in view
   /// (lambda = 0.5), a keyframe also when H_SO alone exceeds the threshold
   /// (false: eq. 3.1's weighted mean only, as the thesis has it). Eq. 3.1's
