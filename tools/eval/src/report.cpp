@@ -29,6 +29,7 @@ const std::vector<std::pair<std::string, std::string>> kSettings{
     {"tau0.7", "entropy gate, tau = 0.7"},
     {"tau0.8", "entropy gate, tau = 0.8"},
     {"tau0.8cap", "entropy gate, tau = 0.8, at most 15 frames (0.5 s) apart (our addition)"},
+    {"tau0.7walk", "entropy gate, tau = 0.7, at the latest after 60 mm or 0.1 rad of odometry (our addition)"},
     {"fixed", "fixed rate at the share of tau = 0.6"},
     {"alone", "tau = 0.6, self-localization alone (no slat-net)"}};
 constexpr double kShareTarget = 0.25;
@@ -103,14 +104,23 @@ void thesis_claims(std::ostream& md, Table& table, const std::set<std::string>& 
      << " mm here, so that a few millimetres more with keyframes are a large share.\n";
   if (table.count("fixed") && table.count("tau0.6")) {
     bool beats = true;
-    for (const auto& r : robots) beats = beats && mean("tau0.6", r, ate_of) < mean("fixed", r, ate_of);
+    double fixed_lo = 1e9, fixed_hi = 0, fixed_share = 0;
+    for (const auto& r : robots) {
+      beats = beats && mean("tau0.6", r, ate_of) < mean("fixed", r, ate_of);
+      const double ratio = mean("fixed", r, ate_of) / mean("all", r, ate_of);
+      fixed_lo = std::min(fixed_lo, ratio);
+      fixed_hi = std::max(fixed_hi, ratio);
+      fixed_share += mean("fixed", r, share_of) / static_cast<double>(robots.size());
+    }
     md << "- *The gate beats a fixed rate at the same share* (issue 9's target): **" << (beats ? "yes" : "no")
-       << "** (table below)." << (beats ? "" : " The gaps are not the cause: the odometry's drift since the last "
-                                             "keyframe is 10-15 mm after 20-40 frames, while the estimate is already "
-                                             "off by 13-33 mm where a gap starts. With fewer updates the filter averages "
-                                             "fewer measurements, and evenly spaced ones (every 4th frame) are also "
-                                             "1.4-1.7x the all-frames error.")
-       << "\n";
+       << "** (table below).";
+    // Why the 1.2x target is hard for any choice of frames: a filter whose
+    // error comes from averaging white measurement noise loses about
+    // sqrt(1 / share) when it updates on that share of the frames.
+    md << " Evenly spaced keyframes at a " << fmt(100 * fixed_share, 0) << " % share are themselves "
+       << fmt(fixed_lo, 2) << "-" << fmt(fixed_hi, 2) << "x the all-frames ATE; with white measurement noise a "
+       << "filter that updates on that share of the frames would lose about "
+       << fmt(std::sqrt(1.0 / std::max(fixed_share, 1e-9)), 1) << "x.\n";
   }
 }
 
