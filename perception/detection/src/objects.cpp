@@ -156,9 +156,13 @@ std::vector<std::pair<int, int>> post_runs(const YuyvView& image, const core::Ca
   if (!ground) return runs;
   const double dist = camera_distance(camera, {ground->x, ground->y, 0.0});
   const double expected = camera.intrinsics().fx * params.goal_post.diameter_mm / dist;
+  // A sunlit post is all white, and white alone starts no region: the
+  // candidate may hold only its shaded side, so look a post's width beyond.
+  const int reach = static_cast<int>(std::ceil(params.goal_post.max_width_ratio * expected));
+  const int u0 = std::max(0, box.u0 - reach), u1 = std::min(image.width - 1, box.u1 + reach);
   int start = -1;
-  for (int u = box.u0; u <= box.u1 + 1; ++u) {
-    const bool white = u <= box.u1 && internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min);
+  for (int u = u0; u <= u1 + 1; ++u) {
+    const bool white = u <= u1 && internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min);
     if (white && start < 0) start = u;
     if (!white && start >= 0) {
       const double width = u - start;
@@ -192,6 +196,84 @@ bool rises(const YuyvView& image, const core::CameraModel& camera, int u, int fo
   return white >= static_cast<int>(0.85 * (foot_v - top_v + 1));
 }
 
+/// A post stands on the carpet: field green lies within
+/// `max_field_gap_mm` on the ground in front of its foot (the foot row is
+/// already below the goal line's white). Window frames and walls beyond the
+/// carpet's edge end on a skirting or a floor instead.
+bool stands_on_field(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v,
+                     const DetectionParams& params) {
+  const auto ground = camera.pixel_to_ground(u, foot_v + 0.5);
+  if (!ground) return false;
+  const double range = ground->vec().norm();
+  const double nearer = std::max(0.0, range - params.goal_post.max_field_gap_mm) / std::max(range, 1.0);
+  const auto front = camera.project(core::Point3<core::RobotFrame>(nearer * ground->x, nearer * ground->y, 0.0));
+  const int last_v = std::min(image.height - 1,
+                              std::max(foot_v + 2, front ? static_cast<int>(std::lround(front->y())) : foot_v + 2));
+  for (int v = foot_v + 1; v <= last_v; ++v) {
+    if (internal::is_field(image.at(u, v), params.color)) return true;
+  }
+  return false;
+}
+
+/// How far white runs on along row v from column u, to the right (+1) or
+/// the left (-1), allowing one-pixel gaps (noise, the bar's shading).
+int white_extent(const YuyvView& image, int u, int v, int direction, const DetectionParams& params) {
+  int last = u;
+  for (int x = u + direction, gap = 0; x >= 0 && x < image.width && gap <= 1; x += direction) {
+    if (internal::is_white(image.at(x, v), params.color, params.goal_post.white_y_min)) {
+      last = x;
+      gap = 0;
+    } else {
+      ++gap;
+    }
+  }
+  return std::abs(last - u);
+}
+
+/// A goal's post carries the crossbar at the goal's height: at that row a
+/// white run leaves the post sideways for at least `min_crossbar_mm`. A
+/// window frame or a pole rises just as white but has no bar there. Where
+/// the bar's row is above the image there is nothing to check.
+bool carries_crossbar(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v, int half_width,
+                      const DetectionParams& params) {
+  const auto& gp = params.goal_post;
+  const auto ground = camera.pixel_to_ground(u, foot_v + 0.5);
+  if (!ground) return false;
+  const auto bar = camera.project(core::Point3<core::RobotFrame>(ground->x, ground->y,
+                                                                  gp.crossbar_height_mm - 0.5 * gp.diameter_mm));
+  if (!bar) return false;
+  const int bar_v = static_cast<int>(std::lround(bar->y()));
+  if (bar_v < gp.crossbar_search_px) return true;
+  const double dist = camera_distance(camera, {ground->x, ground->y, gp.crossbar_height_mm});
+  const int needed = half_width + std::max(3, static_cast<int>(camera.intrinsics().fx * gp.min_crossbar_mm / dist));
+  for (int v = bar_v - gp.crossbar_search_px; v <= std::min(foot_v - 1, bar_v + gp.crossbar_search_px); ++v) {
+    if (white_extent(image, u, v, +1, params) >= needed || white_extent(image, u, v, -1, params) >= needed) {
+      return true;
+    }
+  }
+  return false;
+}
+
+/// A post ends at the goal's height: the column from 100 to 300 mm above
+/// it is not all white. A window frame or a wall's edge runs on; behind a
+/// post against a white wall nothing can tell the two apart, and a missed
+/// post costs less than a false one.
+bool ends_at_goal_height(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v,
+                         const DetectionParams& params) {
+  const auto ground = camera.pixel_to_ground(u, foot_v + 0.5);
+  if (!ground) return false;
+  const double h = params.goal_post.crossbar_height_mm;
+  const auto low = camera.project(core::Point3<core::RobotFrame>(ground->x, ground->y, h + 100.0));
+  const auto high = camera.project(core::Point3<core::RobotFrame>(ground->x, ground->y, h + 300.0));
+  if (!low || !high) return false;
+  const int v0 = std::max(0, static_cast<int>(std::lround(high->y())));
+  const int v1 = std::min(foot_v, static_cast<int>(std::lround(low->y())));
+  if (v1 - v0 < 2) return true;  // above the image: nothing to check
+  int white = 0;
+  for (int v = v0; v <= v1; ++v) white += internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min) ? 1 : 0;
+  return white < static_cast<int>(0.85 * (v1 - v0 + 1));
+}
+
 std::vector<PostHit> posts_in(const MovingObjectCandidate& c, const YuyvView& image, const core::CameraModel& camera,
                               const DetectionParams& params) {
   std::vector<PostHit> hits;
@@ -209,7 +291,11 @@ std::vector<PostHit> posts_in(const MovingObjectCandidate& c, const YuyvView& im
         ++foot;
       }
       if (foot + 1 >= image.height) continue;  // the foot is cut off: no ground point
-      if (!rises(image, camera, u, foot, params)) continue;
+      if (!rises(image, camera, u, foot, params) || !stands_on_field(image, camera, u, foot, params) ||
+          !carries_crossbar(image, camera, u, foot, (b - a + 1) / 2, params) ||
+          !ends_at_goal_height(image, camera, u, foot, params)) {
+        continue;
+      }
       hits.push_back({static_cast<double>(u), foot + 0.5});
     }
   }

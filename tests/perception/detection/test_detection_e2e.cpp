@@ -309,6 +309,63 @@ TEST(DetectionEndToEnd, ABallBesideAPostAtTheCarpetsEdgeIsPlacedByItsBlackPatche
                                         << " mm, truth " << truth.norm() << " mm";
 }
 
+TEST(DetectionEndToEnd, GoalPostsSeenFromTheFieldAreWhereThePostsAreAndNothingElseIsAPost) {
+  // Views of the opponent goal from the field, head on and oblique, 2-3.5 m
+  // away. No post is reported where the field has none, and a post's checks
+  // (it stands on the carpet, carries the crossbar at the goal's height and
+  // ends there: real image 4's window frames are what they are for) keep
+  // real posts. Recall is low: 3 of the 12 posts in view. A sunlit post is
+  // white from its foot to the boundary, and white cells start no region,
+  // so most posts never become a candidate (issue 4).
+  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto params = DetectionParams::load(config);
+  EXPECT_DOUBLE_EQ(params.goal_post.crossbar_height_mm, core::FieldModel::load(config).dimensions().goal_height);
+  preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
+  const auto field = core::FieldModel::load(config);
+  struct View {
+    core::RobotPose pose;
+    double head_pitch;
+  };
+  const std::vector<View> views{{{2500.0, 0.0, 0.0}, 0.0},     {{1500.0, 0.0, 0.0}, -0.05},
+                                {{2800.0, 1500.0, -0.5}, 0.0}, {{2800.0, -1500.0, 0.5}, 0.0},
+                                {{3000.0, 2200.0, -1.0}, 0.0}, {{2000.0, -800.0, 0.3}, -0.05}};
+  int found = 0, in_view = 0, false_posts = 0;
+  for (const auto& v : views) {
+    const test::Frame frame = test::render_frame(v.pose, true, 0.0, v.head_pitch, {});
+    preprocessing::PreprocessingOutput candidates;
+    pre.run(frame.view(), frame.camera, candidates);
+    Detections det;
+    detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+    std::vector<Eigen::Vector2d> posts;
+    for (std::uint32_t i = 0; i < det.landmark_count; ++i) {
+      if (det.landmarks[i].kind == LandmarkKind::goal_post) posts.push_back(det.landmarks[i].position.vec());
+    }
+    for (const auto& p : posts) {
+      double nearest = 1e9;
+      for (const auto& post : field.goal_posts()) nearest = std::min(nearest, (frame.to_robot(post.position).vec() - p).norm());
+      false_posts += nearest > 0.05 * p.norm() + 100.0 ? 1 : 0;
+    }
+    for (const auto& post : field.goal_posts()) {
+      const auto truth = frame.to_robot(post.position).vec();
+      const auto px = frame.camera.ground_to_pixel(frame.to_robot(post.position));
+      if (truth.x() <= 0.0 || truth.norm() > params.goal_post.max_range_mm || !px || px->x() < 10 ||
+          px->x() > frame.view().width - 10 || px->y() < 0 || px->y() >= frame.view().height) {
+        continue;
+      }
+      ++in_view;
+      const bool hit = std::any_of(posts.begin(), posts.end(), [&](const Eigen::Vector2d& p) {
+        return (p - truth).norm() < 0.05 * truth.norm();
+      });
+      found += hit ? 1 : 0;
+      if (!hit) std::printf("post at %.0f mm not found from (%.0f, %.0f, %.2f)\n", truth.norm(), v.pose.x(), v.pose.y(), v.pose.theta());
+    }
+  }
+  std::printf("[ posts    ] %d of %d posts in view found, %d false\n", found, in_view, false_posts);
+  EXPECT_GE(in_view, 8);
+  EXPECT_GE(found, 3);  // measured 3; 1 before the run scan looked beyond the candidate's box
+  EXPECT_EQ(false_posts, 0);
+}
+
 }  // namespace
 }  // namespace slat::perception::detection
 

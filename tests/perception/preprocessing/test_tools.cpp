@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <unistd.h>
 
 namespace {
 
@@ -69,6 +71,27 @@ TEST(PerceptionTools, CalibratedPitchPutsEveryPosesCircleRightWhenFittedToTheOth
     const double expected = p["expected_mm"].get<double>();
     EXPECT_LT(std::abs(p["held_out_mm"].get<double>() - expected), 0.1 * expected) << "pose " << p["pose"];
   }
+}
+
+/// Issue 7's real-image check: each pose found from one upper-camera frame,
+/// with no prior beyond the field half, lies within 500 mm of the dataset's
+/// (measured: 307, 233, 303, 369, 50 mm). Pose 4 came out mirrored across
+/// the long axis (2698 mm) while window frames beyond the carpet passed as
+/// goal posts.
+TEST(PerceptionTools, EachRealPoseIsFoundFromItsFrameAlone) {
+  const auto dir = slat::perception::preprocessing::real_data_dir(std::string(SLAT_SOURCE_DIR) +
+                                                                  "/../shared/datasets/nao-v6-field-poses");
+  if (!dir) GTEST_SKIP() << "real NAO v6 images not found (set SLAT_REAL_DATA to nao-v6-field-poses)";
+  const auto out = std::filesystem::temp_directory_path() / ("slat-real-localize-" + std::to_string(::getpid()));
+  for (int n = 1; n <= 5; ++n) {
+    const auto r = run_program(tool("slat-perception-debug", {"--real", std::to_string(n), "--localize", "--json",
+                                                              "--real-dir", dir->string(), "-o", out.string()}));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto found = nlohmann::json::parse(r.out)["real" + std::to_string(n) + "_upper"]["localized"];
+    ASSERT_TRUE(found["found"].get<bool>()) << "pose " << n;
+    EXPECT_LT(found["error_mm"].get<double>(), 500.0) << "pose " << n << ": " << found.dump();
+  }
+  std::filesystem::remove_all(out);
 }
 
 }  // namespace

@@ -83,6 +83,10 @@ struct GoalPostParams {
   double min_white_share = 0.3;   // of the candidate region (posts, bar and net)
   double max_range_mm = 6000.0;   // farther foot points are too imprecise
   double min_rise_mm = 680.0;     // the white column reaches this high (robots are 575 mm)
+  double max_field_gap_mm = 100.0;  // field green this near in front of the foot (not a wall beyond the carpet)
+  double crossbar_height_mm = 800.0;  // the goal's height (load() takes field.yaml's goal.height)
+  double min_crossbar_mm = 200.0;     // the bar leaves the post sideways at least this far (seen obliquely)
+  int crossbar_search_px = 4;         // rows either side of the bar's expected row (camera pitch error)
   int white_y_min = 175;          // posts in shade too
 };
 
