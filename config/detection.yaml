@@ -58,8 +58,6 @@ goal_post:
   max_range_mm: 6000        # farther foot points are too imprecise
   min_rise_mm: 680         # unbroken white column from the foot this high (robots: 575)
   max_field_gap_mm: 100    # field green this near in front of the foot: a post stands on the carpet
-  min_crossbar_mm: 200     # at the goal's height (field.yaml) a white bar leaves the post at least this far
-  crossbar_search_px: 4    # rows either side of the bar's expected row
   white_y_min: 175
 
 robots:

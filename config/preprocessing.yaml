@@ -28,6 +28,8 @@ objects:
   min_object_share: 0.15  #   and at least this of other or black
   min_black_cell_share: 0.05  # object cells with this much black are the ball's
   white_reach_cells: 1    # white cells join a component this far from its object cells
+  white_rise_rows: 16     # a white cell whose white goes on this far above the boundary seeds a region (a post; 0: off)
+  min_rise_white_share: 0.7
   min_cells: 2            # smaller components are dropped
   merge_gap_cells: 1      # stacked fragments this close merge (legs, jersey, head)
   max_feet_width_mm: 350  # side-by-side fragments merge when no wider together (two feet)

@@ -215,45 +215,6 @@ bool stands_on_field(const YuyvView& image, const core::CameraModel& camera, int
   return false;
 }
 
-/// How far white runs on along row v from column u, to the right (+1) or
-/// the left (-1), allowing one-pixel gaps (noise, the bar's shading).
-int white_extent(const YuyvView& image, int u, int v, int direction, const DetectionParams& params) {
-  int last = u;
-  for (int x = u + direction, gap = 0; x >= 0 && x < image.width && gap <= 1; x += direction) {
-    if (internal::is_white(image.at(x, v), params.color, params.goal_post.white_y_min)) {
-      last = x;
-      gap = 0;
-    } else {
-      ++gap;
-    }
-  }
-  return std::abs(last - u);
-}
-
-/// A goal's post carries the crossbar at the goal's height: at that row a
-/// white run leaves the post sideways for at least `min_crossbar_mm`. A
-/// window frame or a pole rises just as white but has no bar there. Where
-/// the bar's row is above the image there is nothing to check.
-bool carries_crossbar(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v, int half_width,
-                      const DetectionParams& params) {
-  const auto& gp = params.goal_post;
-  const auto ground = camera.pixel_to_ground(u, foot_v + 0.5);
-  if (!ground) return false;
-  const auto bar = camera.project(core::Point3<core::RobotFrame>(ground->x, ground->y,
-                                                                  gp.crossbar_height_mm - 0.5 * gp.diameter_mm));
-  if (!bar) return false;
-  const int bar_v = static_cast<int>(std::lround(bar->y()));
-  if (bar_v < gp.crossbar_search_px) return true;
-  const double dist = camera_distance(camera, {ground->x, ground->y, gp.crossbar_height_mm});
-  const int needed = half_width + std::max(3, static_cast<int>(camera.intrinsics().fx * gp.min_crossbar_mm / dist));
-  for (int v = bar_v - gp.crossbar_search_px; v <= std::min(foot_v - 1, bar_v + gp.crossbar_search_px); ++v) {
-    if (white_extent(image, u, v, +1, params) >= needed || white_extent(image, u, v, -1, params) >= needed) {
-      return true;
-    }
-  }
-  return false;
-}
-
 /// A post ends at the goal's height: the column from 100 to 300 mm above
 /// it is not all white. A window frame or a wall's edge runs on; behind a
 /// post against a white wall nothing can tell the two apart, and a missed
@@ -262,7 +223,7 @@ bool ends_at_goal_height(const YuyvView& image, const core::CameraModel& camera,
                          const DetectionParams& params) {
   const auto ground = camera.pixel_to_ground(u, foot_v + 0.5);
   if (!ground) return false;
-  const double h = params.goal_post.crossbar_height_mm;
+  const double h = params.goal_post.goal_height_mm;
   const auto low = camera.project(core::Point3<core::RobotFrame>(ground->x, ground->y, h + 100.0));
   const auto high = camera.project(core::Point3<core::RobotFrame>(ground->x, ground->y, h + 300.0));
   if (!low || !high) return false;
@@ -292,7 +253,6 @@ std::vector<PostHit> posts_in(const MovingObjectCandidate& c, const YuyvView& im
       }
       if (foot + 1 >= image.height) continue;  // the foot is cut off: no ground point
       if (!rises(image, camera, u, foot, params) || !stands_on_field(image, camera, u, foot, params) ||
-          !carries_crossbar(image, camera, u, foot, (b - a + 1) / 2, params) ||
           !ends_at_goal_height(image, camera, u, foot, params)) {
         continue;
       }

@@ -84,8 +84,6 @@ void read_post(const ConfigNode& n, GoalPostParams& p) {
   read(n, "min_white_share", p.min_white_share);
   read(n, "min_rise_mm", p.min_rise_mm);
   read(n, "max_field_gap_mm", p.max_field_gap_mm);
-  read(n, "min_crossbar_mm", p.min_crossbar_mm);
-  read(n, "crossbar_search_px", p.crossbar_search_px);
   read(n, "max_range_mm", p.max_range_mm);
   read(n, "white_y_min", p.white_y_min);
 }
@@ -154,7 +152,7 @@ DetectionParams DetectionParams::from_config(const ConfigNode& root) {
 DetectionParams DetectionParams::load(const std::filesystem::path& config_dir) {
   DetectionParams p = from_config(core::load_config(config_dir, "detection.yaml"));
   // The goal's height is the field's, not detection's to set.
-  p.goal_post.crossbar_height_mm = core::FieldModel::load(config_dir).dimensions().goal_height;
+  p.goal_post.goal_height_mm = core::FieldModel::load(config_dir).dimensions().goal_height;
   return p;
 }
 

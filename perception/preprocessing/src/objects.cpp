@@ -106,6 +106,34 @@ CellGrid classify_cells(const ClassImage& img, const FieldBoundary& boundary, co
   return g;
 }
 
+/// A white cell at the top of its column whose white goes on above the
+/// field boundary is no line (lines lie on the field): it is a goal post or
+/// a robot's white shell standing up out of the field. White cells seed no
+/// region, so a sunlit post would otherwise never become a candidate.
+void seed_white_rising_above_the_field(const ClassImage& img, const FieldBoundary& boundary, const ObjectParams& p,
+                                       CellGrid& g) {
+  if (p.white_rise_rows <= 0) return;
+  for (int c = 0; c < g.cols; ++c) {
+    int r = 0;
+    while (r < g.rows && g.samples[g.index(c, r)] == 0) ++r;
+    if (r == g.rows || g.object[g.index(c, r)] != kWhite) continue;
+    const float u = static_cast<float>(2 * c * g.cell_pairs + g.cell_pairs);
+    const int top = static_cast<int>(std::ceil(boundary_row_at(boundary, u, img.height)));
+    int white = 0, seen = 0;
+    for (int row = std::max(img.first_ground_row, top - p.white_rise_rows); row < top; ++row) {
+      const ColorClass* line = img.row_ptr(row) + c * g.cell_pairs;
+      for (int k = 0; k < g.cell_pairs; ++k) {
+        ++seen;
+        white += line[k] == ColorClass::white ? 1 : 0;
+      }
+    }
+    // Half the rise at least in view (rows above the horizon are not classified).
+    if (2 * seen >= p.white_rise_rows * g.cell_pairs && static_cast<float>(white) >= p.min_rise_white_share * static_cast<float>(seen)) {
+      g.object[g.index(c, r)] = kObject;
+    }
+  }
+}
+
 struct Component {
   int c0, r0, c1, r1;  // cells, inclusive
   std::uint8_t kind = kObject;
@@ -324,6 +352,7 @@ MovingObjectCandidates find_moving_objects(const ClassImage& image, const FieldB
   MovingObjectCandidates out;
   if (boundary.valid == 0) return out;
   CellGrid grid = classify_cells(image, boundary, params);
+  seed_white_rising_above_the_field(image, boundary, params, grid);
   std::vector<Component> comps = connected_components(grid, params.white_reach_cells);
   merge_fragments(comps, grid, camera, params);
   std::erase_if(comps, [&](const Component& c) { return c.cells < params.min_cells; });

@@ -44,6 +44,8 @@ void read_objects(const ConfigNode& n, ObjectParams& p) {
   read_in(n, "min_object_share", p.min_object_share, 0.0f, 1.0f);
   read_in(n, "min_black_cell_share", p.min_black_cell_share, 0.0f, 1.0f);
   read_in(n, "white_reach_cells", p.white_reach_cells, 0, 16);
+  read_in(n, "white_rise_rows", p.white_rise_rows, 0, 480);
+  read_in(n, "min_rise_white_share", p.min_rise_white_share, 0.0f, 1.0f);
   read_in(n, "min_cells", p.min_cells, 1, 1000);
   read_in(n, "merge_gap_cells", p.merge_gap_cells, 0, 16);
   read_positive(n, "max_feet_width_mm", p.max_feet_width_mm);

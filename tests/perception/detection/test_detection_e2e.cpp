@@ -311,15 +311,15 @@ TEST(DetectionEndToEnd, ABallBesideAPostAtTheCarpetsEdgeIsPlacedByItsBlackPatche
 
 TEST(DetectionEndToEnd, GoalPostsSeenFromTheFieldAreWhereThePostsAreAndNothingElseIsAPost) {
   // Views of the opponent goal from the field, head on and oblique, 2-3.5 m
-  // away. No post is reported where the field has none, and a post's checks
-  // (it stands on the carpet, carries the crossbar at the goal's height and
-  // ends there: real image 4's window frames are what they are for) keep
-  // real posts. Recall is low: 3 of the 12 posts in view. A sunlit post is
-  // white from its foot to the boundary, and white cells start no region,
-  // so most posts never become a candidate (issue 4).
+  // away: every post in view is found within 5 % of its distance, and no
+  // post is reported where the field has none. A sunlit post is white from
+  // its foot to the boundary; before white rising above the boundary seeded
+  // a region, 1 of these 12 posts became a candidate. A post's checks (it
+  // stands on the carpet and ends at the goal's height: real image 4's
+  // window frames are what they are for) keep real posts.
   const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
   const auto params = DetectionParams::load(config);
-  EXPECT_DOUBLE_EQ(params.goal_post.crossbar_height_mm, core::FieldModel::load(config).dimensions().goal_height);
+  EXPECT_DOUBLE_EQ(params.goal_post.goal_height_mm, core::FieldModel::load(config).dimensions().goal_height);
   preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
   const auto field = core::FieldModel::load(config);
   struct View {
@@ -362,7 +362,7 @@ TEST(DetectionEndToEnd, GoalPostsSeenFromTheFieldAreWhereThePostsAreAndNothingEl
   }
   std::printf("[ posts    ] %d of %d posts in view found, %d false\n", found, in_view, false_posts);
   EXPECT_GE(in_view, 8);
-  EXPECT_GE(found, 3);  // measured 3; 1 before the run scan looked beyond the candidate's box
+  EXPECT_EQ(found, in_view);
   EXPECT_EQ(false_posts, 0);
 }
 

@@ -84,9 +84,7 @@ struct GoalPostParams {
   double max_range_mm = 6000.0;   // farther foot points are too imprecise
   double min_rise_mm = 680.0;     // the white column reaches this high (robots are 575 mm)
   double max_field_gap_mm = 100.0;  // field green this near in front of the foot (not a wall beyond the carpet)
-  double crossbar_height_mm = 800.0;  // the goal's height (load() takes field.yaml's goal.height)
-  double min_crossbar_mm = 200.0;     // the bar leaves the post sideways at least this far (seen obliquely)
-  int crossbar_search_px = 4;         // rows either side of the bar's expected row (camera pitch error)
+  double goal_height_mm = 800.0;     // where a post ends (load() takes field.yaml's goal.height)
   int white_y_min = 175;          // posts in shade too
 };
 

@@ -135,6 +135,11 @@ struct ObjectParams {
   /// for an object cell) join a component up to this many cells away from
   /// its object cells: a robot's white shell parts, not a whole field line.
   int white_reach_cells = 1;
+  /// A white cell at the top of its column whose white goes on for this
+  /// many rows above the field boundary (at least min_rise_white_share of
+  /// them white) seeds a region: a sunlit post is no line (0: off).
+  int white_rise_rows = 16;
+  float min_rise_white_share = 0.7f;
   int min_cells = 2;
   /// Components whose boxes come closer than this (cells) are merged (a
   /// robot falls apart into legs, arms and jersey).
