@@ -46,7 +46,7 @@ penalty_mark:
   size_mm: 100
   min_distance_to_line_mm: 250
   min_white_share: 0.35
-  max_ring_white_share: 0.12
+  max_ring_white_share: 0.06   # the ring around a cross is carpet (0.12 let pieces of lines pass)
   min_ring_field_share: 0.75  # the ring around the mark is carpet
   max_range_mm: 5000
 

@@ -95,6 +95,7 @@ bool looks_like_mark(const YuyvView& image, const core::CameraModel& camera, con
 std::vector<Eigen::Vector2d> mark_seeds(std::span<const Eigen::Vector2d> points, std::span<const FittedLine> lines,
                                         const std::optional<FittedCircle>& circle, const DetectionParams& params) {
   std::vector<Eigen::Vector2d> seeds;
+  std::vector<Eigen::Vector2d> off_lines;
   const auto& mp = params.penalty_mark;
   for (const auto& p : points) {
     if (p.norm() > mp.max_range_mm) continue;
@@ -108,10 +109,27 @@ std::vector<Eigen::Vector2d> mark_seeds(std::span<const Eigen::Vector2d> points,
       on_line = true;
     }
     if (on_line) continue;
+    off_lines.push_back(p);
     const bool known = std::any_of(seeds.begin(), seeds.end(), [&](const Eigen::Vector2d& s) {
       return (s - p).norm() < 2.0 * mp.size_mm;
     });
     if (!known) seeds.push_back(p);
+  }
+  // A seed is its cluster's first point, an arm's end perhaps: the mark
+  // test wants the cross's centre, so move each seed to the mean of the
+  // points around it (twice: the first mean may still be off-centre).
+  for (auto& seed : seeds) {
+    for (int pass = 0; pass < 2; ++pass) {
+      Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+      int n = 0;
+      for (const auto& p : off_lines) {
+        if ((p - seed).norm() < 1.5 * mp.size_mm) {
+          sum += p;
+          ++n;
+        }
+      }
+      if (n > 0) seed = sum / n;
+    }
   }
   return seeds;
 }

@@ -366,6 +366,49 @@ TEST(DetectionEndToEnd, GoalPostsSeenFromTheFieldAreWhereThePostsAreAndNothingEl
   EXPECT_EQ(false_posts, 0);
 }
 
+TEST(DetectionEndToEnd, PenaltyMarksInViewAreFoundAndLinePiecesAreNot) {
+  // Views of the opponent penalty mark from 1-2.5 m, head on and oblique:
+  // each is found within 5 % + 50 mm of its distance (4 of 6 while the
+  // mark test looked around its cluster's first point, an arm's end). On
+  // 500 random rendered frames 28 of 29 marks were false at
+  // max_ring_white_share 0.12: pieces of lines and of the circle's arc
+  // beside a robot that hid the rest. The ring around a true cross is
+  // carpet alone: at 0.06, 12 of 12 are true.
+  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto params = DetectionParams::load(config);
+  preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
+  const auto field = core::FieldModel::load(config);
+  const core::Point2<core::FieldFrame> mark(field.dimensions().length / 2.0 - field.dimensions().penalty_mark_distance, 0.0);
+  const std::vector<core::RobotPose> poses{{2200.0, 0.0, 0.0},    {1500.0, 300.0, 0.0},   {800.0, -500.0, 0.1},
+                                           {2000.0, 1200.0, -0.6}, {2300.0, -900.0, 0.6}, {1200.0, 1500.0, -0.5},
+                                           {1800.0, -300.0, 0.2}};
+  int found = 0, in_view = 0;
+  for (const auto& pose : poses) {
+    const test::Frame frame = test::render_frame(pose, true, 0.0, 0.35, {});
+    const auto truth = frame.to_robot(mark).vec();
+    const auto px = frame.camera.ground_to_pixel(frame.to_robot(mark));
+    if (!px || px->x() < 20 || px->x() > frame.view().width - 20 || px->y() < 20 || px->y() > frame.view().height - 20) {
+      std::printf("mark not in view from (%.0f, %.0f, %.2f)\n", pose.x(), pose.y(), pose.theta());
+      continue;
+    }
+    ++in_view;
+    preprocessing::PreprocessingOutput candidates;
+    pre.run(frame.view(), frame.camera, candidates);
+    Detections det;
+    detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+    bool hit = false;
+    for (std::uint32_t i = 0; i < det.landmark_count; ++i) {
+      const auto& l = det.landmarks[i];
+      hit = hit || (l.kind == LandmarkKind::penalty_mark && (l.position.vec() - truth).norm() < 0.05 * truth.norm() + 50.0);
+    }
+    found += hit ? 1 : 0;
+    if (!hit) std::printf("mark at %.0f mm not found from (%.0f, %.0f, %.2f)\n", truth.norm(), pose.x(), pose.y(), pose.theta());
+  }
+  std::printf("[ marks    ] %d of %d penalty marks in view found\n", found, in_view);
+  EXPECT_GE(in_view, 6);
+  EXPECT_EQ(found, in_view);
+}
+
 }  // namespace
 }  // namespace slat::perception::detection
 

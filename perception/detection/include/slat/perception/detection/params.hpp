@@ -71,7 +71,7 @@ struct PenaltyMarkParams {
   double size_mm = 100.0;
   double min_distance_to_line_mm = 250.0;
   double min_white_share = 0.35;  // of the mark's projected box
-  double max_ring_white_share = 0.12;  // of a ring out to 2.5x the size around it
+  double max_ring_white_share = 0.06;  // of a ring out to 2.5x the size around it
   double min_ring_field_share = 0.75;  // the ring is carpet
   double max_range_mm = 5000.0;
 };
