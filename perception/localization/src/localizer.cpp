@@ -607,7 +607,11 @@ void Localizer::relocalize_near(const Detections& d, const ViewCone& view) {
   const core::RobotPose at = base.ekf.robot_pose(0);
   const double reach = 2.0 * ap.relocalize_sigma_mm;
   OneFrameSearch search;
-  search.area = {at.x() - reach, at.x() + reach, at.y() - reach, at.y() + reach};
+  // Nobody stands off the carpet: in the goal, the search would otherwise
+  // reach 1.5 m behind it, where the net's clutter found explanations.
+  const core::FieldRect carpet = field_->carpet_area();
+  search.area = {std::max(carpet.x_min, at.x() - reach), std::min(carpet.x_max, at.x() + reach),
+                 std::max(carpet.y_min, at.y() - reach), std::min(carpet.y_max, at.y() + reach)};
   search.heading_rad = at.theta();
   search.heading_half_range_rad = 2.0 * ap.relocalize_sigma_rad;
   for (const auto& found : poses_from_one_frame(params_, *field_, d, view, search)) {

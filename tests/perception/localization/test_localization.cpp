@@ -334,6 +334,45 @@ TEST(Localizer, TheGoalsFrameOnTheGroundIsNotTakenForFieldLines) {
   EXPECT_LE(walk.unassociated, walk.keyframes / 10);
 }
 
+TEST(Localizer, ARobotPushedInTheGoalRelocalizesOnTheCarpet) {
+  // The default game's striker walked into the goal (x 4.8 m, the carpet
+  // ends at 5.2 m). The net's lines did not associate, it believed itself
+  // lost and searched the frame's explanations within 1.6 m: it took one
+  // 1.5 m behind the goal, off the carpet, for 1.1 s. The search is now
+  // clipped to the carpet. Here a push makes it lost in the same place,
+  // with the goal's clutter counted; these synthetic frames are cleaner
+  // than the game's (no net lines), and found no off-carpet explanation
+  // before the clip either.
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    Walk run(seed, core::RobotPose(4850.0, -400.0, 2.7));
+    run.params.association.map_clutter = GoalClutterZone{0.0, 1e9, 1e9};
+    run.localizer = Localizer(run.params, run.world.field(), 1, kOwnJersey);
+    run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
+    const auto carpet = run.world.field().carpet_area();
+    double worst_off_carpet = 0.0;
+    for (std::size_t i = 0; i < 240; ++i) {  // 8 s, pushed after 1 s
+      if (i == 30) run.truth = core::RobotPose(run.truth.x() + 250.0, run.truth.y() + 500.0, run.truth.theta() + 0.3);
+      run.stamp += kFrame;
+      ++run.frame;
+      run.localizer.predict(run.stamp, run.world.odometry({}, core::to_seconds(kFrame)));
+      if (run.frame % 3 != 0) continue;
+      ViewCone v = run.view();
+      v.max_range_mm = 3000.0;
+      Detections d = run.world.see(run.truth, v);
+      add_goal_clutter(run.world, run.truth, v, d);
+      run.localizer.update_keyframe(run.stamp, d, v);
+      for (const auto& h : run.localizer.hypotheses()) {
+        const auto p = h.ekf.robot_pose(0).position();
+        const double off = std::max({carpet.x_min - p.x, p.x - carpet.x_max, carpet.y_min - p.y, p.y - carpet.y_max, 0.0});
+        worst_off_carpet = std::max(worst_off_carpet, off);
+      }
+    }
+    EXPECT_GE(run.localizer.statistics().relocalizations, 1u) << "seed " << seed;
+    EXPECT_LT(worst_off_carpet, 100.0) << "seed " << seed;
+    EXPECT_LT(run.position_error(), 150.0) << "seed " << seed;
+  }
+}
+
 TEST(Localizer, FindsAPoseFromOneFrameWithOnlyTheFieldHalfAsPrior) {
   SyntheticWorld world(41);
   const LocalizationParams params;
@@ -734,7 +773,9 @@ TEST(TeammateMessages, ATrackBesideOneThatIsSeenWhileItIsNotIsADuplicate) {
       if (loc.best().tracks.size() == 1) {
         const auto w = loc.world_model();
         EXPECT_EQ(w.track_count, 1u);
-        if (w.track_count == 1) EXPECT_LT(core::distance(w.tracks[0].position, seen.position), 250.0) << "the seen one stays";
+        if (w.track_count == 1) {
+          EXPECT_LT(core::distance(w.tracks[0].position, seen.position), 250.0) << "the seen one stays";
+        }
         return static_cast<double>(i) / 30.0;
       }
     }
