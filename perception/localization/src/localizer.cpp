@@ -127,6 +127,13 @@ Localizer::Localizer(const LocalizationParams& params, const core::FieldModel& f
     const double period = c.type == core::CornerType::X ? core::kPi / 2.0 : 2.0 * core::kPi;
     point_features_[static_cast<std::size_t>(kind_of(c.type))].push_back(
         {c.position.vec(), true, c.direction, period});
+    // A T whose stem detection saw run on past the bar (into a goal's net,
+    // seen from inside the goal) is detected as an X: an X may be a T, its
+    // direction then known up to quarter turns like an X's.
+    if (c.type == core::CornerType::T) {
+      point_features_[static_cast<std::size_t>(LandmarkKind::x_corner)].push_back(
+          {c.position.vec(), true, c.direction, core::kPi / 2.0});
+    }
   }
   point_features_[static_cast<std::size_t>(LandmarkKind::centre_circle)].push_back(
       {field.centre_circle().centre.vec(), false, 0.0, 0.0});
@@ -609,9 +616,8 @@ void Localizer::relocalize_near(const Detections& d, const ViewCone& view) {
   OneFrameSearch search;
   // Nobody stands off the carpet: in the goal, the search would otherwise
   // reach 1.5 m behind it, where the net's clutter found explanations.
-  const core::FieldRect carpet = field_->carpet_area();
-  search.area = {std::max(carpet.x_min, at.x() - reach), std::min(carpet.x_max, at.x() + reach),
-                 std::max(carpet.y_min, at.y() - reach), std::min(carpet.y_max, at.y() + reach)};
+  search.area = {std::max(carpet_.x_min, at.x() - reach), std::min(carpet_.x_max, at.x() + reach),
+                 std::max(carpet_.y_min, at.y() - reach), std::min(carpet_.y_max, at.y() + reach)};
   search.heading_rad = at.theta();
   search.heading_half_range_rad = 2.0 * ap.relocalize_sigma_rad;
   for (const auto& found : poses_from_one_frame(params_, *field_, d, view, search)) {

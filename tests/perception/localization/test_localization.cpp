@@ -373,6 +373,53 @@ TEST(Localizer, ARobotPushedInTheGoalRelocalizesOnTheCarpet) {
   }
 }
 
+TEST(Localizer, TCornersSeenAsXFromInsideTheGoalStillLocalize) {
+  // From inside the goal a T's stem runs on, for detection, past the goal
+  // line into the net: the default game's striker saw both T corners of the
+  // goal area and the penalty area as X corners, nothing explained them, it
+  // believed itself lost and snapped 1 m off. An X may be a T (without
+  // that, these seeds relocalized 5-6 times each).
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    Walk run(seed, core::RobotPose(4800.0, -600.0, 1.6));
+    run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
+    std::size_t x_corners = 0;
+    for (std::size_t i = 0; i < 240; ++i) {  // 8 s, turning slowly
+      const core::OdometryDelta motion{0.0, 0.0, 0.002};
+      run.truth = run.truth * motion;
+      run.stamp += kFrame;
+      ++run.frame;
+      run.localizer.predict(run.stamp, run.world.odometry(motion, core::to_seconds(kFrame)));
+      if (run.frame % 3 != 0) continue;
+      ViewCone v = run.view();
+      v.max_range_mm = 3000.0;
+      Detections d = run.world.see(run.truth, v);
+      // What the striker's keyframes held: the corners as X, no post (seen
+      // from behind, a post's foot is the net's).
+      std::uint32_t corners = 0;
+      for (std::uint32_t k = 0; k < d.landmark_count; ++k) {
+        if (d.landmarks[k].kind != LandmarkKind::t_corner) continue;
+        d.landmarks[corners] = d.landmarks[k];
+        d.landmarks[corners++].kind = LandmarkKind::x_corner;
+        ++x_corners;
+      }
+      d.landmark_count = corners;
+      // The stems that ran on into the net are clutter to the localizer:
+      // of the lines only the goal line is left.
+      std::uint32_t kept = 0;
+      for (std::uint32_t k = 0; k < d.line_count; ++k) {
+        const auto a = run.truth * core::Point2<core::RobotFrame>(d.lines[k].a.x, d.lines[k].a.y);
+        const auto b = run.truth * core::Point2<core::RobotFrame>(d.lines[k].b.x, d.lines[k].b.y);
+        if (a.x > 4300.0 && b.x > 4300.0) d.lines[kept++] = d.lines[k];
+      }
+      d.line_count = kept;
+      run.localizer.update_keyframe(run.stamp, d, v);
+    }
+    EXPECT_GT(x_corners, 40u) << "seed " << seed;
+    EXPECT_EQ(run.localizer.statistics().relocalizations, 0u) << "seed " << seed;
+    EXPECT_LT(run.position_error(), 100.0) << "seed " << seed;
+  }
+}
+
 TEST(Localizer, FindsAPoseFromOneFrameWithOnlyTheFieldHalfAsPrior) {
   SyntheticWorld world(41);
   const LocalizationParams params;
