@@ -110,7 +110,8 @@ void Chart::save(const std::string& file) {
 
 cv::Scalar Chart::palette(std::size_t i) {
   static const std::vector<cv::Scalar> colours{{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214},
-                                               {189, 103, 148}, {75, 86, 140}, {194, 119, 227}, {127, 127, 127}};
+                                               {189, 103, 148}, {75, 86, 140}, {194, 119, 227}, {127, 127, 127},
+                                               {34, 189, 188},  {207, 190, 23}};  // tab10's last two
   return colours[i % colours.size()];
 }
 

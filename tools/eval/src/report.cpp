@@ -254,9 +254,12 @@ void write_report(const std::vector<ReportRun>& runs, const fs::path& page, cons
     }
     means.push_back({setting, share_sum / static_cast<double>(robots.size()), worst_ate});
   }
-  // The best trade-off: the least worst-robot ATE among settings within the share target.
+  // The best trade-off: the least worst-robot ATE among the gate's settings within the share
+  // target (the fixed rate is the baseline it is measured against, not one of them).
   for (const auto& m : means) {
-    if (m.keyframe_share <= kShareTarget && m.series != "alone" && (!best || m.ate_mm < best->ate_mm)) best = &m;
+    if (m.keyframe_share <= kShareTarget && m.series != "alone" && m.series != "fixed" && (!best || m.ate_mm < best->ate_mm)) {
+      best = &m;
+    }
   }
   if (best) {
     md << "\nBest trade-off within a 25 % share: **" << best->series << "** (mean share "
