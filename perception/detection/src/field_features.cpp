@@ -131,7 +131,14 @@ std::vector<Eigen::Vector2d> mark_seeds(std::span<const Eigen::Vector2d> points,
       if (n > 0) seed = sum / n;
     }
   }
-  return seeds;
+  // Seeds drawn onto the same cross are one mark.
+  std::vector<Eigen::Vector2d> distinct;
+  for (const auto& seed : seeds) {
+    const bool known = std::any_of(distinct.begin(), distinct.end(),
+                                   [&](const Eigen::Vector2d& d) { return (d - seed).norm() < mp.size_mm; });
+    if (!known) distinct.push_back(seed);
+  }
+  return distinct;
 }
 
 void detect_penalty_marks(std::span<const Eigen::Vector2d> points, std::span<const FittedLine> lines,

@@ -166,7 +166,12 @@ std::vector<std::pair<int, int>> post_runs(const YuyvView& image, const core::Ca
     if (white && start < 0) start = u;
     if (!white && start >= 0) {
       const double width = u - start;
-      if (width >= params.goal_post.min_width_ratio * expected && width <= params.goal_post.max_width_ratio * expected) {
+      // A run cut by the widened window has no known width; one beside the
+      // box is another candidate's post (or nobody's).
+      const bool cut = (start == u0 && u0 > 0) || (u - 1 == u1 && u1 < image.width - 1);
+      const bool overlaps_box = start <= box.u1 && u - 1 >= box.u0;
+      if (!cut && overlaps_box && width >= params.goal_post.min_width_ratio * expected &&
+          width <= params.goal_post.max_width_ratio * expected) {
         runs.emplace_back(start, u - 1);
       }
       start = -1;
@@ -226,8 +231,8 @@ bool ends_at_goal_height(const YuyvView& image, const core::CameraModel& camera,
   const double h = params.goal_post.goal_height_mm;
   const auto low = camera.project(core::Point3<core::RobotFrame>(ground->x, ground->y, h + 100.0));
   const auto high = camera.project(core::Point3<core::RobotFrame>(ground->x, ground->y, h + 300.0));
-  if (!low || !high) return false;
-  const int v0 = std::max(0, static_cast<int>(std::lround(high->y())));
+  if (!low) return true;  // out of view: nothing to check
+  const int v0 = high ? std::max(0, static_cast<int>(std::lround(high->y()))) : 0;
   const int v1 = std::min(foot_v, static_cast<int>(std::lround(low->y())));
   if (v1 - v0 < 2) return true;  // above the image: nothing to check
   int white = 0;
@@ -630,6 +635,11 @@ void add_post(Detections& out, const PostHit& hit, const core::CameraModel& came
   // Far away a pixel of the foot row is metres on the ground.
   if (front.norm() > params.goal_post.max_range_mm) return;
   const Eigen::Vector2d centre = front + 0.5 * params.goal_post.diameter_mm * front.normalized();
+  // Two candidates (a post's sunlit and shaded sides) may both hold it.
+  for (std::uint32_t i = 0; i < out.landmark_count; ++i) {
+    const auto& l = out.landmarks[i];
+    if (l.kind == LandmarkKind::goal_post && (l.position.vec() - centre).norm() < 2.0 * params.goal_post.diameter_mm) return;
+  }
   DetectedLandmark& l = out.landmarks[out.landmark_count++];
   l.kind = LandmarkKind::goal_post;
   l.position = RobotPoint(centre);

@@ -611,9 +611,14 @@ void Localizer::relocalize_near(const Detections& d, const ViewCone& view) {
   // own, and the next keyframes weigh them.
   const auto& ap = params_.association;
   const Hypothesis base = hypotheses_.front();
-  const core::RobotPose at = base.ekf.robot_pose(0);
-  const double reach = 2.0 * ap.relocalize_sigma_mm;
+  const core::RobotPose believed = base.ekf.robot_pose(0);
+  // Searched around the belief moved onto the carpet, at least a grid cell
+  // each way, so that the clipped area is never empty.
   OneFrameSearch search;
+  const double cell = search.grid_mm;
+  const core::RobotPose at(std::clamp(believed.x(), carpet_.x_min + cell, carpet_.x_max - cell),
+                           std::clamp(believed.y(), carpet_.y_min + cell, carpet_.y_max - cell), believed.theta());
+  const double reach = std::max(cell, 2.0 * ap.relocalize_sigma_mm);
   // Nobody stands off the carpet: in the goal, the search would otherwise
   // reach 1.5 m behind it, where the net's clutter found explanations.
   search.area = {std::max(carpet_.x_min, at.x() - reach), std::min(carpet_.x_max, at.x() + reach),

@@ -382,7 +382,7 @@ TEST(DetectionEndToEnd, PenaltyMarksInViewAreFoundAndLinePiecesAreNot) {
   const std::vector<core::RobotPose> poses{{2200.0, 0.0, 0.0},    {1500.0, 300.0, 0.0},   {800.0, -500.0, 0.1},
                                            {2000.0, 1200.0, -0.6}, {2300.0, -900.0, 0.6}, {1200.0, 1500.0, -0.5},
                                            {1800.0, -300.0, 0.2}};
-  int found = 0, in_view = 0;
+  int found = 0, in_view = 0, false_marks = 0, doubled = 0;
   for (const auto& pose : poses) {
     const test::Frame frame = test::render_frame(pose, true, 0.0, 0.35, {});
     const auto truth = frame.to_robot(mark).vec();
@@ -396,17 +396,25 @@ TEST(DetectionEndToEnd, PenaltyMarksInViewAreFoundAndLinePiecesAreNot) {
     pre.run(frame.view(), frame.camera, candidates);
     Detections det;
     detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
-    bool hit = false;
+    int hits = 0;
     for (std::uint32_t i = 0; i < det.landmark_count; ++i) {
       const auto& l = det.landmarks[i];
-      hit = hit || (l.kind == LandmarkKind::penalty_mark && (l.position.vec() - truth).norm() < 0.05 * truth.norm() + 50.0);
+      if (l.kind != LandmarkKind::penalty_mark) continue;
+      const bool on_it = (l.position.vec() - truth).norm() < 0.05 * truth.norm() + 50.0;
+      hits += on_it ? 1 : 0;
+      false_marks += on_it ? 0 : 1;
     }
+    const bool hit = hits > 0;
     found += hit ? 1 : 0;
+    doubled += hits > 1 ? 1 : 0;
     if (!hit) std::printf("mark at %.0f mm not found from (%.0f, %.0f, %.2f)\n", truth.norm(), pose.x(), pose.y(), pose.theta());
   }
-  std::printf("[ marks    ] %d of %d penalty marks in view found\n", found, in_view);
+  std::printf("[ marks    ] %d of %d penalty marks in view found, %d false, %d twice\n", found, in_view, false_marks,
+              doubled);
   EXPECT_GE(in_view, 6);
   EXPECT_EQ(found, in_view);
+  EXPECT_EQ(false_marks, 0);
+  EXPECT_EQ(doubled, 0);
 }
 
 }  // namespace

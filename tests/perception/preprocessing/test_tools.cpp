@@ -87,9 +87,9 @@ TEST(PerceptionTools, EachRealPoseIsFoundFromItsFrameAlone) {
     const auto r = run_program(tool("slat-perception-debug", {"--real", std::to_string(n), "--localize", "--json",
                                                               "--real-dir", dir->string(), "-o", out.string()}));
     ASSERT_EQ(r.status, 0) << r.err;
-    const auto found = nlohmann::json::parse(r.out)["real" + std::to_string(n) + "_upper"]["localized"];
-    ASSERT_TRUE(found["found"].get<bool>()) << "pose " << n;
-    EXPECT_LT(found["error_mm"].get<double>(), 500.0) << "pose " << n << ": " << found.dump();
+    const auto found = nlohmann::json::parse(r.out).at("real" + std::to_string(n) + "_upper").at("localized");
+    ASSERT_TRUE(found.at("found").get<bool>()) << "pose " << n;
+    EXPECT_LT(found.at("error_mm").get<double>(), 500.0) << "pose " << n << ": " << found.dump();
   }
   std::filesystem::remove_all(out);
 }

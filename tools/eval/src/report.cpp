@@ -102,12 +102,13 @@ void thesis_claims(std::ostream& md, Table& table, const std::set<std::string>& 
         "ATE / keyframe ATE): **" << (worst_share_of_all >= 0.85 ? "reproduced" : "not reproduced") << "**: "
      << shares << ". All frames localize every robot within " << fmt(all_frames_worst)
      << " mm here, so that a few millimetres more with keyframes are a large share.\n";
-  if (table.count("fixed") && table.count("tau0.6")) {
+  if (table.count("fixed") && table.count("tau0.6") && table.count("all") && !robots.empty()) {
     bool beats = true;
     double fixed_lo = 1e9, fixed_hi = 0, fixed_share = 0;
     for (const auto& r : robots) {
       beats = beats && mean("tau0.6", r, ate_of) < mean("fixed", r, ate_of);
-      const double ratio = mean("fixed", r, ate_of) / mean("all", r, ate_of);
+      const double all = mean("all", r, ate_of);
+      const double ratio = all > 0.0 ? mean("fixed", r, ate_of) / all : 0.0;
       fixed_lo = std::min(fixed_lo, ratio);
       fixed_hi = std::max(fixed_hi, ratio);
       fixed_share += mean("fixed", r, share_of) / static_cast<double>(robots.size());
@@ -270,7 +271,7 @@ void write_report(const std::vector<ReportRun>& runs, const fs::path& page, cons
   trade_off_plot(points, figures / "ate_vs_keyframe_share.png", best);
   if (best) thesis_claims(md, table, robots, best->series);
 
-  if (table.count("fixed") && table.count("tau0.6")) {
+  if (table.count("fixed") && table.count("tau0.6") && table.count("all") && !robots.empty()) {
     md << "\n## The gate against a fixed rate at the same share\n\n| robot | gate ATE | fixed-rate ATE | gate share | "
           "fixed share |\n|---|---|---|---|---|\n";
     for (const auto& r : robots) {
