@@ -44,18 +44,23 @@ struct Walk {
     return v;
   }
 
-  /// One frame: move by `motion` (robot frame), predict, and on every
-  /// `keyframe_every`-th frame update with what the camera sees.
-  void step(const core::OdometryDelta& motion, std::size_t keyframe_every = 3,
-            const std::vector<SeenRobot>& robots = {}, std::optional<core::Point2<core::FieldFrame>> ball = {}) {
+  /// One frame: move by `motion` (robot frame) and predict; whether this
+  /// is a keyframe (every `keyframe_every`-th frame), for tests that make
+  /// its detections themselves.
+  bool move(const core::OdometryDelta& motion, std::size_t keyframe_every = 3) {
     truth = truth * motion;
     stamp += kFrame;
     ++frame;
     localizer.predict(stamp, world.odometry(motion, core::to_seconds(kFrame)));
-    if (frame % keyframe_every == 0) {
-      const ViewCone v = view();
-      localizer.update_keyframe(stamp, world.see(truth, v, robots, ball), v);
-    }
+    return frame % keyframe_every == 0;
+  }
+
+  /// One frame, and on keyframes an update with what the camera sees.
+  void step(const core::OdometryDelta& motion, std::size_t keyframe_every = 3,
+            const std::vector<SeenRobot>& robots = {}, std::optional<core::Point2<core::FieldFrame>> ball = {}) {
+    if (!move(motion, keyframe_every)) return;
+    const ViewCone v = view();
+    localizer.update_keyframe(stamp, world.see(truth, v, robots, ball), v);
   }
 
   double position_error() const { return core::distance(truth.position(), localizer.best().ekf.robot_pose(0).position()); }
@@ -239,10 +244,7 @@ TEST(Localizer, RelocalizesOnTheGoalLineWhereACornerHasTwoExplanations) {
     double worst_late = 0.0;
     for (std::size_t i = 0; i < 450; ++i) {  // 15 s, pushed after 2 s
       if (i == 60) run.truth = core::RobotPose(run.truth.x(), run.truth.y() + 1000.0, run.truth.theta() + 0.2);
-      run.stamp += kFrame;
-      ++run.frame;
-      run.localizer.predict(run.stamp, run.world.odometry({}, core::to_seconds(kFrame)));
-      if (run.frame % 3 != 0) continue;
+      if (!run.move({})) continue;
       ViewCone v = run.view();
       v.max_range_mm = 2000.0;
       run.localizer.update_keyframe(run.stamp, run.world.see(run.truth, v), v);
@@ -302,12 +304,7 @@ GoalWalk walk_past_the_goal(Walk& run, const GoalClutterZone& map_clutter) {
   run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
   GoalWalk out;
   for (std::size_t i = 0; i < 300; ++i) {  // 10 s, 900 mm
-    const core::OdometryDelta motion{0.0, 3.0, 0.0};
-    run.truth = run.truth * motion;
-    run.stamp += kFrame;
-    ++run.frame;
-    run.localizer.predict(run.stamp, run.world.odometry(motion, core::to_seconds(kFrame)));
-    if (run.frame % 3 != 0) continue;
+    if (!run.move({0.0, 3.0, 0.0})) continue;
     ViewCone v = run.view();
     v.max_range_mm = 2000.0;  // close to the goal the camera sees little of the field's lines
     Detections d = run.world.see(run.truth, v);
@@ -352,10 +349,7 @@ TEST(Localizer, ARobotPushedInTheGoalRelocalizesOnTheCarpet) {
     double worst_off_carpet = 0.0;
     for (std::size_t i = 0; i < 240; ++i) {  // 8 s, pushed after 1 s
       if (i == 30) run.truth = core::RobotPose(run.truth.x() + 250.0, run.truth.y() + 500.0, run.truth.theta() + 0.3);
-      run.stamp += kFrame;
-      ++run.frame;
-      run.localizer.predict(run.stamp, run.world.odometry({}, core::to_seconds(kFrame)));
-      if (run.frame % 3 != 0) continue;
+      if (!run.move({})) continue;
       ViewCone v = run.view();
       v.max_range_mm = 3000.0;
       Detections d = run.world.see(run.truth, v);
@@ -384,12 +378,7 @@ TEST(Localizer, TCornersSeenAsXFromInsideTheGoalStillLocalize) {
     run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
     std::size_t x_corners = 0;
     for (std::size_t i = 0; i < 240; ++i) {  // 8 s, turning slowly
-      const core::OdometryDelta motion{0.0, 0.0, 0.002};
-      run.truth = run.truth * motion;
-      run.stamp += kFrame;
-      ++run.frame;
-      run.localizer.predict(run.stamp, run.world.odometry(motion, core::to_seconds(kFrame)));
-      if (run.frame % 3 != 0) continue;
+      if (!run.move({0.0, 0.0, 0.002})) continue;
       ViewCone v = run.view();
       v.max_range_mm = 3000.0;
       Detections d = run.world.see(run.truth, v);
