@@ -183,10 +183,9 @@ std::vector<std::pair<int, int>> post_runs(const YuyvView& image, const core::Ca
 /// A post rises as an unbroken white column from its foot to above a
 /// robot's height (or out of the image); a robot's white parts are broken by
 /// its grey joints and its jersey.
-bool rises(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v, const DetectionParams& params) {
-  const auto ground = camera.pixel_to_ground(u, foot_v + 0.5);
-  if (!ground) return false;
-  const auto top = camera.project(core::Point3<core::RobotFrame>(ground->x, ground->y, params.goal_post.min_rise_mm));
+bool rises(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v, const RobotPoint& ground,
+           const DetectionParams& params) {
+  const auto top = camera.project(core::Point3<core::RobotFrame>(ground.x, ground.y, params.goal_post.min_rise_mm));
   if (!top) return false;
   const int full_top_v = static_cast<int>(std::lround(top->y()));
   // Most of the rise must be in view: a near robot's shin, cut by the image
@@ -205,13 +204,11 @@ bool rises(const YuyvView& image, const core::CameraModel& camera, int u, int fo
 /// `max_field_gap_mm` on the ground in front of its foot (the foot row is
 /// already below the goal line's white). Window frames and walls beyond the
 /// carpet's edge end on a skirting or a floor instead.
-bool stands_on_field(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v,
+bool stands_on_field(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v, const RobotPoint& ground,
                      const DetectionParams& params) {
-  const auto ground = camera.pixel_to_ground(u, foot_v + 0.5);
-  if (!ground) return false;
-  const double range = ground->vec().norm();
+  const double range = ground.vec().norm();
   const double nearer = std::max(0.0, range - params.goal_post.max_field_gap_mm) / std::max(range, 1.0);
-  const auto front = camera.project(core::Point3<core::RobotFrame>(nearer * ground->x, nearer * ground->y, 0.0));
+  const auto front = camera.project(core::Point3<core::RobotFrame>(nearer * ground.x, nearer * ground.y, 0.0));
   const int last_v = std::min(image.height - 1,
                               std::max(foot_v + 2, front ? static_cast<int>(std::lround(front->y())) : foot_v + 2));
   for (int v = foot_v + 1; v <= last_v; ++v) {
@@ -225,12 +222,10 @@ bool stands_on_field(const YuyvView& image, const core::CameraModel& camera, int
 /// post against a white wall nothing can tell the two apart, and a missed
 /// post costs less than a false one.
 bool ends_at_goal_height(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v,
-                         const DetectionParams& params) {
-  const auto ground = camera.pixel_to_ground(u, foot_v + 0.5);
-  if (!ground) return false;
+                         const RobotPoint& ground, const DetectionParams& params) {
   const double h = params.goal_post.goal_height_mm;
-  const auto low = camera.project(core::Point3<core::RobotFrame>(ground->x, ground->y, h + 100.0));
-  const auto high = camera.project(core::Point3<core::RobotFrame>(ground->x, ground->y, h + 300.0));
+  const auto low = camera.project(core::Point3<core::RobotFrame>(ground.x, ground.y, h + 100.0));
+  const auto high = camera.project(core::Point3<core::RobotFrame>(ground.x, ground.y, h + 300.0));
   if (!low) return true;  // out of view: nothing to check
   const int v0 = high ? std::max(0, static_cast<int>(std::lround(high->y()))) : 0;
   const int v1 = std::min(foot_v, static_cast<int>(std::lround(low->y())));
@@ -257,8 +252,11 @@ std::vector<PostHit> posts_in(const MovingObjectCandidate& c, const YuyvView& im
         ++foot;
       }
       if (foot + 1 >= image.height) continue;  // the foot is cut off: no ground point
-      if (!rises(image, camera, u, foot, params) || !stands_on_field(image, camera, u, foot, params) ||
-          !ends_at_goal_height(image, camera, u, foot, params)) {
+      // The foot pixel's ground point, for the checks that the column is a post's.
+      const auto ground = camera.pixel_to_ground(u, foot + 0.5);
+      if (!ground || !rises(image, camera, u, foot, *ground, params) ||
+          !stands_on_field(image, camera, u, foot, *ground, params) ||
+          !ends_at_goal_height(image, camera, u, foot, *ground, params)) {
         continue;
       }
       hits.push_back({static_cast<double>(u), foot + 0.5});
