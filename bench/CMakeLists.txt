@@ -33,6 +33,8 @@ slat_warnings(bench_preprocessing)
 add_executable(bench_detection bench_detection.cpp ${PROJECT_SOURCE_DIR}/tests/perception/detection/harness.cpp)
 target_link_libraries(bench_detection PRIVATE slat::perception_detection slat::sim_render benchmark::benchmark)
 target_compile_definitions(bench_detection PRIVATE SLAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The harness finds the config as the tests do (header only).
+target_include_directories(bench_detection PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/include)
 if(TARGET slat::perception_preprocessing)
   target_link_libraries(bench_detection PRIVATE slat::perception_preprocessing)
   target_compile_definitions(bench_detection PRIVATE SLAT_BENCH_WITH_PREPROCESSING)

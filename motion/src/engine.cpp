@@ -5,14 +5,13 @@
 #include <stdexcept>
 
 #include "slat/core/angle.hpp"
+#include "approach.hpp"
 
 namespace slat::motion {
 
 namespace {
 
-double approach(double current, double target, double max_change) {
-  return current + std::clamp(target - current, -max_change, max_change);
-}
+using internal::approach;
 
 constexpr const char* kMotionNames[] = {"stand", "sit", "kick_left", "kick_right", "get_up_front",
                                         "get_up_back"};

@@ -4,14 +4,13 @@
 #include <cmath>
 
 #include "slat/core/angle.hpp"
+#include "approach.hpp"
 
 namespace slat::motion {
 
 namespace {
 
-double approach(double current, double target, double max_change) {
-  return current + std::clamp(target - current, -max_change, max_change);
-}
+using internal::approach;
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include "slat/behavior/roles.hpp"
 #include "slat/behavior/walk_to.hpp"
 #include "slat/core/config.hpp"
+#include "slat/testing/source_tree.hpp"
 
 using namespace slat;
 using namespace slat::behavior;
@@ -19,9 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kConfig = fs::path(SLAT_SOURCE_DIR) / "config";
 
-core::FieldDimensions field() { return core::FieldModel::load(kConfig).dimensions(); }
+core::FieldDimensions field() { return core::FieldModel::load(test::config_dir()).dimensions(); }
 
 TeamView view_of(int player, core::RobotPose pose, std::vector<TeammateOnField> teammates = {},
                  std::optional<FieldPoint> ball = std::nullopt) {
@@ -179,7 +179,7 @@ TEST(Striker, GivesUpAKickThatMotionNeverStarts) {
 
 TEST(GameBehavior, EachGameStateMakesTheRobotDoWhatTheRulesAsk) {
   const auto f = field();
-  GameBehavior game(f, load_game_params(kConfig, f));
+  GameBehavior game(f, load_game_params(test::config_dir(), f));
   const auto view = view_of(2, {-1000, -3000, 1.57}, {}, FieldPoint{0, 0});
   GameSituation s;
   s.phase = GamePhase::initial;
@@ -221,7 +221,7 @@ TEST(GameBehavior, AReadyPositionInTheOpponentHalfIsRefusedWithFileAndLine) {
 
 TEST(GameBehavior, InTheOpponentsSetPlayTheStrikerWaitsOutsideTheRulesDistance) {
   const auto f = field();
-  GameBehavior game(f, load_game_params(kConfig, f));
+  GameBehavior game(f, load_game_params(test::config_dir(), f));
   const FieldPoint ball{1000, 500};
   const auto view = view_of(2, {0, 0, 0}, {}, ball);
   auto gc = packet(3);

@@ -12,11 +12,11 @@
 #include <random>
 #include <string>
 #include <unistd.h>
+#include "slat/testing/source_tree.hpp"
 
 namespace slat::core {
 namespace {
 
-const std::filesystem::path kConfigDir = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
 
 constexpr double kUpperHeight = 335.0 + 126.5 + 63.64;
 constexpr double kLowerHeight = 335.0 + 126.5 + 17.74;
@@ -241,7 +241,7 @@ class TempConfig {
 };
 
 TEST(CameraConfig, ShippedConfigIsTheNaoV6) {
-  const CameraConfig c = load_camera_config(kConfigDir);
+  const CameraConfig c = load_camera_config(test::config_dir());
   const CameraConfig d = CameraConfig::nao_v6();
   EXPECT_DOUBLE_EQ(c.torso_height_mm, 335.0);
   EXPECT_EQ(c.upper.intrinsics.width, 640);

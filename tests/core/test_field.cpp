@@ -11,13 +11,13 @@
 #include <stdexcept>
 #include <string>
 #include <unistd.h>
+#include "slat/testing/source_tree.hpp"
 
 namespace slat::core {
 namespace {
 
 using P = Point2<FieldFrame>;
 
-const std::filesystem::path kConfigDir = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
 
 const FieldCorner* corner_at(const FieldModel& field, const P& p) {
   for (const auto& c : field.corners()) {
@@ -31,7 +31,7 @@ P step(const P& from, double direction, double length) {
 }
 
 TEST(Field, LoadsTheSplFieldFromConfig) {
-  const FieldModel field = FieldModel::load(kConfigDir);
+  const FieldModel field = FieldModel::load(test::config_dir());
   const FieldDimensions& d = field.dimensions();
   EXPECT_DOUBLE_EQ(d.length, 9000.0);
   EXPECT_DOUBLE_EQ(d.width, 6000.0);
@@ -201,7 +201,7 @@ class BadFieldYaml : public ::testing::Test {
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() / ("slat_test_field_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
-    std::ifstream in(kConfigDir / "field.yaml");
+    std::ifstream in(test::config_dir() / "field.yaml");
     std::stringstream ss;
     ss << in.rdbuf();
     text_ = ss.str();

@@ -15,7 +15,7 @@ using namespace slat::net;
 
 namespace {
 
-constexpr std::int64_t kNow = 3'600'000'000'000;  // an hour of uptime
+constexpr std::int64_t kUptimeNs = 3'600'000'000'000;  // an hour of uptime
 constexpr double kPi = std::numbers::pi;
 
 RangeBearing rb(MeasurementKind kind, std::uint8_t id, double range, double bearing, double var_r, double cov,
@@ -28,7 +28,7 @@ TeamMeasurement small_message() {
   m.team = 42;
   m.player = 3;
   m.sequence = 70'001;
-  m.stamp_ns = kNow - 12'345'678;
+  m.stamp_ns = kUptimeNs - 12'345'678;
   m.odom_dx_mm = 120.4;
   m.odom_dy_mm = -33.2;
   m.odom_dtheta_rad = -0.25;
@@ -51,7 +51,7 @@ TeamMeasurement small_message() {
   return m;
 }
 
-TeamMeasurement full_message() {
+TeamMeasurement full_lists_message() {
   auto m = small_message();
   auto fill = [](auto& list, std::uint32_t& count, MeasurementKind kind) {
     count = static_cast<std::uint32_t>(list.size());
@@ -70,7 +70,7 @@ TeamMeasurement round_trip(const TeamMeasurement& m) {
   const auto packet = encode_compact(m);
   EXPECT_TRUE(packet);
   TeamMeasurement back;
-  EXPECT_EQ(decode_compact(packet->data(), kNow, back), CompactDecode::ok);
+  EXPECT_EQ(decode_compact(packet->data(), kUptimeNs, back), CompactDecode::ok);
   return back;
 }
 
@@ -176,7 +176,7 @@ TEST(CompactEncoding, QuantisationBoundsHoldForRandomMessages) {
       decades(0, 3.99);
   for (int trial = 0; trial < 500; ++trial) {
     TeamMeasurement m = small_message();
-    m.stamp_ns = kNow - static_cast<std::int64_t>(unit(rng) * 2e9);
+    m.stamp_ns = kUptimeNs - static_cast<std::int64_t>(unit(rng) * 2e9);
     m.pose_x_mm = coord(rng);
     m.pose_y_mm = coord(rng);
     m.pose_theta_rad = angle(rng);
@@ -217,7 +217,7 @@ TEST(CompactEncoding, QuantisationBoundsHoldForRandomMessages) {
 }
 
 TEST(CompactEncoding, WhatDoesNotFitIsDroppedInOrder) {
-  const auto m = full_message();  // 16 landmarks, 8 robots, 8 moving objects, the ball
+  const auto m = full_lists_message();  // 16 landmarks, 8 robots, 8 moving objects, the ball
   const auto p = encode_compact(m);
   ASSERT_TRUE(p);
   EXPECT_LE(p->size, kCompactMaxBytes);
@@ -273,10 +273,10 @@ TEST(CompactEncoding, RefusesWhatItCannotCarry) {
 TEST(CompactEncoding, StampIsRebuiltNearTheReceiversClock) {
   auto m = small_message();
   for (const std::int64_t offset : {-1'900'000'000LL, -1LL, 0LL, 150'000'000LL}) {
-    m.stamp_ns = kNow + offset;
+    m.stamp_ns = kUptimeNs + offset;
     const auto p = encode_compact(m);
     TeamMeasurement back;
-    ASSERT_EQ(decode_compact(p->data(), kNow, back), CompactDecode::ok);
+    ASSERT_EQ(decode_compact(p->data(), kUptimeNs, back), CompactDecode::ok);
     EXPECT_LE(std::abs(back.stamp_ns - m.stamp_ns), kCompactStampUnitNs) << offset;
   }
   // Across the wrap of the 24-bit counter (every 167.8 s).
@@ -300,7 +300,7 @@ TEST(CompactEncoding, SequenceUnwrapsAgainstTheLastOne) {
 TEST(CompactDecoding, RefusesMalformedForeignAndOversizedPackets) {
   const auto good = encoded(small_message());
   TeamMeasurement out;
-  auto decode = [&](std::vector<std::byte> p) { return decode_compact(p, kNow, out); };
+  auto decode = [&](std::vector<std::byte> p) { return decode_compact(p, kUptimeNs, out); };
   EXPECT_EQ(decode(good), CompactDecode::ok);
   EXPECT_EQ(decode({}), CompactDecode::bad_magic);
   auto foreign = good;
@@ -337,7 +337,7 @@ TEST(CompactDecoding, RandomBytesNeverCrash) {
     std::vector<std::byte> p(static_cast<std::size_t>(size(rng)));
     for (auto& b : p) b = std::byte(static_cast<unsigned char>(byte(rng)));
     if (!p.empty() && trial % 2 == 0) p[0] = std::byte{kCompactMagic};
-    if (decode_compact(p, kNow, out) == CompactDecode::ok) ++ok;
+    if (decode_compact(p, kUptimeNs, out) == CompactDecode::ok) ++ok;
   }
   EXPECT_LT(ok, 20'000);
 }

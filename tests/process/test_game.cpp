@@ -18,6 +18,7 @@
 #include "slat/behavior/game_behavior.hpp"
 #include "slat/core/field.hpp"
 #include "slat/eval/trajectory.hpp"
+#include "slat/testing/source_tree.hpp"
 #include "slat/testing/unique_ns.hpp"
 #include "team_run.hpp"
 
@@ -26,7 +27,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kSource = SLAT_SOURCE_DIR;
 
 // The scenario's GameController timeline (config/scenarios/game-kickoff.yaml).
 constexpr double kReadyEnds_s = 19, kPlayingStarts_s = 21;
@@ -70,8 +70,8 @@ TEST(Game, ReadySetPlayingKickAndPenaltyAsTheGameControllerSays) {
   const auto team = test::run_program(test::team_args("game-kickoff.yaml", ns.name(), out, {"--lockstep", "--duration", "35"}));
   ASSERT_EQ(team.status, 0) << team.err;
 
-  const auto field = core::FieldModel::load(kSource + "/config");
-  const auto params = behavior::load_game_params(kSource + "/config", field.dimensions());
+  const auto field = core::FieldModel::load(test::config_dir());
+  const auto params = behavior::load_game_params(test::config_dir(), field.dimensions());
   const behavior::GameBehavior game(field.dimensions(), params);
   std::map<int, eval::Trajectory> truth;
   std::map<int, std::vector<BehaviorLine>> said;

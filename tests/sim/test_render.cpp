@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+#include "slat/testing/source_tree.hpp"
 
 namespace slat::sim::render {
 namespace {
@@ -22,7 +23,7 @@ using core::FieldFrame;
 using P2 = core::Point2<FieldFrame>;
 
 const core::FieldModel& field() {
-  static const core::FieldModel f = core::FieldModel::load(std::filesystem::path(SLAT_SOURCE_DIR) / "config");
+  static const core::FieldModel f = core::FieldModel::load(slat::test::config_dir());
   return f;
 }
 

@@ -11,16 +11,16 @@
 #include "slat/sim/run_output.hpp"
 #include "slat/sim/scenario.hpp"
 #include "slat/sim/world.hpp"
+#include "slat/testing/source_tree.hpp"
 
 using namespace slat;
 namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kConfig = fs::path(SLAT_SOURCE_DIR) / "config";
 
 const core::FieldModel& field() {
-  static const auto model = core::FieldModel::load(kConfig);
+  static const auto model = core::FieldModel::load(test::config_dir());
   return model;
 }
 
@@ -44,7 +44,7 @@ std::string load_error(const std::string& text) {
 }  // namespace
 
 TEST(Scenario, EveryShippedScenarioLoads) {
-  for (const auto& file : fs::directory_iterator(kConfig / "scenarios")) {
+  for (const auto& file : fs::directory_iterator(test::config_dir() / "scenarios")) {
     const auto s = sim::load_scenario(file.path(), field());
     EXPECT_FALSE(s.robots.empty()) << file.path();
     EXPECT_FALSE(s.stack_robots().empty()) << file.path();

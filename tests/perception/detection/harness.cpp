@@ -10,6 +10,7 @@
 #include <sstream>
 #include <cstdio>
 #include <cstdlib>
+#include "slat/testing/source_tree.hpp"
 
 namespace slat::perception::detection::test {
 namespace {
@@ -119,7 +120,7 @@ bool is_corner(LandmarkKind k) {
 }  // namespace
 
 const core::FieldModel& field() {
-  static const core::FieldModel f = core::FieldModel::load(std::filesystem::path(SLAT_SOURCE_DIR) / "config");
+  static const core::FieldModel f = core::FieldModel::load(slat::test::config_dir());
   return f;
 }
 

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include "slat/testing/source_tree.hpp"
 
 namespace slat::perception::detection {
 namespace {
@@ -106,7 +107,7 @@ TEST(DetectionMeasurement, VarianceGrowsWithDistance) {
 }
 
 TEST(DetectionParams, ReadsTheShippedConfigAndRejectsUnknownKeys) {
-  const auto p = DetectionParams::load(std::filesystem::path(SLAT_SOURCE_DIR) / "config");
+  const auto p = DetectionParams::load(slat::test::config_dir());
   EXPECT_EQ(p.robots.jerseys.size(), 2u);
   EXPECT_DOUBLE_EQ(p.circle.radius_mm, 750.0);
   EXPECT_THROW(DetectionParams::from_config(core::ConfigNode::parse("lines:\n  min_suport: 3\n", "t.yaml")),
@@ -116,7 +117,7 @@ TEST(DetectionParams, ReadsTheShippedConfigAndRejectsUnknownKeys) {
 }
 
 TEST(DetectionAccuracy, OnRenderedFramesFromTruthCandidates) {
-  const auto params = DetectionParams::load(std::filesystem::path(SLAT_SOURCE_DIR) / "config");
+  const auto params = DetectionParams::load(slat::test::config_dir());
   test::Scores scores;
   double detect_ms = 0.0;
   constexpr std::uint32_t kFrames = 160;

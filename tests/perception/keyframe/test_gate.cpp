@@ -8,6 +8,7 @@
 
 #include "slat/perception/keyframe/baselines.hpp"
 #include "slat/perception/keyframe/gate.hpp"
+#include "slat/testing/source_tree.hpp"
 
 using namespace slat;
 using namespace slat::perception;
@@ -193,7 +194,7 @@ TEST(Gate, WalkingPastNewLinesMakesAKeyframe) {
 }
 
 TEST(GateParams, LoadsTheShippedConfig) {
-  const auto p = load_gate_params(std::filesystem::path(SLAT_SOURCE_DIR) / "config");
+  const auto p = load_gate_params(slat::test::config_dir());
   EXPECT_EQ(p.method, GateMethod::entropy);
   EXPECT_EQ(p.entropy.moving.max_speed_mm_s, 300);
   EXPECT_EQ(p.entropy.moving.predicted_range_mm, 900);

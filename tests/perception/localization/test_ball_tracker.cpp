@@ -2,6 +2,8 @@
 // models, own and teammates' measurements, late ones applied at their stamp.
 #include "slat/perception/localization/ball_tracker.hpp"
 
+#include "synthetic.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -10,7 +12,7 @@
 namespace slat::perception::localization {
 namespace {
 
-constexpr core::Nanoseconds kFrame = 33'333'333;
+using testing::kFrame;
 
 /// A ball rolling from the centre, slowed by friction until it stops.
 struct RollingBall {

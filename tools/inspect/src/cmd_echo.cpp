@@ -13,8 +13,6 @@ namespace slat::inspect {
 
 namespace {
 
-constexpr core::Nanoseconds kWaitSlice = 100 * core::kNanosPerMilli;
-
 class Echo {
  public:
   Echo(const CommonOptions& common, const EchoOptions& options)

@@ -17,8 +17,6 @@ namespace slat::inspect {
 
 namespace {
 
-constexpr core::Nanoseconds kWaitSlice = 100 * core::kNanosPerMilli;
-
 struct Stamp {
   std::uint64_t version;
   core::Nanoseconds written_ns;

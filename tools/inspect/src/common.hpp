@@ -13,6 +13,10 @@
 
 namespace slat::inspect {
 
+/// How long a waiting subcommand (echo, hz) sleeps between looks at the
+/// board: short enough that Ctrl-C and --duration end it promptly.
+constexpr core::Nanoseconds kWaitSlice = 100 * core::kNanosPerMilli;
+
 /// Output JSON keeps the order of the schema (fields as declared).
 using Json = nlohmann::ordered_json;
 
