@@ -90,6 +90,17 @@ ball:
   min_white_share: 0.25
   max_range_mm: 6000
   box_fit_log_ratio: 0.15    # a box this close to a ball's size and shape gives the centre; else its black patches
+  max_search_ratio: 3.0      # a box up to this many times a ball's size may hold one beside something else
+  # The ball's look in the image (a disk of 0.9 radii; replaces the candidate's shares when the image is there):
+  # little carpet, and among the neutral pixels that are not carpet, white and black by their Y against the
+  # disk's brightest tenth. A real ball's white is warm and grey, its patches grey in sunlight (Y ~100 beside 230).
+  image_white_y_min: 130     # the brightest tenth at least this
+  image_chroma_max: 32       # |U-128| and |V-128| of a ball's pixels
+  image_white_of_bright: 0.8
+  image_black_of_bright: 0.55
+  min_image_white_share: 0.12
+  min_image_black_share: 0.06
+  max_image_field_share: 0.45
 
 # sigma_range = range_base_mm + range_per_mm2 * r^2; sigma_bearing = bearing_base_rad + pixel_sigma_px / fx
 line_noise:     {range_base_mm: 40, range_per_mm2: 8.0e-6, bearing_base_rad: 0.02, pixel_sigma_px: 2.0}

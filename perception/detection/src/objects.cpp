@@ -34,16 +34,48 @@ double camera_distance(const core::CameraModel& camera, const Eigen::Vector3d& p
 
 // --- ball -------------------------------------------------------------------
 
-struct BallHypothesis {
-  DetectedBall ball;
-  double error = 1e9;  // |log(radius ratio)|, the smaller the better
+/// The pixels of a disk that may be a ball's: neutral and not carpet. A
+/// ball's white and its black patches are among them, told apart by their Y
+/// against the brightest tenth's (see BallParams: on a real ball in
+/// sunlight the patches are grey).
+struct BallDisk {
+  std::vector<int> neutral_y;
+  int total = 0, carpet = 0;
+  double bright = 0.0;  // Y of the brightest tenth of the neutral pixels
 };
+
+BallDisk sample_disk(const YuyvView& image, const DetectionParams& params, Eigen::Vector2d centre, double radius,
+                     int step) {
+  BallDisk disk;
+  for (int v = static_cast<int>(centre.y() - radius); v <= static_cast<int>(centre.y() + radius); v += step) {
+    for (int u = static_cast<int>(centre.x() - radius); u <= static_cast<int>(centre.x() + radius); u += step) {
+      if (u < 0 || v < 0 || u >= image.width || v >= image.height) continue;
+      if ((Eigen::Vector2d(u, v) - centre).squaredNorm() > radius * radius) continue;
+      const auto p = image.at(u, v);
+      ++disk.total;
+      if (internal::is_field(p, params.color)) {
+        ++disk.carpet;  // a real ball's shadow too: dark green
+      } else if (std::abs(p.u - 128) <= params.ball.image_chroma_max && std::abs(p.v - 128) <= params.ball.image_chroma_max) {
+        disk.neutral_y.push_back(p.y);
+      }
+    }
+  }
+  if (!disk.neutral_y.empty()) {
+    std::vector<int> ys = disk.neutral_y;
+    const auto tenth = ys.begin() + static_cast<std::ptrdiff_t>(0.9 * static_cast<double>(ys.size() - 1));
+    std::nth_element(ys.begin(), tenth, ys.end());
+    disk.bright = *tenth;
+  }
+  return disk;
+}
 
 /// The ball's centre from its own black patches: a mean shift of the black
 /// pixels within about a radius of the centre (the radius that of a ball at
 /// the centre's distance). The candidate's box is the region's, and a region
 /// that joins what lies beside the ball (a post, the net, beyond the
-/// carpet's edge) has its centre elsewhere.
+/// carpet's edge, its shadow) has its centre elsewhere. Black by the colour
+/// test, not against the disk's brightest tenth: that takes the shaded half
+/// of a real ball for patches, and the shadow beside a line for a ball's.
 std::optional<Eigen::Vector2d> centre_of_black_patches(const YuyvView& image, const core::CameraModel& camera,
                                                       const DetectionParams& params, Eigen::Vector2d centre) {
   const auto& bp = params.ball;
@@ -60,7 +92,9 @@ std::optional<Eigen::Vector2d> centre_of_black_patches(const YuyvView& image, co
         if (u < 0 || v < 0 || u >= image.width || v >= image.height) continue;
         if ((Eigen::Vector2d(u, v) - centre).squaredNorm() > window * window) continue;
         ++total;
-        if (internal::is_black(image.at(u, v), params.color)) {
+        // Not carpet: a real ball's dark green shadow pulled the centre down by up to a radius.
+        const auto p = image.at(u, v);
+        if (internal::is_black(p, params.color) && !internal::is_field(p, params.color)) {
           sum += Eigen::Vector2d(u, v);
           ++black;
         }
@@ -75,14 +109,34 @@ std::optional<Eigen::Vector2d> centre_of_black_patches(const YuyvView& image, co
   return centre;
 }
 
-/// A ball from a candidate whose black and white shares say it may be one:
-/// its centre from the box (from the far side and the width when the
-/// image's edge cuts it off), refined by its black patches when the image
-/// is there and the ball whole, and its size checked against its distance.
-std::optional<BallHypothesis> ball_from(const MovingObjectCandidate& c, const core::CameraModel& camera,
+/// Whether the disk of 0.9 radius_px around the centre looks like a ball:
+/// little carpet, enough of the ball's white and of its black patches.
+bool looks_like_a_ball(const YuyvView& image, const DetectionParams& params, Eigen::Vector2d centre, double radius_px) {
+  const auto& bp = params.ball;
+  const BallDisk disk = sample_disk(image, params, centre, 0.9 * radius_px, std::max(1, static_cast<int>(radius_px / 6.0)));
+  if (disk.total == 0 || disk.carpet > bp.max_image_field_share * disk.total || disk.bright < bp.image_white_y_min) {
+    return false;
+  }
+  const auto share = [&](auto test) {
+    return static_cast<double>(std::count_if(disk.neutral_y.begin(), disk.neutral_y.end(), test)) / disk.total;
+  };
+  return share([&](int y) { return y >= bp.image_white_of_bright * disk.bright; }) >= bp.min_image_white_share &&
+         share([&](int y) { return y <= bp.image_black_of_bright * disk.bright; }) >= bp.min_image_black_share;
+}
+
+/// A ball from a candidate: its centre from the box (from the far side and
+/// the width when the image's edge cuts it off), refined by its black
+/// patches when the image is there and the box is not the ball's alone, its
+/// size checked against its distance, and its look checked in the image
+/// (without the image: the candidate's black and white shares).
+std::optional<DetectedBall> ball_from(const MovingObjectCandidate& c, const core::CameraModel& camera,
                                         const YuyvView& image, const DetectionParams& params) {
   const auto& bp = params.ball;
-  if (static_cast<double>(c.black_share) < bp.min_black_share || static_cast<double>(c.white_share) < bp.min_white_share) return std::nullopt;
+  const bool look = image.valid();
+  if (!look && (static_cast<double>(c.black_share) < bp.min_black_share ||
+                static_cast<double>(c.white_share) < bp.min_white_share)) {
+    return std::nullopt;
+  }
   // A ball cut off by the image's edge (at the feet: the bottom edge) has
   // its box centre in the wrong place; its full extent across the edge
   // gives the radius, and the centre lies one radius in from the far side.
@@ -101,43 +155,50 @@ std::optional<BallHypothesis> ball_from(const MovingObjectCandidate& c, const co
     if (box_w < 0.4 * box_h) return std::nullopt;
     radius_px = 0.5 * box_h;
     u = c.u0 < kEdge ? c.u1 - radius_px : c.u0 + radius_px;
-  } else {
-    const double aspect = box_w / box_h;
-    if (aspect < 0.6 || aspect > 1.6) return std::nullopt;
   }
   // The ball's centre is radius_mm above the ground on the ray through the
   // centre pixel: more exact than the foot point, whose ground is the ball's
   // touching point seen from the side.
   auto centre = ray_at_height(camera, u, v, bp.radius_mm);
   if (!centre || Eigen::Vector2d(centre->x(), centre->y()).norm() > bp.max_range_mm) return std::nullopt;
-  const double expected_px = camera.intrinsics().fx * bp.radius_mm / camera_distance(camera, *centre);
+  const double expected_px = intrinsics.fx * bp.radius_mm / camera_distance(camera, *centre);
   const double ratio = radius_px / expected_px;
-  if (ratio < bp.min_radius_ratio || ratio > bp.max_radius_ratio) return std::nullopt;
+  if (ratio < bp.min_radius_ratio) return std::nullopt;
+  // A box too big for a ball alone may hold one beside something else,
+  // which the image shows.
+  const bool oversized = ratio > bp.max_radius_ratio;
+  if (oversized && (!look || cut_u || cut_v || ratio > bp.max_search_ratio)) return std::nullopt;
+  if (!oversized && !cut_u && !cut_v) {
+    const double aspect = box_w / box_h;
+    if (aspect < 0.6 || aspect > 1.6) return std::nullopt;
+  }
   // A box of a ball's size and shape is the ball's; one that is not (or
   // reaches the boundary) holds more than the ball, and the ball's black
   // patches say where it is in it. (Not always: the patches' centre lies
   // up to a fifth of a radius off, with the pattern's turn.)
   const bool box_fits = !c.cuts_boundary && std::abs(std::log(ratio)) <= bp.box_fit_log_ratio &&
                         std::abs(std::log(box_w / box_h)) <= bp.box_fit_log_ratio;
-  if (!box_fits && !cut_u && !cut_v && image.valid()) {
-    if (const auto refined = centre_of_black_patches(image, camera, params, {u, v})) {
-      const auto at = ray_at_height(camera, refined->x(), refined->y(), bp.radius_mm);
-      if (at && Eigen::Vector2d(at->x(), at->y()).norm() <= bp.max_range_mm) {
-        u = refined->x();
-        v = refined->y();
-        centre = at;
-      }
+  if (!box_fits && !cut_u && !cut_v && look) {
+    const auto refined = centre_of_black_patches(image, camera, params, {u, v});
+    const auto at = refined ? ray_at_height(camera, refined->x(), refined->y(), bp.radius_mm) : std::nullopt;
+    if (at && Eigen::Vector2d(at->x(), at->y()).norm() <= bp.max_range_mm) {
+      u = refined->x();
+      v = refined->y();
+      centre = at;
+    } else if (oversized) {
+      return std::nullopt;
     }
   }
-  BallHypothesis h;
-  h.error = std::abs(std::log(ratio));
-  h.ball.valid = 1;
-  h.ball.position = RobotPoint(centre->x(), centre->y());
-  h.ball.pixel = {static_cast<float>(u), static_cast<float>(v)};
-  h.ball.radius_px = static_cast<float>(radius_px);
-  h.ball.score = static_cast<float>(std::clamp(1.0 - h.error, 0.0, 1.0));
-  h.ball.measurement = measure(h.ball.position, params.ball_noise, camera.intrinsics().fx);
-  return h;
+  const double radius_at_centre = intrinsics.fx * bp.radius_mm / camera_distance(camera, *centre);
+  if (look && !looks_like_a_ball(image, params, {u, v}, oversized ? radius_at_centre : radius_px)) return std::nullopt;
+  DetectedBall ball;
+  ball.valid = 1;
+  ball.position = RobotPoint(centre->x(), centre->y());
+  ball.pixel = {static_cast<float>(u), static_cast<float>(v)};
+  ball.radius_px = static_cast<float>(oversized ? radius_at_centre : radius_px);
+  ball.score = static_cast<float>(std::clamp(1.0 - std::abs(std::log(ratio)), 0.0, 1.0));  // how well the box fits a ball
+  ball.measurement = measure(ball.position, params.ball_noise, intrinsics.fx);
+  return ball;
 }
 
 // --- goal posts -------------------------------------------------------------
@@ -651,17 +712,19 @@ void detect_objects(const MovingObjectCandidates& candidates, const core::Camera
                     const YuyvView& image, const DetectionParams& params, Detections& out) {
   const std::size_t n = std::min<std::size_t>(candidates.count, MovingObjectCandidates::kMax);
   std::vector<char> used(n, 0);
-  // The ball: the candidate that fits a ball's size best.
-  std::optional<BallHypothesis> best_ball;
+  // The ball: the nearest candidate that is one. There is one ball in a
+  // game, but not in a hall; the nearest is seen best, and clutter beyond
+  // the carpet is far.
+  std::optional<DetectedBall> nearest;
   std::size_t ball_index = n;
   for (std::size_t i = 0; i < n; ++i) {
-    auto h = ball_from(candidates.candidates[i], camera, image, params);
-    if (h && (!best_ball || h->error < best_ball->error)) {
-      best_ball = h;
+    const auto ball = ball_from(candidates.candidates[i], camera, image, params);
+    if (ball && (!nearest || ball->position.norm() < nearest->position.norm())) {
+      nearest = ball;
       ball_index = i;
     }
   }
-  out.ball = best_ball ? best_ball->ball : DetectedBall{};
+  out.ball = nearest ? *nearest : DetectedBall{};
   if (ball_index < n) used[ball_index] = 1;
   // Goal posts: white columns of a post's width in candidates cutting the boundary.
   if (image.valid()) {

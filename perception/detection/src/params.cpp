@@ -126,6 +126,14 @@ void read_ball(const ConfigNode& n, BallParams& p) {
   read_any(n, "min_white_share", p.min_white_share);
   read(n, "max_range_mm", p.max_range_mm);
   read(n, "box_fit_log_ratio", p.box_fit_log_ratio);
+  read(n, "max_search_ratio", p.max_search_ratio);
+  p.image_white_y_min = n.get<int>("image_white_y_min", p.image_white_y_min, core::in_closed(0, 255));
+  p.image_chroma_max = n.get<int>("image_chroma_max", p.image_chroma_max, core::in_closed(0, 127));
+  p.image_white_of_bright = n.get<double>("image_white_of_bright", p.image_white_of_bright, core::in_closed(0.0, 1.0));
+  p.image_black_of_bright = n.get<double>("image_black_of_bright", p.image_black_of_bright, core::in_closed(0.0, 1.0));
+  read_any(n, "min_image_white_share", p.min_image_white_share);
+  read_any(n, "min_image_black_share", p.min_image_black_share);
+  read_any(n, "max_image_field_share", p.max_image_field_share);
 }
 
 

@@ -14,6 +14,10 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <vector>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +27,7 @@
 #include <Eigen/Core>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include "slat/testing/source_tree.hpp"
 
 namespace slat::perception::detection {
 namespace {
@@ -68,7 +73,7 @@ void debug_image(const test::Frame& frame, const preprocessing::Preprocessor& pr
 }
 
 TEST(DetectionEndToEnd, PreprocessingCandidatesOnRenderedFrames) {
-  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto config = slat::test::config_dir();
   // Detection finds the feet in the image itself and adds its own foot
   // offset; the candidates' ground points carry none.
   const auto params = DetectionParams::load(config);
@@ -134,7 +139,7 @@ TEST(DetectionEndToEnd, ARobotBehindAnotherIsARobotOfItsOwn) {
   sim::render::RenderScene scene;
   scene.robots = robots;
   const test::Frame frame = test::render_frame(core::RobotPose(0, 0, 0), true, 0.0, 0.3, scene);
-  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto config = slat::test::config_dir();
   const auto params = DetectionParams::load(config);
   preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
   preprocessing::PreprocessingOutput candidates;
@@ -163,7 +168,7 @@ TEST(DetectionEndToEnd, ARobotStandingOnALineHasItsFeetAboveIt) {
     Eigen::Vector2d truth;  // robot-relative ground point of the robot (mm)
   };
   const std::array<Case, 3> cases{Case{11, {3000, -418}}, Case{41, {1927, -771}}, Case{95, {2101, -224}}};
-  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto config = slat::test::config_dir();
   const auto params = DetectionParams::load(config);
   preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
   for (const auto& c : cases) {
@@ -190,7 +195,7 @@ TEST(DetectionEndToEnd, AFarRobotsFeetAreFoundInItsPixelsNotItsCells) {
   // foot row was the last row of its lowest 8-row cell, which is up to
   // 300 mm of range at 6 m (4000: 207 mm short, 6500: 525 mm, 7500: 505 mm;
   // the default game's detections 6-8 m away were 200-430 mm short).
-  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto config = slat::test::config_dir();
   const auto params = DetectionParams::load(config);
   preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
   const core::RobotPose keeper(-4200.0, 0.0, 0.0);
@@ -217,7 +222,7 @@ TEST(DetectionEndToEnd, ARobotBehindABallIsNotPlacedAtTheBallsBottom) {
   // Figure 5.1(b) at 9 s: the opponent walks past the ball on the centre
   // mark, which hides its feet. Looking down through the ball for the carpet
   // placed the feet at the ball's bottom: 2335 mm for a truth of 2680 (13 %).
-  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto config = slat::test::config_dir();
   const auto params = DetectionParams::load(config);
   preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
   const std::vector<sim::render::RenderRobot> robots = {{core::RobotPose(500.0, 86.0, -core::kPi / 2), 2, 1, true}};
@@ -247,27 +252,50 @@ TEST(DetectionEndToEnd, ARobotBehindABallIsNotPlacedAtTheBallsBottom) {
 /// position from the field's centre. The cameras are the dataset robot's,
 /// calibrated (config/real_data.yaml; PerceptionTools.CalibratedPitch...
 /// checks the calibration on each pose fitted to the other four).
-TEST(DetectionReal, CentreCircleWhereTheDatasetSaysItIsVisible) {
-  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
-  const auto dir = preprocessing::real_data_dir(std::filesystem::path(SLAT_SOURCE_DIR) / "../shared/datasets/nao-v6-field-poses");
-  if (!dir) GTEST_SKIP() << "real NAO v6 images not found (set SLAT_REAL_DATA to nao-v6-field-poses)";
+/// The upper image of each real pose, preprocessed and detected with the
+/// shipped config and the real robot's camera calibration.
+struct RealView {
+  int pose = 0;
+  double circle_distance_expected_mm = 0.0;  // from the motion capture
+  preprocessing::PreprocessingOutput candidates;
+  Detections detections;
+};
+
+std::vector<RealView> real_upper_views(const std::filesystem::path& dir) {
+  const auto config = slat::test::config_dir();
   const core::CameraConfig cameras = preprocessing::real_camera_config(config);
   const auto params = DetectionParams::load(config);
   preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
-  int found = 0;
+  std::vector<RealView> views;
   for (int n = 1; n <= 5; ++n) {
-    const auto pose_dir = *dir / ("pose" + std::to_string(n));
+    const auto pose_dir = dir / ("pose" + std::to_string(n));
     const cv::Mat bgr = cv::imread((pose_dir / "imagetop.jpg").string(), cv::IMREAD_COLOR);
-    ASSERT_FALSE(bgr.empty()) << pose_dir;
+    if (bgr.empty()) throw std::runtime_error("cannot read " + (pose_dir / "imagetop.jpg").string());
     const auto record = preprocessing::read_real_record(pose_dir / "record.csv");
     const auto camera = preprocessing::real_camera(cameras, core::CameraId::upper, record, bgr.cols, bgr.rows);
     std::vector<std::uint8_t> yuyv(core::yuyv_size(bgr.cols, bgr.rows));
     core::bgr_to_yuyv(bgr, yuyv);
-    preprocessing::PreprocessingOutput candidates;
-    pre.run({yuyv, bgr.cols, bgr.rows}, camera, candidates);
-    Detections det;
-    detect(candidates.lines, candidates.objects, camera, {yuyv, bgr.cols, bgr.rows}, params, det);
-    const double expected = preprocessing::read_real_position(pose_dir / "optitrack.csv").vec().norm();
+    RealView view;
+    view.pose = n;
+    view.circle_distance_expected_mm = preprocessing::read_real_position(pose_dir / "optitrack.csv").vec().norm();
+    pre.run({yuyv, bgr.cols, bgr.rows}, camera, view.candidates);
+    detect(view.candidates.lines, view.candidates.objects, camera, {yuyv, bgr.cols, bgr.rows}, params, view.detections);
+    views.push_back(std::move(view));
+  }
+  return views;
+}
+
+std::optional<std::filesystem::path> real_dir() {
+  return preprocessing::real_data_dir(std::filesystem::path(SLAT_SOURCE_DIR) / "../shared/datasets/nao-v6-field-poses");
+}
+
+TEST(DetectionReal, CentreCircleWhereTheDatasetSaysItIsVisible) {
+  const auto dir = real_dir();
+  if (!dir) GTEST_SKIP() << "real NAO v6 images not found (set SLAT_REAL_DATA to nao-v6-field-poses)";
+  int found = 0;
+  for (const RealView& view : real_upper_views(*dir)) {
+    const Detections& det = view.detections;
+    const double expected = view.circle_distance_expected_mm;
     double best = -1.0;
     for (std::uint32_t i = 0; i < det.landmark_count; ++i) {
       if (det.landmarks[i].kind != LandmarkKind::centre_circle) continue;
@@ -277,11 +305,40 @@ TEST(DetectionReal, CentreCircleWhereTheDatasetSaysItIsVisible) {
     // Measured: every pose within 1.4-4.5 % of the expected distance.
     const bool here = best > 0.0 && std::abs(best - expected) <= 0.1 * expected;
     found += here ? 1 : 0;
-    std::printf("[ real     ] pose%d upper: %u line candidates, %u lines; centre circle %s at %.0f mm (expected %.0f mm)\n", n,
-                candidates.lines.count, det.line_count, best > 0.0 ? (here ? "found" : "found but off") : "not found", best,
-                expected);
+    std::printf("[ real     ] pose%d upper: %u line candidates, %u lines; centre circle %s at %.0f mm (expected %.0f mm)\n",
+                view.pose, view.candidates.lines.count, det.line_count,
+                best > 0.0 ? (here ? "found" : "found but off") : "not found", best, expected);
   }
   EXPECT_EQ(found, 5);
+}
+
+TEST(DetectionReal, ABallIsFoundInEachImageAndItIsOneOfTheBallsThere) {
+  // Each image has balls on the carpet, in sunlight and shade: their white
+  // is warm and grey to this camera and their patches grey in sunlight, so
+  // the colour table calls the ball "other" (no ball was found in any
+  // image before the ball's look was tested against its own brightness).
+  // The balls' centres, read off the images by hand (px, upper camera).
+  const std::array<std::vector<Eigen::Vector2d>, 5> balls{{
+      {{174, 313}, {268, 259}, {501, 248}},
+      {{206, 382}, {345, 382}},
+      {{349, 344}, {428, 353}},
+      {{351, 239}, {433, 222}, {578, 237}, {28, 305}},
+      {{276, 369}, {275, 259}, {503, 343}, {372, 250}},
+  }};
+  const auto dir = real_dir();
+  if (!dir) GTEST_SKIP() << "real NAO v6 images not found (set SLAT_REAL_DATA to nao-v6-field-poses)";
+  for (const RealView& view : real_upper_views(*dir)) {
+    const DetectedBall& ball = view.detections.ball;
+    ASSERT_TRUE(ball.valid) << "pose " << view.pose << ": no ball";
+    const Eigen::Vector2d pixel(ball.pixel.u, ball.pixel.v);
+    double nearest = 1e9;
+    for (const auto& b : balls[static_cast<std::size_t>(view.pose - 1)]) nearest = std::min(nearest, (pixel - b).norm());
+    std::printf("[ real     ] pose%d upper: ball at (%.0f, %.0f) px, %.0f mm away, %.1f px from a ball's centre\n", view.pose,
+                pixel.x(), pixel.y(), ball.position.norm(), nearest);
+    // Measured 3.5-6.9 px: the box of a ball that fits a ball's size gives the
+    // centre, and a ball's shadow holds it a few px low.
+    EXPECT_LE(nearest, 10.0) << "pose " << view.pose;
+  }
 }
 
 TEST(DetectionEndToEnd, ABallBesideAPostAtTheCarpetsEdgeIsPlacedByItsBlackPatches) {
@@ -290,7 +347,7 @@ TEST(DetectionEndToEnd, ABallBesideAPostAtTheCarpetsEdgeIsPlacedByItsBlackPatche
   // the boundary cuts its top off and a line joins its bottom, so that the
   // box's centre lay 8 px low (2919 mm measured, 8.7 % short). The ball's
   // black patches place it within 1 % (3169 mm).
-  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto config = slat::test::config_dir();
   const auto params = DetectionParams::load(config);
   preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
   const core::RobotPose pose(4623.0, -107.0, -1.606);
@@ -317,7 +374,7 @@ TEST(DetectionEndToEnd, GoalPostsSeenFromTheFieldAreWhereThePostsAreAndNothingEl
   // a region, 1 of these 12 posts became a candidate. A post's checks (it
   // stands on the carpet and ends at the goal's height: real image 4's
   // window frames are what they are for) keep real posts.
-  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto config = slat::test::config_dir();
   const auto params = DetectionParams::load(config);
   EXPECT_DOUBLE_EQ(params.goal_post.goal_height_mm, core::FieldModel::load(config).dimensions().goal_height);
   preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
@@ -374,7 +431,7 @@ TEST(DetectionEndToEnd, PenaltyMarksInViewAreFoundAndLinePiecesAreNot) {
   // max_ring_white_share 0.12: pieces of lines and of the circle's arc
   // beside a robot that hid the rest. The ring around a true cross is
   // carpet alone: at 0.06, 12 of 12 are true.
-  const auto config = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
+  const auto config = slat::test::config_dir();
   const auto params = DetectionParams::load(config);
   preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(config);
   const auto field = core::FieldModel::load(config);

@@ -134,6 +134,25 @@ struct BallParams {
   /// (and that does not reach the boundary) gives the centre; any other is
   /// refined by the ball's black patches.
   double box_fit_log_ratio = 0.15;
+  /// With the image: a box up to this many times a ball's size may hold a
+  /// ball beside something else (a line, the carpet's sunlit edge); its
+  /// black patches say where.
+  double max_search_ratio = 3.0;
+  /// The ball's look in the image, in a disk of 0.9 radii around the
+  /// centre (these replace the candidate's colour-table shares): little
+  /// carpet, and among the neutral pixels that are not carpet the ball's
+  /// white and its black patches, by their Y against the disk's brightest
+  /// tenth. Not the colour table's classes: a real camera's white balance
+  /// and exposure make a sunlit ball's white warm (U ~101, V ~141, Y
+  /// 150-190 on the shared NAO v6 images) and its patches grey (Y ~100
+  /// beside a white of 230).
+  int image_white_y_min = 130;          // the brightest tenth at least this
+  int image_chroma_max = 32;            // |U - 128| and |V - 128| of the ball's pixels
+  double image_white_of_bright = 0.8;   // white: Y at least this share of the brightest tenth's
+  double image_black_of_bright = 0.55;  // black: Y at most this share of it
+  double min_image_white_share = 0.12;  // of the disk's pixels
+  double min_image_black_share = 0.06;
+  double max_image_field_share = 0.45;
 };
 
 struct DetectionParams {
