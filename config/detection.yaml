@@ -48,6 +48,7 @@ penalty_mark:
   min_white_share: 0.35
   max_ring_white_share: 0.06   # the ring around a cross is carpet (0.12 let pieces of lines pass)
   min_ring_field_share: 0.75  # the ring around the mark is carpet
+  max_black_share: 0.01       # of the outer box: black that is not carpet, a ball's patches (0.03 with the shadows counted let a real ball pass)
   max_range_mm: 5000
 
 goal_post:

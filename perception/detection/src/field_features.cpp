@@ -81,14 +81,12 @@ bool looks_like_mark(const YuyvView& image, const core::CameraModel& camera, con
     const double inner_hits = internal::share(image, *inner, 1, test) * inner_area;
     return (outer_hits - inner_hits) / std::max(1.0, outer_area - inner_area);
   };
-  // The ball is white on green too, but has black patches.
-  auto black = [&](const YuyvView::Yuv& p) {
-    return p.y <= params.color.black_y_max && std::abs(p.u - 128) <= params.color.black_chroma_max &&
-           std::abs(p.v - 128) <= params.color.black_chroma_max;
-  };
+  // The ball is white on green too, but has black patches; a shadow on
+  // the carpet is dark, but green.
+  auto black = [&](const YuyvView::Yuv& p) { return internal::is_black(p, params.color) && !field(p); };
   const double black_share = internal::share(image, *outer, 1, black);
-  return inside >= mp.min_white_share && black_share < 0.03 && ring_share(white) <= mp.max_ring_white_share &&
-         ring_share(field) >= mp.min_ring_field_share;
+  return inside >= mp.min_white_share && black_share < mp.max_black_share &&
+         ring_share(white) <= mp.max_ring_white_share && ring_share(field) >= mp.min_ring_field_share;
 }
 
 /// Small clusters of line points that are on no line and not on the circle.

@@ -74,6 +74,7 @@ void read_mark(const ConfigNode& n, PenaltyMarkParams& p) {
   read(n, "min_white_share", p.min_white_share);
   read(n, "max_ring_white_share", p.max_ring_white_share);
   read(n, "min_ring_field_share", p.min_ring_field_share);
+  read(n, "max_black_share", p.max_black_share);
   read(n, "max_range_mm", p.max_range_mm);
 }
 

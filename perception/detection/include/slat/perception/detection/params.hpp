@@ -73,6 +73,7 @@ struct PenaltyMarkParams {
   double min_white_share = 0.35;  // of the mark's projected box
   double max_ring_white_share = 0.06;  // of a ring out to 2.5x the size around it
   double min_ring_field_share = 0.75;  // the ring is carpet
+  double max_black_share = 0.01;  // of the ring's box, black that is not carpet: a ball's patches
   double max_range_mm = 5000.0;
 };
 
