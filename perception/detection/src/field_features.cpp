@@ -85,7 +85,8 @@ bool looks_like_mark(const YuyvView& image, const core::CameraModel& camera, con
   // the carpet is dark, but green.
   auto black = [&](const YuyvView::Yuv& p) { return internal::is_black(p, params.color) && !field(p); };
   const double black_share = internal::share(image, *outer, 1, black);
-  return inside >= mp.min_white_share && black_share < mp.max_black_share &&
+  const bool ball_patches = black_share >= mp.max_black_share && black_share * outer_area >= 3.0;  // not a stray pixel
+  return inside >= mp.min_white_share && !ball_patches &&
          ring_share(white) <= mp.max_ring_white_share && ring_share(field) >= mp.min_ring_field_share;
 }
 

@@ -124,13 +124,20 @@ bool looks_like_a_ball(const YuyvView& image, const DetectionParams& params, Eig
          share([&](int y) { return y <= bp.image_black_of_bright * disk.bright; }) >= bp.min_image_black_share;
 }
 
+struct BallFound {
+  DetectedBall ball;
+  /// Whether the candidate is the ball's alone; one searched for a ball
+  /// beside something else may hold a robot or a post too.
+  bool candidate_is_the_ball = true;
+};
+
 /// A ball from a candidate: its centre from the box (from the far side and
 /// the width when the image's edge cuts it off), refined by its black
 /// patches when the image is there and the box is not the ball's alone, its
 /// size checked against its distance, and its look checked in the image
 /// (without the image: the candidate's black and white shares).
-std::optional<DetectedBall> ball_from(const MovingObjectCandidate& c, const core::CameraModel& camera,
-                                        const YuyvView& image, const DetectionParams& params) {
+std::optional<BallFound> ball_from(const MovingObjectCandidate& c, const core::CameraModel& camera,
+                                   const YuyvView& image, const DetectionParams& params) {
   const auto& bp = params.ball;
   const bool look = image.valid();
   if (!look && (static_cast<double>(c.black_share) < bp.min_black_share ||
@@ -145,6 +152,7 @@ std::optional<DetectedBall> ball_from(const MovingObjectCandidate& c, const core
   const bool cut_v = c.v0 < kEdge || c.v1 >= intrinsics.height - kEdge;
   const bool cut_u = c.u0 < kEdge || c.u1 >= intrinsics.width - kEdge;
   if (cut_u && cut_v) return std::nullopt;  // a corner: too little of it is seen
+  const bool whole = !cut_u && !cut_v;
   const double box_w = box_width(c), box_h = box_height(c);
   double u = 0.5 * (c.u0 + c.u1), v = 0.5 * (c.v0 + c.v1), radius_px = 0.25 * (box_w + box_h);
   if (cut_v) {
@@ -164,41 +172,52 @@ std::optional<DetectedBall> ball_from(const MovingObjectCandidate& c, const core
   const double expected_px = intrinsics.fx * bp.radius_mm / camera_distance(camera, *centre);
   const double ratio = radius_px / expected_px;
   if (ratio < bp.min_radius_ratio) return std::nullopt;
-  // A box too big for a ball alone may hold one beside something else,
-  // which the image shows.
-  const bool oversized = ratio > bp.max_radius_ratio;
-  if (oversized && (!look || cut_u || cut_v || ratio > bp.max_search_ratio)) return std::nullopt;
-  if (!oversized && !cut_u && !cut_v) {
-    const double aspect = box_w / box_h;
-    if (aspect < 0.6 || aspect > 1.6) return std::nullopt;
+  const double aspect = box_w / box_h;
+  const bool ball_shaped = ratio <= bp.max_radius_ratio && (!whole || (aspect >= 0.6 && aspect <= 1.6));
+  // A box too big for a ball alone, or not of its shape, may hold one
+  // beside something else, which the image shows; but not one thinner
+  // than a ball.
+  if (!ball_shaped && (!look || !whole || ratio > bp.max_search_ratio ||
+                       std::min(box_w, box_h) < 2.0 * bp.min_radius_ratio * expected_px)) {
+    return std::nullopt;
   }
   // A box of a ball's size and shape is the ball's; one that is not (or
   // reaches the boundary) holds more than the ball, and the ball's black
   // patches say where it is in it. (Not always: the patches' centre lies
   // up to a fifth of a radius off, with the pattern's turn.)
-  const bool box_fits = !c.cuts_boundary && std::abs(std::log(ratio)) <= bp.box_fit_log_ratio &&
-                        std::abs(std::log(box_w / box_h)) <= bp.box_fit_log_ratio;
-  if (!box_fits && !cut_u && !cut_v && look) {
-    const auto refined = centre_of_black_patches(image, camera, params, {u, v});
-    const auto at = refined ? ray_at_height(camera, refined->x(), refined->y(), bp.radius_mm) : std::nullopt;
-    if (at && Eigen::Vector2d(at->x(), at->y()).norm() <= bp.max_range_mm) {
-      u = refined->x();
-      v = refined->y();
+  const bool box_fits = ball_shaped && !c.cuts_boundary && std::abs(std::log(ratio)) <= bp.box_fit_log_ratio &&
+                        std::abs(std::log(aspect)) <= bp.box_fit_log_ratio;
+  bool refined = false;
+  if (!box_fits && whole && look) {
+    const auto patches = centre_of_black_patches(image, camera, params, {u, v});
+    const auto at = patches ? ray_at_height(camera, patches->x(), patches->y(), bp.radius_mm) : std::nullopt;
+    // The ball is in the candidate's region: its centre within half a
+    // radius of the box (the mean shift may walk off to what lies beside).
+    const double margin = 0.5 * expected_px;
+    const bool in_box = patches && patches->x() >= c.u0 - margin && patches->x() <= c.u1 + margin &&
+                        patches->y() >= c.v0 - margin && patches->y() <= c.v1 + margin;
+    if (at && in_box && Eigen::Vector2d(at->x(), at->y()).norm() <= bp.max_range_mm) {
+      u = patches->x();
+      v = patches->y();
       centre = at;
-    } else if (oversized) {
+      refined = true;
+    } else if (!ball_shaped) {
       return std::nullopt;
     }
   }
-  const double radius_at_centre = intrinsics.fx * bp.radius_mm / camera_distance(camera, *centre);
-  if (look && !looks_like_a_ball(image, params, {u, v}, oversized ? radius_at_centre : radius_px)) return std::nullopt;
-  DetectedBall ball;
+  // A refined ball's size is a ball's at its distance, not the box's.
+  if (refined) radius_px = intrinsics.fx * bp.radius_mm / camera_distance(camera, *centre);
+  if (look && !looks_like_a_ball(image, params, {u, v}, radius_px)) return std::nullopt;
+  BallFound found;
+  found.candidate_is_the_ball = ball_shaped;
+  DetectedBall& ball = found.ball;
   ball.valid = 1;
   ball.position = RobotPoint(centre->x(), centre->y());
   ball.pixel = {static_cast<float>(u), static_cast<float>(v)};
-  ball.radius_px = static_cast<float>(oversized ? radius_at_centre : radius_px);
+  ball.radius_px = static_cast<float>(radius_px);
   ball.score = static_cast<float>(std::clamp(1.0 - std::abs(std::log(ratio)), 0.0, 1.0));  // how well the box fits a ball
   ball.measurement = measure(ball.position, params.ball_noise, intrinsics.fx);
-  return ball;
+  return found;
 }
 
 // --- goal posts -------------------------------------------------------------
@@ -715,17 +734,17 @@ void detect_objects(const MovingObjectCandidates& candidates, const core::Camera
   // The ball: the nearest candidate that is one. There is one ball in a
   // game, but not in a hall; the nearest is seen best, and clutter beyond
   // the carpet is far.
-  std::optional<DetectedBall> nearest;
+  std::optional<BallFound> nearest;
   std::size_t ball_index = n;
   for (std::size_t i = 0; i < n; ++i) {
-    const auto ball = ball_from(candidates.candidates[i], camera, image, params);
-    if (ball && (!nearest || ball->position.norm() < nearest->position.norm())) {
-      nearest = ball;
+    const auto found = ball_from(candidates.candidates[i], camera, image, params);
+    if (found && (!nearest || found->ball.position.norm() < nearest->ball.position.norm())) {
+      nearest = found;
       ball_index = i;
     }
   }
-  out.ball = nearest ? *nearest : DetectedBall{};
-  if (ball_index < n) used[ball_index] = 1;
+  out.ball = nearest ? nearest->ball : DetectedBall{};
+  if (nearest && nearest->candidate_is_the_ball) used[ball_index] = 1;
   // Goal posts: white columns of a post's width in candidates cutting the boundary.
   if (image.valid()) {
     for (std::size_t i = 0; i < n; ++i) {

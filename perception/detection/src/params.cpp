@@ -2,6 +2,8 @@
 
 #include "slat/core/field.hpp"
 
+#include <string>
+
 namespace slat::perception::detection {
 namespace {
 
@@ -132,9 +134,16 @@ void read_ball(const ConfigNode& n, BallParams& p) {
   p.image_chroma_max = n.get<int>("image_chroma_max", p.image_chroma_max, core::in_closed(0, 127));
   p.image_white_of_bright = n.get<double>("image_white_of_bright", p.image_white_of_bright, core::in_closed(0.0, 1.0));
   p.image_black_of_bright = n.get<double>("image_black_of_bright", p.image_black_of_bright, core::in_closed(0.0, 1.0));
-  read_any(n, "min_image_white_share", p.min_image_white_share);
-  read_any(n, "min_image_black_share", p.min_image_black_share);
-  read_any(n, "max_image_field_share", p.max_image_field_share);
+  const auto share = core::in_closed(0.0, 1.0);
+  p.min_image_white_share = n.get<double>("min_image_white_share", p.min_image_white_share, share);
+  p.min_image_black_share = n.get<double>("min_image_black_share", p.min_image_black_share, share);
+  p.max_image_field_share = n.get<double>("max_image_field_share", p.max_image_field_share, share);
+  if (p.image_black_of_bright >= p.image_white_of_bright) {
+    n.fail("image_black_of_bright", "must be below image_white_of_bright (" + std::to_string(p.image_white_of_bright) + ")");
+  }
+  if (p.max_search_ratio < p.max_radius_ratio) {
+    n.fail("max_search_ratio", "must be at least max_radius_ratio (" + std::to_string(p.max_radius_ratio) + ")");
+  }
 }
 
 

@@ -73,7 +73,7 @@ struct PenaltyMarkParams {
   double min_white_share = 0.35;  // of the mark's projected box
   double max_ring_white_share = 0.06;  // of a ring out to 2.5x the size around it
   double min_ring_field_share = 0.75;  // the ring is carpet
-  double max_black_share = 0.01;  // of the ring's box, black that is not carpet: a ball's patches
+  double max_black_share = 0.01;  // of the outer box (and 3 px at least): black that is not carpet, a ball's patches
   double max_range_mm = 5000.0;
 };
 
@@ -128,16 +128,17 @@ struct BallParams {
   double radius_mm = 50.0;
   double min_radius_ratio = 0.6;  // box radius / expected radius at the distance
   double max_radius_ratio = 1.6;
-  double min_black_share = 0.08;
+  double min_black_share = 0.08;  // of the candidate's cells, without the image (with it: min_image_*)
   double min_white_share = 0.25;
   double max_range_mm = 6000.0;
   /// A box whose size and aspect are within this |log ratio| of a ball's
   /// (and that does not reach the boundary) gives the centre; any other is
   /// refined by the ball's black patches.
   double box_fit_log_ratio = 0.15;
-  /// With the image: a box up to this many times a ball's size may hold a
-  /// ball beside something else (a line, the carpet's sunlit edge); its
-  /// black patches say where.
+  /// With the image: a box up to this many times a ball's size, or not of
+  /// a ball's shape, may hold a ball beside something else (a line, the
+  /// carpet's sunlit edge); its black patches (by the colour test: a real
+  /// ball's grey patches in sunlight are not found so) say where.
   double max_search_ratio = 3.0;
   /// The ball's look in the image, in a disk of 0.9 radii around the
   /// centre (these replace the candidate's colour-table shares): little
