@@ -20,6 +20,11 @@ inline bool is_field(const YuyvView::Yuv& p, const ColorParams& c) {
   return p.u <= c.field_u_max && p.v <= c.field_v_max && p.y > 25;
 }
 
+/// Whether the disk of 0.9 radius_px around the centre (px) looks like a
+/// ball: little carpet, enough of the ball's white and of its black patches,
+/// told apart by their brightness (see BallParams). In objects.cpp.
+bool looks_like_a_ball(const YuyvView& image, const DetectionParams& params, Eigen::Vector2d centre, double radius_px);
+
 struct Box {
   int u0 = 0, v0 = 0, u1 = -1, v1 = -1;  // inclusive
   bool empty() const { return u1 < u0 || v1 < v0; }

@@ -109,8 +109,10 @@ std::optional<Eigen::Vector2d> centre_of_black_patches(const YuyvView& image, co
   return centre;
 }
 
-/// Whether the disk of 0.9 radius_px around the centre looks like a ball:
-/// little carpet, enough of the ball's white and of its black patches.
+}  // namespace
+
+namespace internal {
+
 bool looks_like_a_ball(const YuyvView& image, const DetectionParams& params, Eigen::Vector2d centre, double radius_px) {
   const auto& bp = params.ball;
   const BallDisk disk = sample_disk(image, params, centre, 0.9 * radius_px, std::max(1, static_cast<int>(radius_px / 6.0)));
@@ -123,6 +125,12 @@ bool looks_like_a_ball(const YuyvView& image, const DetectionParams& params, Eig
   return share([&](int y) { return y >= bp.image_white_of_bright * disk.bright; }) >= bp.min_image_white_share &&
          share([&](int y) { return y <= bp.image_black_of_bright * disk.bright; }) >= bp.min_image_black_share;
 }
+
+}  // namespace internal
+
+namespace {
+
+using internal::looks_like_a_ball;
 
 struct BallFound {
   DetectedBall ball;

@@ -256,6 +256,7 @@ TEST(DetectionEndToEnd, ARobotBehindABallIsNotPlacedAtTheBallsBottom) {
 /// shipped config and the real robot's camera calibration.
 struct RealView {
   int pose = 0;
+  core::CameraModel camera;
   double circle_distance_expected_mm = 0.0;  // from the motion capture
   preprocessing::PreprocessingOutput candidates;
   Detections detections;
@@ -277,6 +278,7 @@ std::vector<RealView> real_upper_views(const std::filesystem::path& dir) {
     core::bgr_to_yuyv(bgr, yuyv);
     RealView view;
     view.pose = n;
+    view.camera = camera;
     view.circle_distance_expected_mm = preprocessing::read_real_position(pose_dir / "optitrack.csv").vec().norm();
     pre.run({yuyv, bgr.cols, bgr.rows}, camera, view.candidates);
     detect(view.candidates.lines, view.candidates.objects, camera, {yuyv, bgr.cols, bgr.rows}, params, view.detections);
@@ -312,19 +314,22 @@ TEST(DetectionReal, CentreCircleWhereTheDatasetSaysItIsVisible) {
   EXPECT_EQ(found, 5);
 }
 
+/// Balls on the carpet of each real image: their centres, read off the
+/// images by hand (px, upper camera).
+const std::array<std::vector<Eigen::Vector2d>, 5> kRealBalls{{
+    {{174, 313}, {268, 259}, {501, 248}, {123, 237}},
+    {{206, 382}, {345, 382}},
+    {{349, 344}, {428, 353}, {250, 324}},
+    {{351, 239}, {433, 222}, {578, 237}, {28, 305}},
+    {{276, 369}, {275, 259}, {503, 343}, {372, 250}},
+}};
+
 TEST(DetectionReal, ABallIsFoundInEachImageAndItIsOneOfTheBallsThere) {
   // Each image has balls on the carpet, in sunlight and shade: their white
   // is warm and grey to this camera and their patches grey in sunlight, so
   // the colour table calls the ball "other" (no ball was found in any
   // image before the ball's look was tested against its own brightness).
-  // The balls' centres, read off the images by hand (px, upper camera).
-  const std::array<std::vector<Eigen::Vector2d>, 5> balls{{
-      {{174, 313}, {268, 259}, {501, 248}},
-      {{206, 382}, {345, 382}},
-      {{349, 344}, {428, 353}},
-      {{351, 239}, {433, 222}, {578, 237}, {28, 305}},
-      {{276, 369}, {275, 259}, {503, 343}, {372, 250}},
-  }};
+  const auto& balls = kRealBalls;
   const auto dir = real_dir();
   if (!dir) GTEST_SKIP() << "real NAO v6 images not found (set SLAT_REAL_DATA to nao-v6-field-poses)";
   for (const RealView& view : real_upper_views(*dir)) {
@@ -338,6 +343,26 @@ TEST(DetectionReal, ABallIsFoundInEachImageAndItIsOneOfTheBallsThere) {
     // Measured 3.5-6.9 px: the box of a ball that fits a ball's size gives the
     // centre, and a ball's shadow holds it a few px low.
     EXPECT_LE(nearest, 10.0) << "pose " << view.pose;
+  }
+}
+
+TEST(DetectionReal, NoBallIsTakenForAPenaltyMark) {
+  // A far ball's white fills a mark's flat box: in image 1 one at 2.9 m
+  // passed (its patches 2.3 % of the ring, the carpet's shadows counted as
+  // black), in image 3 one at 3.5 m whose patches are grey in sunlight.
+  const auto dir = real_dir();
+  if (!dir) GTEST_SKIP() << "real NAO v6 images not found (set SLAT_REAL_DATA to nao-v6-field-poses)";
+  for (const RealView& view : real_upper_views(*dir)) {
+    const Detections& det = view.detections;
+    for (std::uint32_t i = 0; i < det.landmark_count; ++i) {
+      if (det.landmarks[i].kind != LandmarkKind::penalty_mark) continue;
+      const auto pixel = view.camera.ground_to_pixel(det.landmarks[i].position);
+      ASSERT_TRUE(pixel) << "pose " << view.pose;
+      for (const auto& ball : kRealBalls[static_cast<std::size_t>(view.pose - 1)]) {
+        EXPECT_GT((*pixel - ball).norm(), 20.0) << "pose " << view.pose << ": a penalty mark at the ball at (" << ball.x()
+                                                << ", " << ball.y() << ") px";
+      }
+    }
   }
 }
 
