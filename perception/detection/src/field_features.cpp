@@ -86,6 +86,10 @@ bool looks_like_mark(const YuyvView& image, const core::CameraModel& camera, con
   auto black = [&](const YuyvView::Yuv& p) { return internal::is_black(p, params.color) && !field(p); };
   const double black_share = internal::share(image, *outer, 1, black);
   const bool ball_patches = black_share >= mp.max_black_share && black_share * outer_area >= 3.0;  // not a stray pixel
+  if (inside < mp.min_white_share || ball_patches || ring_share(white) > mp.max_ring_white_share ||
+      ring_share(field) < mp.min_ring_field_share) {
+    return false;
+  }
   // A ball whose patches are grey in sunlight passes the black test; its
   // look against its own brightness does not (image 3's ball at 3.5 m).
   // The white seen may be its top, projected beyond it: look a radius lower too.
@@ -95,8 +99,7 @@ bool looks_like_mark(const YuyvView& image, const core::CameraModel& camera, con
   for (const double down : {0.0, ball_px}) {
     if (internal::looks_like_a_ball(image, params, box_centre + Eigen::Vector2d(0.0, down), ball_px)) return false;
   }
-  return inside >= mp.min_white_share && !ball_patches &&
-         ring_share(white) <= mp.max_ring_white_share && ring_share(field) >= mp.min_ring_field_share;
+  return true;
 }
 
 /// Small clusters of line points that are on no line and not on the circle.
