@@ -38,6 +38,7 @@ slat_library(net_gamecontroller
 slat_library(net
   SOURCES src/config.cpp src/validate.cpp src/team_tracker.cpp src/convert.cpp src/transport.cpp
           src/dds_transport.cpp src/compact.cpp src/budget.cpp src/spl_transport.cpp
+          src/lockstep_delivery.cpp
   DEPS slat::core slat::shm slat::runtime slat::net_gamecontroller slat_net_idl)
 
 slat_executable(slat-net SOURCES src/main.cpp DEPS slat::net slat::runtime)

@@ -16,6 +16,7 @@
 #include "slat/net/config.hpp"
 #include "slat/net/dds_transport.hpp"
 #include "slat/net/gamecontroller.hpp"
+#include "slat/net/lockstep_delivery.hpp"
 #include "slat/net/spl_transport.hpp"
 #include "slat/net/team_tracker.hpp"
 #include "slat/net/udp.hpp"
@@ -26,6 +27,8 @@ using namespace slat;
 namespace {
 
 constexpr core::Nanoseconds kPollTimeout = 2 * core::kNanosPerMilli;
+/// Lockstep: how long to wait for a teammate's message before taking it for lost.
+constexpr core::Nanoseconds kDeliveryTimeout = 2 * core::kNanosPerSecond;
 
 /// The "outgoing" entry of this robot's perception board: each new version once.
 class OutgoingSource {
@@ -232,38 +235,37 @@ int main(int argc, char** argv) {
     spdlog::info("team {} player {}: domain {}, partition {}, GameController port {}", opts.team, opts.player,
                  config.domain_id, net::team_partition(opts.ns, opts.team), config.gc_port);
 
-    auto cycle = [&] {
-      const core::Nanoseconds now = ctx.now();
-      bool team_changed = false;
-      if (auto m = outgoing.next()) {
-        m->team = opts.team;
-        m->player = opts.player;
-        if (governor && governor->offer(now, m->entropy, game_budget(game)) != net::BudgetDecision::send) {
-          tracker.count_withheld();
+    // Each part returns whether the team board changed.
+    const auto send_own = [&](core::Nanoseconds now) {
+      auto m = outgoing.next();
+      if (!m) return false;
+      m->team = opts.team;
+      m->player = opts.player;
+      if (governor && governor->offer(now, m->entropy, game_budget(game)) != net::BudgetDecision::send) {
+        tracker.count_withheld();
+      } else {
+        m->sequence = ++sequence;  // numbers of messages sent: gaps are losses
+        if (transport->send(*m)) {
+          tracker.count_published(m->sequence);
+          tracker.count_wire(transport->last_message_bytes(), transport->last_measurements_dropped());
         } else {
-          m->sequence = ++sequence;  // numbers of messages sent: gaps are losses
-          if (transport->send(*m)) {
-            tracker.count_published();
-            tracker.count_wire(transport->last_message_bytes(), transport->last_measurements_dropped());
-          } else {
-            tracker.count_not_sent();
-          }
+          tracker.count_not_sent();
         }
-        last_own = *m;
-        team_changed = true;
       }
-      incoming.clear();
-      transport->receive(incoming);
+      last_own = *m;
+      return true;
+    };
+    const auto take_incoming = [&](core::Nanoseconds now) {
       for (const auto& item : incoming) {
         if (item.malformed) {
           tracker.reject(net::RejectReason::malformed);
         } else {
           tracker.accept(item.received.message, ctx.lockstep() ? now : item.received.receive_ns);
         }
-        team_changed = true;
       }
-      team_changed = tracker.check_silence(now) || team_changed;
-      if (team_changed) teammates_out.write(tracker.status(), now);
+      return !incoming.empty();
+    };
+    const auto keep_game = [&](core::Nanoseconds now) {
       if (gc.poll(opts.team, now, game)) game_out.write(game, now);
       if (gc.maybe_send_return(now, return_info(opts, last_own))) {
         ++game.returns_sent;
@@ -272,8 +274,37 @@ int main(int argc, char** argv) {
     };
 
     if (ctx.lockstep()) {
-      ctx.run_periodic(lockstep_rate_hz, runtime::Phase::net, cycle);
+      std::vector<net::TeammateBoard> mates;
+      for (int p = 1; p <= config.players; ++p) {
+        if (p != opts.player) mates.push_back({p, ctx.board(std::string(net::kBoard), opts.team, p)});
+      }
+      net::LockstepDelivery delivery(opts.team, std::move(mates), kDeliveryTimeout);
+      const auto send_step = [&] {
+        const core::Nanoseconds now = ctx.now();
+        bool team_changed = send_own(now);
+        team_changed = tracker.check_silence(now) || team_changed;
+        if (team_changed) teammates_out.write(tracker.status(), now);
+        keep_game(now);
+      };
+      const auto delivery_step = [&] {
+        const core::Nanoseconds now = ctx.now();
+        incoming.clear();
+        delivery.collect(*transport, now, incoming);
+        if (take_incoming(now)) teammates_out.write(tracker.status(), now);
+      };
+      ctx.run_lockstep_steps(lockstep_rate_hz, {{runtime::Phase::net, send_step},
+                                                {runtime::Phase::team_delivery, delivery_step}});
     } else {
+      const auto cycle = [&] {
+        const core::Nanoseconds now = ctx.now();
+        bool team_changed = send_own(now);
+        incoming.clear();
+        transport->receive(incoming);
+        team_changed = take_incoming(now) || team_changed;
+        team_changed = tracker.check_silence(now) || team_changed;
+        if (team_changed) teammates_out.write(tracker.status(), now);
+        keep_game(now);
+      };
       // Wakes at once for teammates' messages, and polls the perception
       // board (a version counter) at least every kPollTimeout.
       ctx.run_on_input(

@@ -128,6 +128,12 @@ void Context::publish() {
 void Context::run_cycle(const std::function<void()>& cycle, core::Nanoseconds start,
                         bool overrun) {
   stats_.begin(start);
+  run_guarded(cycle);
+  stats_.end(core::monotonic_ns(), overrun);
+  publish_if_due();
+}
+
+void Context::run_guarded(const std::function<void()>& cycle) {
   try {
     cycle();
   } catch (const std::exception& e) {
@@ -135,8 +141,6 @@ void Context::run_cycle(const std::function<void()>& cycle, core::Nanoseconds st
     stats_.count_error();
     spdlog::error("cycle failed: {}", e.what());
   }
-  stats_.end(core::monotonic_ns(), overrun);
-  publish_if_due();
 }
 
 void Context::run_fixed_rate(double rate_hz, const std::function<void()>& cycle) {
@@ -162,14 +166,16 @@ void Context::run_fixed_rate(double rate_hz, const std::function<void()>& cycle)
 
 void Context::run_periodic(double rate_hz, Phase phase, const std::function<void()>& cycle) {
   if (options_.lockstep) {
-    run_lockstep(rate_hz, phase, cycle);
+    run_lockstep_steps(rate_hz, {{phase, cycle}});
   } else {
     run_fixed_rate(rate_hz, cycle);
   }
 }
 
-void Context::run_lockstep(double rate_hz, Phase phase, const std::function<void()>& cycle) {
+void Context::run_lockstep_steps(double rate_hz, const std::vector<PhaseStep>& steps) {
   if (!(rate_hz > 0)) throw std::invalid_argument("loop rate must be positive");
+  if (steps.empty()) throw std::invalid_argument("lockstep needs at least one step");
+  if (!options_.lockstep) throw std::logic_error("run_lockstep_steps without --lockstep");
   if (!board_) throw std::logic_error("lockstep needs attach() to a board for its acknowledgements");
   target_rate_hz_ = rate_hz;
   const auto clock_name = board(std::string(kClockBoard), 0, 0);
@@ -178,6 +184,7 @@ void Context::run_lockstep(double rate_hz, Phase phase, const std::function<void
   const auto clock = clock_board->latest<SimClock>(kClockEntry);
   const auto period = static_cast<core::Nanoseconds>(1e9 / rate_hz);
   std::optional<core::Nanoseconds> next_cycle;
+  std::optional<std::uint64_t> cycle_tick;  // the tick whose first step ran
   std::uint64_t seen = 0;
   while (!stop_requested()) {
     if (!clock.wait_newer(seen, kInputPoll)) {
@@ -191,12 +198,20 @@ void Context::run_lockstep(double rate_hz, Phase phase, const std::function<void
     // The run is over: stay (heartbeat on) until told to stop, so that a
     // supervisor does not take the end of the run for a crash.
     if (!tick->value.running) continue;
-    if (tick->value.phase != static_cast<std::uint32_t>(phase)) continue;
+    const auto step = std::find_if(steps.begin(), steps.end(), [&](const PhaseStep& s) {
+      return static_cast<std::uint32_t>(s.phase) == tick->value.phase;
+    });
+    if (step == steps.end()) continue;
     sim_now_ = tick->value.sim_time_ns;
-    // Work once per period of sim time; acknowledge every tick of the phase.
-    if (!next_cycle || sim_now_ >= *next_cycle) {
-      run_cycle(cycle, core::monotonic_ns(), false);
-      next_cycle = next_cycle ? *next_cycle + period : sim_now_ + period;
+    if (step == steps.begin()) {
+      // Work once per period of sim time; acknowledge every tick of the phase.
+      if (!next_cycle || sim_now_ >= *next_cycle) {
+        cycle_tick = tick->value.tick;
+        run_cycle(step->step, core::monotonic_ns(), false);
+        next_cycle = next_cycle ? *next_cycle + period : sim_now_ + period;
+      }
+    } else if (cycle_tick == tick->value.tick) {
+      run_guarded(step->step);
     }
     step_writer_.write(StepAck{tick->value.tick, tick->value.phase, sim_now_}, sim_now_);
   }

@@ -55,11 +55,12 @@ std::string robot_id(int team, int player) {
 /// The board each robot process writes (net's is the team board).
 std::string board_of(const std::string& process) { return process == "net" ? "team" : process; }
 
-runtime::Phase phase_of(const std::string& kind) {
-  if (kind == "motion") return runtime::Phase::motion;
-  if (kind == "perception") return runtime::Phase::perception;
-  if (kind == "behavior") return runtime::Phase::behavior;
-  if (kind == "net") return runtime::Phase::net;
+/// The lockstep phases a robot process steps in (slat-net sends, then delivers).
+std::vector<runtime::Phase> phases_of(const std::string& kind) {
+  if (kind == "motion") return {runtime::Phase::motion};
+  if (kind == "perception") return {runtime::Phase::perception};
+  if (kind == "behavior") return {runtime::Phase::behavior};
+  if (kind == "net") return {runtime::Phase::net, runtime::Phase::team_delivery};
   throw std::invalid_argument("--expect: unknown process kind '" + kind + "'");
 }
 
@@ -226,9 +227,10 @@ class Simulation {
     s.behavior_log.open(options_.out / "behavior" / ("robot_" + id + ".jsonl"));
     stack_.push_back(std::move(s));
     for (const auto& kind : options_.expect) {
-      AckWait w{phase_of(kind), kind, std::nullopt, {}};
-      waits_.push_back(std::move(w));
-      wait_robot_.push_back(index);
+      for (const auto phase : phases_of(kind)) {
+        waits_.push_back(AckWait{phase, kind, std::nullopt, {}});
+        wait_robot_.push_back(index);
+      }
     }
   }
 
@@ -594,8 +596,8 @@ class Simulation {
 
   void run_lockstep() {
     open_ack_boards();
-    const runtime::Phase phases[] = {runtime::Phase::motion, runtime::Phase::perception,
-                                     runtime::Phase::behavior, runtime::Phase::net};
+    const runtime::Phase phases[] = {runtime::Phase::motion, runtime::Phase::perception, runtime::Phase::behavior,
+                                     runtime::Phase::net, runtime::Phase::team_delivery};
     while (!ctx_.stop_requested() && world_.time_s() + 1e-9 < duration_s_) {
       tick(static_cast<core::Nanoseconds>(tick_ + 1) * kTickNs, kTick_s);
       for (const auto phase : phases) {

@@ -47,25 +47,33 @@ int processes_in_namespace(const std::string& ns) {
 
 }  // namespace
 
-TEST(Team, LockstepRunsOfOneSeedGiveIdenticalTrajectories) {
+// Also what each robot estimated: its teammates' messages reach it at the
+// same ticks in every run (the team_delivery phase), however fast DDS is.
+TEST(Team, LockstepRunsOfOneSeedGiveIdenticalTrajectoriesAndEstimates) {
   std::string trajectories[2];
+  std::string estimates[2];
   for (int run = 0; run < 2; ++run) {
     test::ScopedNamespace ns;
     const auto out = fresh_dir("det" + std::to_string(run));
     const auto result = test::run_program(
         team_args("three-robot-localization.yaml", ns.name(), out, {"--lockstep", "--duration", "3"}));
     ASSERT_EQ(result.status, 0) << result.err;
-    for (const char* robot : {"robot_1_1", "robot_1_2", "robot_1_3"}) {
-      const auto truth = read_file(out / "truth" / (std::string(robot) + ".tum"));
-      const auto odometry = read_file(out / "odometry" / (std::string(robot) + ".tum"));
+    for (const std::string robot : {"1_1", "1_2", "1_3"}) {
+      const auto truth = read_file(out / "truth" / ("robot_" + robot + ".tum"));
+      const auto odometry = read_file(out / "odometry" / ("robot_" + robot + ".tum"));
       EXPECT_GT(std::count(truth.begin(), truth.end(), '\n'), 290) << robot;
       trajectories[run] += truth + odometry;
+      estimates[run] += read_file(out / "estimate" / ("robot_" + robot + ".tum")) +
+                        read_file(out / "estimate" / ("world_" + robot + ".jsonl"));
     }
     fs::remove_all(out);
   }
   EXPECT_EQ(trajectories[0], trajectories[1]);
   // The robots did walk: the trajectory is not the start pose repeated.
   EXPECT_NE(trajectories[0].find("-3.4"), std::string::npos);
+  // The estimates hold what teammates sent (the ball they saw, their poses).
+  EXPECT_NE(estimates[0].find("\"teammates\":[{\"player\""), std::string::npos);
+  EXPECT_TRUE(estimates[0] == estimates[1]) << "the estimates of two runs of one seed differ";
 }
 
 TEST(Team, StartsAndStopsWithNothingLeftBehind) {

@@ -83,11 +83,12 @@ struct RejectCounts {
 
 struct TeamStatus {
   static constexpr std::string_view kTypeName = "TeamStatus";
-  static constexpr std::uint32_t kSchemaVersion = 3;
+  static constexpr std::uint32_t kSchemaVersion = 4;
 
   std::array<Teammate, kMaxPlayers> teammates{};  // index: player - 1 (own slot stays empty)
   std::uint64_t received = 0;   // accepted from all teammates
   std::uint64_t published = 0;  // own messages sent
+  std::uint32_t last_published_sequence = 0;  // sequence number of the last own message sent
   std::uint64_t not_sent = 0;   // own messages the transport or the budget dropped
   std::uint64_t withheld = 0;   // of those, the keyframes the SPL budget governor held back
   std::uint64_t measurements_dropped = 0;  // own measurements that did not fit the compact message
@@ -103,7 +104,9 @@ struct TeamStatus {
   static constexpr auto fields() {
     using S = TeamStatus;
     return std::tuple{shm::field("teammates", &S::teammates),   shm::field("received", &S::received),
-                      shm::field("published", &S::published),   shm::field("not_sent", &S::not_sent),
+                      shm::field("published", &S::published),
+                      shm::field("last_published_sequence", &S::last_published_sequence),
+                      shm::field("not_sent", &S::not_sent),
                       shm::field("withheld", &S::withheld),
                       shm::field("measurements_dropped", &S::measurements_dropped),
                       shm::field("last_message_bytes", &S::last_message_bytes),

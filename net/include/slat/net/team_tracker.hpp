@@ -20,7 +20,10 @@ class TeamTracker {
   void reject(RejectReason reason) { ++status_.rejected[reason]; }
   /// Counts teammates that fell silent for longer than the deadline; true if any did now.
   bool check_silence(std::int64_t now_ns);
-  void count_published() { ++status_.published; }
+  void count_published(std::uint32_t sequence) {
+    ++status_.published;
+    status_.last_published_sequence = sequence;
+  }
   void count_not_sent() { ++status_.not_sent; }
   void count_withheld() {
     ++status_.not_sent;

@@ -21,8 +21,11 @@ inline constexpr std::string_view kClockEntry = "clock";
 inline constexpr std::string_view kStepEntry = "step";
 
 /// The order in which a tick runs. The sim's own phase (world) comes first.
-enum class Phase : std::uint32_t { world = 0, motion = 1, perception = 2, behavior = 3, net = 4 };
-inline constexpr std::uint32_t kPhaseCount = 5;
+/// slat-net steps twice: it sends in `net`, and in `team_delivery` it takes
+/// every message its teammates sent in `net` (it waits for them), so what a
+/// robot hears does not depend on how fast DDS delivered.
+enum class Phase : std::uint32_t { world = 0, motion = 1, perception = 2, behavior = 3, net = 4, team_delivery = 5 };
+inline constexpr std::uint32_t kPhaseCount = 6;
 
 struct SimClock {
   static constexpr std::string_view kTypeName = "SimClock";

@@ -20,6 +20,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -91,6 +92,16 @@ class Context {
   /// Runs `cycle` at rate_hz: on the monotonic clock, or in lockstep once per
   /// period of sim time in the given phase (acknowledging every tick).
   void run_periodic(double rate_hz, Phase phase, const std::function<void()>& cycle);
+  /// One part of a cycle in lockstep: the phase of the tick it runs in.
+  struct PhaseStep {
+    Phase phase;
+    std::function<void()> step;
+  };
+  /// Lockstep only: a cycle in parts, once per period of sim time, each part
+  /// in its phase of the same tick (the first part decides whether the tick
+  /// has a cycle; the statistics time the first part). Acknowledges every
+  /// tick of every phase.
+  void run_lockstep_steps(double rate_hz, const std::vector<PhaseStep>& steps);
   /// Runs `cycle` whenever `wait_for_input(timeout)` returns true, until
   /// stopped; the heartbeat goes on while no input comes.
   void run_on_input(const std::function<bool(core::Nanoseconds timeout)>& wait_for_input,
@@ -102,7 +113,7 @@ class Context {
 
  private:
   void run_cycle(const std::function<void()>& cycle, core::Nanoseconds start, bool overrun);
-  void run_lockstep(double rate_hz, Phase phase, const std::function<void()>& cycle);
+  void run_guarded(const std::function<void()>& cycle);
 
   std::string process_name_;
   CommonOptions options_;

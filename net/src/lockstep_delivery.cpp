@@ -1,0 +1,102 @@
+#include "slat/net/lockstep_delivery.hpp"
+
+#include <algorithm>
+#include <optional>
+#include <string>
+#include <tuple>
+
+#include <spdlog/spdlog.h>
+
+#include "slat/core/time.hpp"
+#include "slat/net/board.hpp"
+
+namespace slat::net {
+
+struct LockstepDelivery::Mate {
+  TeammateBoard where;
+  std::unique_ptr<shm::BoardReader> board;  // opened once it exists
+  std::optional<shm::EntryReader<TeamStatus>> status;
+  std::uint32_t arrived = 0;  // highest sequence number that came in
+  bool warned = false;
+
+  /// The sequence this teammate sent in the tick at now_ns; none if it sent nothing then.
+  std::optional<std::uint32_t> sent_at(std::int64_t now_ns) {
+    if (!open()) return std::nullopt;
+    const auto sample = status->read();
+    if (!sample || sample->info.stamp_ns != now_ns) return std::nullopt;
+    return sample->value.last_published_sequence;
+  }
+
+  bool open() {
+    if (board) return true;
+    try {
+      auto reader = shm::BoardReader::try_open(where.board, board_layout());
+      if (!reader) return false;
+      board = std::make_unique<shm::BoardReader>(std::move(*reader));
+      status.emplace(board->latest<TeamStatus>("teammates"));
+      return true;
+    } catch (const shm::BoardError& e) {
+      if (!warned) spdlog::warn("lockstep delivery: team board of player {}: {}", where.player, e.what());
+      warned = true;
+      return false;
+    }
+  }
+};
+
+LockstepDelivery::LockstepDelivery(std::int32_t team, std::vector<TeammateBoard> teammates, std::int64_t timeout_ns)
+    : team_(team), timeout_ns_(timeout_ns) {
+  for (auto& t : teammates) {
+    auto mate = std::make_unique<Mate>();
+    mate->where = std::move(t);
+    mates_.push_back(std::move(mate));
+  }
+}
+
+LockstepDelivery::~LockstepDelivery() = default;
+
+void LockstepDelivery::note_arrivals(const std::vector<Incoming>& items, std::size_t from) {
+  for (std::size_t i = from; i < items.size(); ++i) {
+    const auto& m = items[i].received.message;
+    if (items[i].malformed || m.team != team_) continue;
+    for (auto& mate : mates_) {
+      if (mate->where.player == m.player) mate->arrived = std::max(mate->arrived, m.sequence);
+    }
+  }
+}
+
+std::vector<std::int32_t> LockstepDelivery::missing(std::int64_t now_ns) {
+  std::vector<std::int32_t> players;
+  for (auto& mate : mates_) {
+    const auto sent = mate->sent_at(now_ns);
+    if (sent && *sent > mate->arrived) players.push_back(mate->where.player);
+  }
+  return players;
+}
+
+void LockstepDelivery::collect(TeamTransport& transport, std::int64_t now_ns, std::vector<Incoming>& out) {
+  const std::size_t first = out.size();
+  const auto deadline = core::monotonic_ns() + timeout_ns_;
+  for (;;) {
+    const std::size_t before = out.size();
+    transport.receive(out);
+    note_arrivals(out, before);
+    const auto waiting_for = missing(now_ns);
+    if (waiting_for.empty()) break;
+    const auto left = deadline - core::monotonic_ns();
+    if (left <= 0) {
+      timeouts_ += waiting_for.size();
+      spdlog::warn("lockstep delivery: {} teammate message(s) of t {:.2f} s did not arrive within {:.1f} s (first: player {})",
+                   waiting_for.size(), core::to_seconds(now_ns), core::to_seconds(timeout_ns_), waiting_for.front());
+      break;
+    }
+    transport.wait(std::min<std::int64_t>(left, 10 * core::kNanosPerMilli));
+  }
+  std::stable_sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(), [](const Incoming& a, const Incoming& b) {
+    const auto key = [](const Incoming& i) {
+      return std::tuple{i.malformed, i.received.message.team, i.received.message.player, i.received.message.sequence};
+    };
+    return key(a) < key(b);
+  });
+}
+
+}  // namespace slat::net
