@@ -1,12 +1,12 @@
 # Localization and tracking (MR-SLAT, perception/localization) and the ball
 # tracker. Every key is optional; these are the defaults. mm, rad, s.
 
-odometry:                     # noise of the odometry motion model, per step
-  translation_ratio: 0.1      # sigma of x and y per mm walked
-  rotation_ratio: 0.1         # sigma of theta per rad turned
-  rotation_per_mm: 0.0002     # sigma of theta per mm walked
-  translation_per_second_mm: 5
-  rotation_per_second_rad: 0.005
+odometry:                     # noise of the odometry motion model: variances grow with the motion, not the steps
+  translation_per_sqrt_mm: 1.4    # sigma of x and y: 1.4 sqrt(mm walked), 44 mm after 1 m
+  rotation_per_sqrt_rad: 0.045    # sigma of theta: 0.045 sqrt(rad turned), 0.08 rad after a half turn
+  rotation_per_sqrt_mm: 0.0012    # and 0.0012 sqrt(mm walked), 0.038 rad after 1 m
+  translation_per_second_mm: 5    # per sqrt(s)
+  rotation_per_second_rad: 0.005  # per sqrt(s)
 
 teammates:
   walk_sigma_mm_per_sqrt_s: 60      # random walk between their messages

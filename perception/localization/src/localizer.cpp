@@ -222,13 +222,8 @@ PolarMeasurement Localizer::polar(const RangeBearing& m) {
 }
 
 Eigen::Matrix3d Localizer::odometry_noise(const core::OdometryDelta& delta, double dt) const {
-  const auto& n = params_.odometry;
-  const double d = std::hypot(delta.x(), delta.y());
-  const double root_dt = std::sqrt(std::max(dt, 0.0));
-  const double st = n.translation_ratio * d + n.translation_per_second_mm * root_dt;
-  const double sr = n.rotation_ratio * std::abs(delta.theta()) + n.rotation_per_mm * d +
-                    n.rotation_per_second_rad * root_dt;
-  return pose_covariance(st, st, sr);
+  const auto sigma = odometry_sigma(params_.odometry, delta, dt);
+  return pose_covariance(sigma.translation_mm, sigma.translation_mm, sigma.rotation_rad);
 }
 
 // --- inputs -----------------------------------------------------------------

@@ -2,6 +2,7 @@
 
 #include "slat/core/angle.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -23,9 +24,9 @@ void probability(const ConfigNode& n, std::string_view key, double& value) {
 }
 
 void read_odometry(const ConfigNode& n, OdometryNoise& p) {
-  non_negative(n, "translation_ratio", p.translation_ratio);
-  non_negative(n, "rotation_ratio", p.rotation_ratio);
-  non_negative(n, "rotation_per_mm", p.rotation_per_mm);
+  non_negative(n, "translation_per_sqrt_mm", p.translation_per_sqrt_mm);
+  non_negative(n, "rotation_per_sqrt_rad", p.rotation_per_sqrt_rad);
+  non_negative(n, "rotation_per_sqrt_mm", p.rotation_per_sqrt_mm);
   positive(n, "translation_per_second_mm", p.translation_per_second_mm);
   positive(n, "rotation_per_second_rad", p.rotation_per_second_rad);
 }
@@ -176,6 +177,16 @@ void read_initial_poses(const ConfigNode& n, InitialPoseParams& p) {
 }
 
 }  // namespace
+
+OdometrySigma odometry_sigma(const OdometryNoise& n, const core::OdometryDelta& delta, double dt_s) {
+  const double d = std::hypot(delta.x(), delta.y());
+  const double turned = std::abs(delta.theta());
+  const double dt = std::max(dt_s, 0.0);
+  const auto square = [](double v) { return v * v; };
+  return {std::sqrt(square(n.translation_per_sqrt_mm) * d + square(n.translation_per_second_mm) * dt),
+          std::sqrt(square(n.rotation_per_sqrt_rad) * turned + square(n.rotation_per_sqrt_mm) * d +
+                    square(n.rotation_per_second_rad) * dt)};
+}
 
 LocalizationParams LocalizationParams::from_config(const ConfigNode& root) {
   LocalizationParams p;

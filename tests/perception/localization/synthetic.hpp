@@ -61,12 +61,9 @@ class SyntheticWorld {
   /// The odometry a robot reports for a true motion: noise drawn from the
   /// filter's odometry model.
   core::OdometryDelta odometry(const core::OdometryDelta& truth, double dt) {
-    const auto& n = params_.odometry;
-    const double d = std::hypot(truth.x(), truth.y());
-    const double st = n.translation_ratio * d + n.translation_per_second_mm * std::sqrt(dt);
-    const double sr = n.rotation_ratio * std::abs(truth.theta()) + n.rotation_per_mm * d +
-                      n.rotation_per_second_rad * std::sqrt(dt);
-    return {truth.x() + gauss(st), truth.y() + gauss(st), truth.theta() + gauss(sr)};
+    const auto sigma = odometry_sigma(params_.odometry, truth, dt);
+    return {truth.x() + gauss(sigma.translation_mm), truth.y() + gauss(sigma.translation_mm),
+            truth.theta() + gauss(sigma.rotation_rad)};
   }
 
   static bool in_view(const core::Point2<core::RobotFrame>& p, const ViewCone& view, double min_range = 300.0) {

@@ -205,6 +205,31 @@ TEST(Localizer, NeesWithinChiSquareBoundsOnASyntheticRun) {
   EXPECT_NEAR(stats.nis_per_dof_mean, 1.0, 0.5);
 }
 
+// A blind turn (facing a goal's net, nothing to see) predicted in many
+// frames must be as uncertain as the same turn in a few: a sigma in
+// proportion to each step made a half turn in 100 frames ten times surer
+// than in one, and the filter sure of a heading 0.11 rad off.
+TEST(Localizer, OdometryNoiseGrowsWithTheTurnNotWithTheNumberOfPredictions) {
+  const auto field = core::FieldModel::from_dimensions({});
+  const LocalizationParams params;
+  const auto heading_variance_after_half_turn = [&](int steps) {
+    Localizer localizer(params, field, 1, kOwnJersey);
+    localizer.reset({{core::RobotPose(-2000.0, 0.0, 0.0), pose_covariance(20.0, 20.0, 0.01)}}, kFrame);
+    const core::Nanoseconds total = 3 * core::kNanosPerSecond;
+    for (int i = 1; i <= steps; ++i) {
+      localizer.predict(kFrame + total * i / steps, core::OdometryDelta(0.0, 0.0, core::kPi / steps));
+    }
+    return localizer.best().ekf.robot_covariance(0)(2, 2);
+  };
+  const double few = heading_variance_after_half_turn(10);
+  const double many = heading_variance_after_half_turn(100);
+  EXPECT_NEAR(many, few, 1e-9 * few);
+  const auto& n = params.odometry;
+  const double expected = 0.01 * 0.01 + n.rotation_per_sqrt_rad * n.rotation_per_sqrt_rad * core::kPi +
+                          n.rotation_per_second_rad * n.rotation_per_second_rad * 3.0;
+  EXPECT_NEAR(many, expected, 1e-9 * expected);
+}
+
 TEST(Localizer, ConvergesFromAWrongInitialPose) {
   const core::RobotPose start(-2000.0, 800.0, -0.4);
   Walk run(5, start);

@@ -4,6 +4,7 @@
 // optional (the defaults are the shipped values); a present key is checked
 // and unknown keys are an error. mm, rad, s.
 #include "slat/core/config.hpp"
+#include "slat/core/pose2d.hpp"
 
 #include <array>
 #include <cstddef>
@@ -13,16 +14,27 @@
 namespace slat::perception::localization {
 
 /// Noise of the odometry motion model (eq. 2.2-2.3), per step, in the
-/// robot frame of the step's start:
-///   sigma_x,y = translation_ratio * |d| + translation_per_second_mm * sqrt(dt)
-///   sigma_theta = rotation_ratio * |dtheta| + rotation_per_mm * |d| + rotation_per_second_rad * sqrt(dt)
+/// robot frame of the step's start. The variances grow with the distance
+/// walked, the angle turned and the time, not with the number of steps: a
+/// sigma in proportion to each step shrinks when the same walk is predicted
+/// in more steps (a half turn in 100 frames had a tenth of one step's sigma,
+/// and the filter was sure of a heading 0.11 rad off).
+///   sigma_x,y^2   = translation_per_sqrt_mm^2 |d| + translation_per_second_mm^2 dt
+///   sigma_theta^2 = rotation_per_sqrt_rad^2 |dtheta| + rotation_per_sqrt_mm^2 |d| + rotation_per_second_rad^2 dt
 struct OdometryNoise {
-  double translation_ratio = 0.1;
-  double rotation_ratio = 0.1;
-  double rotation_per_mm = 2e-4;
-  double translation_per_second_mm = 5.0;
-  double rotation_per_second_rad = 0.005;
+  double translation_per_sqrt_mm = 1.4;    // 44 mm after 1 m
+  double rotation_per_sqrt_rad = 0.045;    // 0.08 rad after a half turn
+  double rotation_per_sqrt_mm = 0.0012;    // 0.038 rad after 1 m
+  double translation_per_second_mm = 5.0;  // per sqrt(s)
+  double rotation_per_second_rad = 0.005;  // per sqrt(s)
 };
+
+/// The odometry noise of one step of `delta` over dt_s.
+struct OdometrySigma {
+  double translation_mm = 0;  // of x and of y
+  double rotation_rad = 0;
+};
+OdometrySigma odometry_sigma(const OdometryNoise& noise, const core::OdometryDelta& delta, double dt_s);
 
 /// Noise of a range/bearing measurement at range r when the detection does
 /// not carry one (the end points of a detected line):
