@@ -150,6 +150,12 @@ int DdsTransport::matched_writers() const {
   return status.current_count;
 }
 
+std::optional<int> DdsTransport::matched_readers() const {
+  dds::PublicationMatchedStatus status;
+  impl_->writer->get_publication_matched_status(status);
+  return status.current_count;
+}
+
 std::uint64_t DdsTransport::deadlines_missed() const { return impl_->listener.deadlines_missed.load(); }
 
 }  // namespace slat::net

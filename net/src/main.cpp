@@ -246,7 +246,7 @@ int main(int argc, char** argv) {
       } else {
         m->sequence = ++sequence;  // numbers of messages sent: gaps are losses
         if (transport->send(*m)) {
-          tracker.count_published(m->sequence);
+          tracker.count_published(m->sequence, now);
           tracker.count_wire(transport->last_message_bytes(), transport->last_measurements_dropped());
         } else {
           tracker.count_not_sent();
@@ -278,9 +278,13 @@ int main(int argc, char** argv) {
       for (int p = 1; p <= config.players; ++p) {
         if (p != opts.player) mates.push_back({p, ctx.board(std::string(net::kBoard), opts.team, p)});
       }
-      net::LockstepDelivery delivery(opts.team, std::move(mates), kDeliveryTimeout);
+      net::LockstepDelivery delivery(opts.team, std::move(mates), kDeliveryTimeout, [&] {
+        ctx.publish_if_due();  // the heartbeat goes on while it waits
+        return !ctx.stop_requested();
+      });
       const auto send_step = [&] {
         const core::Nanoseconds now = ctx.now();
+        delivery.wait_until_heard(*transport);
         bool team_changed = send_own(now);
         team_changed = tracker.check_silence(now) || team_changed;
         if (team_changed) teammates_out.write(tracker.status(), now);
@@ -290,7 +294,10 @@ int main(int argc, char** argv) {
         const core::Nanoseconds now = ctx.now();
         incoming.clear();
         delivery.collect(*transport, now, incoming);
-        if (take_incoming(now)) teammates_out.write(tracker.status(), now);
+        const auto timeouts_before = tracker.status().delivery_timeouts;
+        tracker.count_delivery_timeouts(delivery.timeouts());
+        const bool timed_out = tracker.status().delivery_timeouts != timeouts_before;
+        if (take_incoming(now) || timed_out) teammates_out.write(tracker.status(), now);
       };
       ctx.run_lockstep_steps(lockstep_rate_hz, {{runtime::Phase::net, send_step},
                                                 {runtime::Phase::team_delivery, delivery_step}});

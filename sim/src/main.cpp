@@ -618,7 +618,9 @@ class Simulation {
       if (!reader) return std::nullopt;
       const auto status = reader->latest<net::TeamStatus>("teammates").read();
       if (!status) return std::nullopt;
-      return nlohmann::json{{"messages", status->value.published}, {"bytes", status->value.published_bytes}};
+      return nlohmann::json{{"messages", status->value.published},
+                            {"bytes", status->value.published_bytes},
+                            {"delivery_timeouts", status->value.delivery_timeouts}};
     } catch (const shm::BoardError& e) {
       spdlog::warn("team board of robot {}.{}: {}", team, player, e.what());
       return std::nullopt;

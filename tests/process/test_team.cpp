@@ -9,6 +9,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "slat/motion/board.hpp"
 #include "slat/net/board.hpp"
 #include "slat/net/team_measurement.hpp"
@@ -66,6 +68,12 @@ TEST(Team, LockstepRunsOfOneSeedGiveIdenticalTrajectoriesAndEstimates) {
       estimates[run] += read_file(out / "estimate" / ("robot_" + robot + ".tum")) +
                         read_file(out / "estimate" / ("world_" + robot + ".jsonl"));
     }
+    // No teammate's message was given up for lost (that would not be deterministic).
+    const auto summary = nlohmann::json::parse(read_file(out / "sim-summary.json"));
+    for (const auto& robot : summary.at("stack_robots")) {
+      EXPECT_GT(robot.at("team_sent").at("messages").get<int>(), 0) << robot.dump();
+      EXPECT_EQ(robot.at("team_sent").at("delivery_timeouts").get<int>(), 0) << robot.dump();
+    }
     fs::remove_all(out);
   }
   EXPECT_EQ(trajectories[0], trajectories[1]);
@@ -73,7 +81,12 @@ TEST(Team, LockstepRunsOfOneSeedGiveIdenticalTrajectoriesAndEstimates) {
   EXPECT_NE(trajectories[0].find("-3.4"), std::string::npos);
   // The estimates hold what teammates sent (the ball they saw, their poses).
   EXPECT_NE(estimates[0].find("\"teammates\":[{\"player\""), std::string::npos);
-  EXPECT_TRUE(estimates[0] == estimates[1]) << "the estimates of two runs of one seed differ";
+  if (estimates[0] != estimates[1]) {
+    const auto at = std::mismatch(estimates[0].begin(), estimates[0].end(), estimates[1].begin(), estimates[1].end());
+    const auto offset = static_cast<std::size_t>(at.first - estimates[0].begin());
+    ADD_FAILURE() << "the estimates of two runs of one seed differ from byte " << offset << ": "
+                  << estimates[0].substr(offset, 120) << " | " << estimates[1].substr(offset, 120);
+  }
 }
 
 TEST(Team, StartsAndStopsWithNothingLeftBehind) {

@@ -88,11 +88,13 @@ struct TeamStatus {
   std::array<Teammate, kMaxPlayers> teammates{};  // index: player - 1 (own slot stays empty)
   std::uint64_t received = 0;   // accepted from all teammates
   std::uint64_t published = 0;  // own messages sent
-  std::uint32_t last_published_sequence = 0;  // sequence number of the last own message sent
   std::uint64_t not_sent = 0;   // own messages the transport or the budget dropped
   std::uint64_t withheld = 0;   // of those, the keyframes the SPL budget governor held back
   std::uint64_t measurements_dropped = 0;  // own measurements that did not fit the compact message
   std::uint32_t last_message_bytes = 0;    // payload of the last own message on the wire
+  std::uint32_t last_published_sequence = 0;  // sequence number of the last own message sent
+  std::int64_t last_published_ns = 0;         // and when it was sent (lockstep: the sim's time)
+  std::uint64_t delivery_timeouts = 0;        // lockstep: teammates' messages given up for lost
   std::uint64_t published_bytes = 0;       // payload of all own messages sent
   RejectCounts rejected;
   double latency_mean_ms = 0;   // over all accepted messages
@@ -104,12 +106,13 @@ struct TeamStatus {
   static constexpr auto fields() {
     using S = TeamStatus;
     return std::tuple{shm::field("teammates", &S::teammates),   shm::field("received", &S::received),
-                      shm::field("published", &S::published),
-                      shm::field("last_published_sequence", &S::last_published_sequence),
-                      shm::field("not_sent", &S::not_sent),
+                      shm::field("published", &S::published),   shm::field("not_sent", &S::not_sent),
                       shm::field("withheld", &S::withheld),
                       shm::field("measurements_dropped", &S::measurements_dropped),
                       shm::field("last_message_bytes", &S::last_message_bytes),
+                      shm::field("last_published_sequence", &S::last_published_sequence),
+                      shm::field("last_published_ns", &S::last_published_ns),
+                      shm::field("delivery_timeouts", &S::delivery_timeouts),
                       shm::field("published_bytes", &S::published_bytes),
                       shm::field("rejected", &S::rejected),
                       shm::field("latency_mean_ms", &S::latency_mean_ms),

@@ -44,6 +44,7 @@ class DdsTransport final : public TeamTransport {
   std::size_t last_message_bytes() const override { return last_bytes_; }
   /// Number of writers (own included) the reader matched.
   int matched_writers() const;
+  std::optional<int> matched_readers() const override;
   std::uint64_t deadlines_missed() const;
 
  private:

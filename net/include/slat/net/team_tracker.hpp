@@ -20,10 +20,12 @@ class TeamTracker {
   void reject(RejectReason reason) { ++status_.rejected[reason]; }
   /// Counts teammates that fell silent for longer than the deadline; true if any did now.
   bool check_silence(std::int64_t now_ns);
-  void count_published(std::uint32_t sequence) {
+  void count_published(std::uint32_t sequence, std::int64_t now_ns) {
     ++status_.published;
     status_.last_published_sequence = sequence;
+    status_.last_published_ns = now_ns;
   }
+  void count_delivery_timeouts(std::uint64_t total) { status_.delivery_timeouts = total; }
   void count_not_sent() { ++status_.not_sent; }
   void count_withheld() {
     ++status_.not_sent;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "slat/net/board.hpp"
@@ -50,6 +51,9 @@ class TeamTransport {
   virtual std::size_t last_message_bytes() const = 0;
   /// Measurements of the last sent message that did not fit its encoding.
   virtual std::uint32_t last_measurements_dropped() const { return 0; }
+  /// Readers (own included) a message sent now reaches; none when the
+  /// transport cannot tell (UDP broadcast).
+  virtual std::optional<int> matched_readers() const { return std::nullopt; }
 };
 
 }  // namespace slat::net

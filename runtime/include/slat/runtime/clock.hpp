@@ -7,7 +7,10 @@
 // phase steps once and acknowledges; only then the sim publishes the next
 // phase. So each process reads exactly what earlier phases of this tick and
 // earlier ticks wrote, never a value racing with it, and a run is
-// deterministic for a seed however fast or slow the machine is.
+// deterministic for a seed however fast or slow the machine is. (slat-net
+// reads its teammates' team boards in team_delivery while they write them;
+// it reads only what they wrote in the net phase before, see
+// net/lockstep_delivery.hpp.)
 #include <cstdint>
 #include <string_view>
 #include <tuple>
