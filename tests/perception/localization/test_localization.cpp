@@ -120,6 +120,13 @@ TEST(LocalizationParams, BadValuesNameFileLineAndKey) {
   }
   EXPECT_THROW(LocalizationParams::from_config(core::ConfigNode::parse("tracks:\n  max_track: 3\n", "loc.yaml")),
                core::ConfigError);
+  // The per-step sigmas of before are gone: an old config says so, it is not read with other units.
+  EXPECT_THROW(LocalizationParams::from_config(
+                   core::ConfigNode::parse("odometry:\n  translation_ratio: 0.1\n", "loc.yaml")),
+               core::ConfigError);
+  EXPECT_THROW(LocalizationParams::from_config(
+                   core::ConfigNode::parse("odometry:\n  rotation_per_sqrt_rad: -0.1\n", "loc.yaml")),
+               core::ConfigError);
   EXPECT_THROW(LocalizationParams::from_config(
                    core::ConfigNode::parse("initial_poses:\n  kickoff: [[1, 2]]\n", "loc.yaml")),
                core::ConfigError);

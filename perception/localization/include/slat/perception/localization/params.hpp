@@ -18,7 +18,9 @@ namespace slat::perception::localization {
 /// walked, the angle turned and the time, not with the number of steps: a
 /// sigma in proportion to each step shrinks when the same walk is predicted
 /// in more steps (a half turn in 100 frames had a tenth of one step's sigma,
-/// and the filter was sure of a heading 0.11 rad off).
+/// and the filter was sure of a heading 0.11 rad off). The thesis's model
+/// (eq. 2.2-2.3) gives the noise per step only; this is its form that holds
+/// at any prediction rate.
 ///   sigma_x,y^2   = translation_per_sqrt_mm^2 |d| + translation_per_second_mm^2 dt
 ///   sigma_theta^2 = rotation_per_sqrt_rad^2 |dtheta| + rotation_per_sqrt_mm^2 |d| + rotation_per_second_rad^2 dt
 struct OdometryNoise {
