@@ -102,6 +102,7 @@ ball:
   min_image_white_share: 0.12
   min_image_black_share: 0.06
   max_image_field_share: 0.45
+  min_carpet_below_share: 0.2  # of the band just below the ball (the ground in front of it): it lies on the carpet
 
 # sigma_range = range_base_mm + range_per_mm2 * r^2; sigma_bearing = bearing_base_rad + pixel_sigma_px / fx
 line_noise:     {range_base_mm: 40, range_per_mm2: 8.0e-6, bearing_base_rad: 0.02, pixel_sigma_px: 2.0}

@@ -109,6 +109,25 @@ std::optional<Eigen::Vector2d> centre_of_black_patches(const YuyvView& image, co
   return centre;
 }
 
+/// A ball lies on the carpet, and the ground in front of it (the band just
+/// below its disk in the image) is carpet, a line at most in part. True when
+/// the band is off the image: nothing to tell.
+bool lies_on_the_carpet(const YuyvView& image, const DetectionParams& params, Eigen::Vector2d centre,
+                        double radius_px) {
+  const int v0 = static_cast<int>(std::lround(centre.y() + 1.15 * radius_px));
+  const int v1 = std::max(v0 + 1, static_cast<int>(std::lround(centre.y() + 1.6 * radius_px)));
+  const int u0 = static_cast<int>(std::lround(centre.x() - 0.7 * radius_px));
+  const int u1 = static_cast<int>(std::lround(centre.x() + 0.7 * radius_px));
+  int carpet = 0, total = 0;
+  for (int v = std::max(v0, 0); v <= std::min(v1, image.height - 1); ++v) {
+    for (int u = std::max(u0, 0); u <= std::min(u1, image.width - 1); ++u) {
+      ++total;
+      carpet += internal::is_field(image.at(u, v), params.color) ? 1 : 0;
+    }
+  }
+  return total < 4 || carpet >= params.ball.min_carpet_below_share * total;
+}
+
 }  // namespace
 
 namespace internal {
@@ -215,7 +234,9 @@ std::optional<BallFound> ball_from(const MovingObjectCandidate& c, const core::C
   }
   // A refined ball's size is a ball's at its distance, not the box's.
   if (refined) radius_px = intrinsics.fx * bp.radius_mm / camera_distance(camera, *centre);
-  if (look && !looks_like_a_ball(image, params, {u, v}, radius_px)) return std::nullopt;
+  if (look && (!looks_like_a_ball(image, params, {u, v}, radius_px) || !lies_on_the_carpet(image, params, {u, v}, radius_px))) {
+    return std::nullopt;
+  }
   BallFound found;
   found.candidate_is_the_ball = ball_shaped;
   DetectedBall& ball = found.ball;

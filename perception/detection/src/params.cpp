@@ -138,6 +138,7 @@ void read_ball(const ConfigNode& n, BallParams& p) {
   p.min_image_white_share = n.get<double>("min_image_white_share", p.min_image_white_share, share);
   p.min_image_black_share = n.get<double>("min_image_black_share", p.min_image_black_share, share);
   p.max_image_field_share = n.get<double>("max_image_field_share", p.max_image_field_share, share);
+  p.min_carpet_below_share = n.get<double>("min_carpet_below_share", p.min_carpet_below_share, share);
   if (p.image_black_of_bright >= p.image_white_of_bright) {
     n.fail("image_black_of_bright", "must be below image_white_of_bright (" + std::to_string(p.image_white_of_bright) + ")");
   }

@@ -155,6 +155,10 @@ struct BallParams {
   double min_image_white_share = 0.12;  // of the disk's pixels
   double min_image_black_share = 0.06;
   double max_image_field_share = 0.45;
+  /// A ball lies on the carpet: of the band just below it (the ground in
+  /// front of it), at least this share is carpet. A robot's dark shorts in
+  /// front of a goal's white net have its white legs below them.
+  double min_carpet_below_share = 0.2;
 };
 
 struct DetectionParams {
