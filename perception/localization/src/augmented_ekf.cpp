@@ -54,6 +54,14 @@ void insert_zero_block(Eigen::VectorXd& x, Eigen::MatrixXd& P, int at, int rows)
   P = std::move(nP);
 }
 
+/// P -= A B^T (A, B: n x m, m small), one pass over P: Eigen's general
+/// product costs more than the update itself at these sizes.
+template <int M>
+void subtract_outer_product(Eigen::MatrixXd& P, const Eigen::Matrix<double, Eigen::Dynamic, M>& A,
+                            const Eigen::Matrix<double, Eigen::Dynamic, M>& B) {
+  for (Eigen::Index j = 0; j < P.cols(); ++j) P.col(j).noalias() -= A * B.row(j).transpose();
+}
+
 void erase_block(Eigen::VectorXd& x, Eigen::MatrixXd& P, int at, int rows) {
   const int n = static_cast<int>(x.size());
   const int tail = n - at - rows;
@@ -74,17 +82,71 @@ AugmentedEkf::AugmentedEkf(const core::RobotPose& own, const Eigen::Matrix3d& co
   add_robot(own, covariance);
 }
 
-core::RobotPose AugmentedEkf::robot_pose(int robot) const {
-  const int i = robot_index(robot);
-  return {x_[i], x_[i + 1], x_[i + 2]};
+const Eigen::VectorXd& AugmentedEkf::state() const {
+  apply_pending();
+  return x_;
 }
 
-Eigen::Matrix3d AugmentedEkf::robot_covariance(int robot) const {
-  const int i = robot_index(robot);
-  return P_.block<3, 3>(i, i);
+const Eigen::MatrixXd& AugmentedEkf::covariance() const {
+  apply_pending();
+  return P_;
+}
+
+Eigen::VectorXd& AugmentedEkf::mutable_state() {
+  apply_pending();
+  return x_;
+}
+
+Eigen::MatrixXd& AugmentedEkf::mutable_covariance() {
+  apply_pending();
+  return P_;
+}
+
+Eigen::Vector3d AugmentedEkf::pose_now(int o) const {
+  if (pending_.index == o) return pending_.x;
+  apply_pending();
+  return x_.segment<3>(o);
+}
+
+Eigen::Matrix3d AugmentedEkf::pose_covariance_now(int o) const {
+  if (pending_.index == o) return pending_.P;
+  apply_pending();
+  return P_.block<3, 3>(o, o);
+}
+
+core::RobotPose AugmentedEkf::robot_pose(int robot) const {
+  const Eigen::Vector3d p = pose_now(robot_index(robot));
+  return {p[0], p[1], p[2]};
+}
+
+Eigen::Matrix3d AugmentedEkf::robot_covariance(int robot) const { return pose_covariance_now(robot_index(robot)); }
+
+Eigen::Vector4d AugmentedEkf::object_state(int object) const {
+  apply_pending();
+  return x_.segment<4>(object_index(object));
+}
+
+Eigen::Matrix4d AugmentedEkf::object_covariance(int object) const {
+  apply_pending();
+  return P_.block<4, 4>(object_index(object), object_index(object));
+}
+
+void AugmentedEkf::apply_pending() const {
+  if (pending_.index < 0) return;
+  const int s = pending_.index;
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> C = P_.middleCols<3>(s);
+  x_.noalias() += C * pending_.g;
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> CM = C * pending_.M;
+  subtract_outer_product<3>(P_, CM, C);
+  // The block itself as the run computed it (equal up to rounding).
+  x_.segment<3>(s) = pending_.x;
+  P_.block<3, 3>(s, s) = pending_.P;
+  pending_.index = -1;
+  normalize_angles();
 }
 
 int AugmentedEkf::add_robot(const core::RobotPose& pose, const Eigen::Matrix3d& covariance) {
+  apply_pending();
   const int at = kRobotDim * robots_;
   insert_zero_block(x_, P_, at, kRobotDim);
   x_.segment<3>(at) << pose.x(), pose.y(), pose.theta();
@@ -93,6 +155,7 @@ int AugmentedEkf::add_robot(const core::RobotPose& pose, const Eigen::Matrix3d& 
 }
 
 void AugmentedEkf::reset_robot(int robot, const core::RobotPose& pose, const Eigen::Matrix3d& covariance) {
+  apply_pending();
   const int i = robot_index(robot);
   x_.segment<3>(i) << pose.x(), pose.y(), pose.theta();
   P_.middleRows(i, 3).setZero();
@@ -101,6 +164,7 @@ void AugmentedEkf::reset_robot(int robot, const core::RobotPose& pose, const Eig
 }
 
 int AugmentedEkf::add_object(int observer, const PolarMeasurement& m, double velocity_variance) {
+  apply_pending();
   const int o = robot_index(observer);
   const double theta = x_[o + 2];
   const Eigen::Vector2d local = polar_to_point(m.z);
@@ -125,16 +189,19 @@ int AugmentedEkf::add_object(int observer, const PolarMeasurement& m, double vel
 }
 
 void AugmentedEkf::remove_robot(int robot) {
+  apply_pending();
   erase_block(x_, P_, robot_index(robot), kRobotDim);
   --robots_;
 }
 
 void AugmentedEkf::remove_object(int object) {
+  apply_pending();
   erase_block(x_, P_, object_index(object), kObjectDim);
   --objects_;
 }
 
 void AugmentedEkf::predict_odometry(int robot, const core::OdometryDelta& delta, const Eigen::Matrix3d& Q) {
+  apply_pending();
   const int i = robot_index(robot);
   const double theta = x_[i + 2];
   const double c = std::cos(theta);
@@ -159,6 +226,7 @@ void AugmentedEkf::predict_odometry(int robot, const core::OdometryDelta& delta,
 }
 
 void AugmentedEkf::add_robot_noise(int robot, const Eigen::Matrix3d& Q) {
+  apply_pending();
   const int i = robot_index(robot);
   P_.block<3, 3>(i, i) += Q;
 }
@@ -167,6 +235,7 @@ void AugmentedEkf::predict_object(int object, double dt, double accel_sigma) {
   // Constant velocity with white acceleration: F is the identity but for
   // position += dt velocity, so the cross terms with the rest of the state
   // take two row and two column updates, and the block gets Q on top.
+  apply_pending();
   const int i = object_index(object);
   x_[i] += dt * x_[i + 2];
   x_[i + 1] += dt * x_[i + 3];
@@ -183,17 +252,45 @@ void AugmentedEkf::predict_object(int object, double dt, double accel_sigma) {
   }
 }
 
-template <int M>
-Innovation AugmentedEkf::update(const std::array<int, 7>& idx, int k, const Eigen::Matrix<double, M, 7>& H,
-                                const Eigen::Matrix<double, M, 1>& y, const Eigen::Matrix<double, M, M>& R,
-                                bool apply) {
-  // S needs only the k x k block of P over the touched indices (gating asks
-  // for nothing more); P H^T (n x M) only when the update is applied.
-  Eigen::Matrix<double, 7, 7> P_sub = Eigen::Matrix<double, 7, 7>::Zero();
-  for (int a = 0; a < k; ++a) {
-    for (int b = 0; b < k; ++b) P_sub(a, b) = P_(idx[static_cast<std::size_t>(a)], idx[static_cast<std::size_t>(b)]);
+Innovation AugmentedEkf::pose_and_point_update(const std::array<int, 5>& idx, const Eigen::Matrix<double, 2, 5>& H,
+                                               const Eigen::Vector2d& y, const Eigen::Matrix2d& R, bool apply) {
+  // S needs only the 5 x 5 block of P over the touched indices (gating asks
+  // for nothing more); P H^T (n x 2) only when the update is applied.
+  apply_pending();
+  Eigen::Matrix<double, 5, 5> P_sub;
+  for (std::size_t a = 0; a < 5; ++a) {
+    for (std::size_t b = 0; b < 5; ++b) P_sub(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = P_(idx[a], idx[b]);
   }
-  const Eigen::Matrix<double, M, M> S = H * P_sub * H.transpose() + R;
+  const Eigen::Matrix2d S = H * P_sub * H.transpose() + R;
+  const Eigen::LLT<Eigen::Matrix2d> llt(S);
+  Innovation out;
+  out.dof = 2;
+  if (llt.info() != Eigen::Success) {
+    out.nis = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  const Eigen::Vector2d Sinv_y = llt.solve(y);
+  out.nis = y.dot(Sinv_y);
+  out.log_det_ratio = std::log(S.determinant() / R.determinant());
+  if (apply) {
+    const int n = dim();
+    Eigen::Matrix<double, Eigen::Dynamic, 2> PHt = Eigen::Matrix<double, Eigen::Dynamic, 2>::Zero(n, 2);
+    for (std::size_t c = 0; c < 5; ++c) PHt.noalias() += P_.col(idx[c]) * H.col(static_cast<Eigen::Index>(c)).transpose();
+    // K = P H^T S^-1; P -= K (P H^T)^T.
+    const Eigen::Matrix<double, Eigen::Dynamic, 2> K = PHt * llt.solve(Eigen::Matrix2d::Identity());
+    x_.noalias() += K * y;
+    subtract_outer_product<2>(P_, K, PHt);
+    normalize_angles();
+  }
+  return out;
+}
+
+template <int M>
+Innovation AugmentedEkf::pose_update(int o, const Eigen::Matrix<double, M, 3>& H, const Eigen::Matrix<double, M, 1>& y,
+                                     const Eigen::Matrix<double, M, M>& R, bool apply) {
+  if (pending_.index >= 0 && pending_.index != o) apply_pending();
+  const Eigen::Matrix3d P = pose_covariance_now(o);
+  const Eigen::Matrix<double, M, M> S = H * P * H.transpose() + R;
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
   Innovation out;
   out.dof = M;
@@ -204,18 +301,25 @@ Innovation AugmentedEkf::update(const std::array<int, 7>& idx, int k, const Eige
   const Eigen::Matrix<double, M, 1> Sinv_y = llt.solve(y);
   out.nis = y.dot(Sinv_y);
   out.log_det_ratio = std::log(S.determinant() / R.determinant());
-  if (apply) {
-    const int n = dim();
-    Eigen::Matrix<double, Eigen::Dynamic, M> PHt = Eigen::Matrix<double, Eigen::Dynamic, M>::Zero(n, M);
-    for (int c = 0; c < k; ++c) PHt.noalias() += P_.col(idx[static_cast<std::size_t>(c)]) * H.col(c).transpose();
-    // K = P H^T S^-1; P -= K (P H^T)^T as M rank-1 outer products (M <= 2:
-    // a general matrix product would cost more than the update itself).
-    const Eigen::Matrix<double, M, M> S_inv = llt.solve(Eigen::Matrix<double, M, M>::Identity());
-    const Eigen::Matrix<double, Eigen::Dynamic, M> K = PHt * S_inv;
-    x_.noalias() += K * y;
-    for (int a = 0; a < M; ++a) P_.noalias() -= K.col(a) * PHt.col(a).transpose();
-    normalize_angles();
+  if (!apply) return out;
+  if (pending_.index < 0) {
+    pending_.index = o;
+    pending_.x = x_.segment<3>(o);
+    pending_.P = P;
+    pending_.B.setIdentity();
+    pending_.M.setZero();
+    pending_.g.setZero();
   }
+  // The sequential update on the block (K = P H^T S^-1), and what it does to
+  // the rest of the state through C = P[:, block] (see PendingPoseUpdates).
+  const Eigen::Matrix3d A = H.transpose() * llt.solve(H);  // H^T S^-1 H
+  const Eigen::Vector3d Ht_Sinv_y = H.transpose() * Sinv_y;
+  pending_.g.noalias() += pending_.B * Ht_Sinv_y;
+  pending_.M.noalias() += pending_.B * A * pending_.B.transpose();
+  pending_.B = (pending_.B * (Eigen::Matrix3d::Identity() - A * P)).eval();
+  pending_.x.noalias() += P * Ht_Sinv_y;
+  pending_.x[2] = core::normalize_angle(pending_.x[2]);
+  pending_.P.noalias() -= P * A * P;
   return out;
 }
 
@@ -223,65 +327,58 @@ std::optional<Innovation> AugmentedEkf::range_bearing(int observer, int target_i
                                                       const Eigen::Vector2d& map_point,
                                                       const PolarMeasurement& m, bool apply) {
   const int o = robot_index(observer);
-  const Eigen::Vector2d target = target_index >= 0 ? Eigen::Vector2d(x_.segment<2>(target_index)) : map_point;
-  const double dx = target.x() - x_[o];
-  const double dy = target.y() - x_[o + 1];
+  if (target_index == o) return std::nullopt;
+  const bool map = target_index < 0;
+  const Eigen::Vector3d pose = pose_now(o);
+  const Eigen::Vector2d target = map ? map_point : Eigen::Vector2d(state().segment<2>(target_index));
+  const double dx = target.x() - pose[0];
+  const double dy = target.y() - pose[1];
   const double q = dx * dx + dy * dy;
   const double r = std::sqrt(q);
-  if (r < 1.0 || target_index == o) return std::nullopt;
+  if (r < 1.0) return std::nullopt;
   Eigen::Vector2d y;
-  y << m.z[0] - r, core::angle_difference(m.z[1], std::atan2(dy, dx) - x_[o + 2]);
-  Eigen::Matrix<double, 2, 7> H = Eigen::Matrix<double, 2, 7>::Zero();
-  H.row(0).head<3>() << -dx / r, -dy / r, 0.0;
-  H.row(1).head<3>() << dy / q, -dx / q, -1.0;
-  std::array<int, 7> idx{o, o + 1, o + 2, 0, 0, 0, 0};
-  int k = 3;
-  if (target_index >= 0) {
-    H.row(0).segment<2>(3) << dx / r, dy / r;
-    H.row(1).segment<2>(3) << -dy / q, dx / q;
-    idx[3] = target_index;
-    idx[4] = target_index + 1;
-    k = 5;
-  }
-  return update<2>(idx, k, H, y, m.R, apply);
+  y << m.z[0] - r, core::angle_difference(m.z[1], std::atan2(dy, dx) - pose[2]);
+  Eigen::Matrix<double, 2, 5> H;
+  H.row(0) << -dx / r, -dy / r, 0.0, dx / r, dy / r;
+  H.row(1) << dy / q, -dx / q, -1.0, -dy / q, dx / q;
+  if (map) return pose_update<2>(o, H.leftCols<3>(), y, m.R, apply);
+  return pose_and_point_update({o, o + 1, o + 2, target_index, target_index + 1}, H, y, m.R, apply);
 }
 
 Innovation AugmentedEkf::points_on_line(int observer, const PolarMeasurement* points, int count,
                                         const Eigen::Vector2d& line_point, const Eigen::Vector2d& normal,
                                         bool apply) {
   const int o = robot_index(observer);
-  const double theta = x_[o + 2];
+  const Eigen::Vector3d pose = pose_now(o);
+  const double theta = pose[2];
   const Eigen::Matrix2d rot = rotation(theta);
-  const std::array<int, 7> idx{o, o + 1, o + 2, 0, 0, 0, 0};
-  auto row = [&](const PolarMeasurement& m, double& residual, Eigen::Matrix<double, 1, 7>& H, double& var) {
+  auto row = [&](const PolarMeasurement& m, double& residual, auto H, double& var) {
     const Eigen::Vector2d local = polar_to_point(m.z);
-    const Eigen::Vector2d p = x_.segment<2>(o) + rot * local;
+    const Eigen::Vector2d p = pose.head<2>() + rot * local;
     residual = -normal.dot(p - line_point);
-    H.setZero();
-    H.head<3>() << normal.x(), normal.y(), normal.dot(rotation_derivative_times(theta, local));
+    H << normal.x(), normal.y(), normal.dot(rotation_derivative_times(theta, local));
     const Eigen::RowVector2d g = normal.transpose() * rot * polar_to_point_jacobian(m.z);
     var = g * m.R * g.transpose();
   };
   if (count == 1) {
     Eigen::Matrix<double, 1, 1> y, R;
-    Eigen::Matrix<double, 1, 7> H;
-    row(points[0], y(0), H, R(0));
-    return update<1>(idx, 3, H, y, R, apply);
+    Eigen::Matrix<double, 1, 3> H;
+    row(points[0], y(0), H.row(0), R(0));
+    return pose_update<1>(o, H, y, R, apply);
   }
   Eigen::Matrix<double, 2, 1> y;
   Eigen::Matrix<double, 2, 2> R = Eigen::Matrix2d::Zero();
-  Eigen::Matrix<double, 2, 7> H;
-  for (int i = 0; i < 2; ++i) {
-    Eigen::Matrix<double, 1, 7> h;
-    row(points[i], y(i), h, R(i, i));
-    H.row(i) = h;
-  }
-  return update<2>(idx, 3, H, y, R, apply);
+  Eigen::Matrix<double, 2, 3> H;
+  for (int i = 0; i < 2; ++i) row(points[i], y(i), H.row(i), R(i, i));
+  return pose_update<2>(o, H, y, R, apply);
 }
 
-void AugmentedEkf::symmetrize() { P_ = (0.5 * (P_ + P_.transpose())).eval(); }
+void AugmentedEkf::symmetrize() {
+  apply_pending();
+  P_ = (0.5 * (P_ + P_.transpose())).eval();
+}
 
-void AugmentedEkf::normalize_angles() {
+void AugmentedEkf::normalize_angles() const {
   for (int r = 0; r < robots_; ++r) x_[robot_index(r) + 2] = core::normalize_angle(x_[robot_index(r) + 2]);
 }
 

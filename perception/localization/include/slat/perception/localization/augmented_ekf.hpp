@@ -7,6 +7,13 @@
 // Every measurement touches at most two blocks (observer and target), so the
 // updates work on the few columns of P involved (O(n) for P H^T, O(n^2) for
 // the rank-m downdate) instead of forming a dense Jacobian.
+//
+// A keyframe's map measurements (landmarks, lines) touch only the observer's
+// pose, and most of a keyframe is map measurements. A run of them is applied
+// to that pose's 3x3 block alone, and to the rest of the state in one rank-3
+// pass when anything else reads or changes the filter: the same sequential
+// EKF, linearised at the same points, at O(1) per measurement instead of
+// O(n^2). The accessors hide this (they apply what is pending first).
 #include "slat/core/pose2d.hpp"
 
 #include <Eigen/Core>
@@ -53,17 +60,15 @@ class AugmentedEkf {
   int robot_index(int robot) const { return kRobotDim * robot; }
   int object_index(int object) const { return kRobotDim * robots_ + kObjectDim * object; }
 
-  const Eigen::VectorXd& state() const { return x_; }
-  const Eigen::MatrixXd& covariance() const { return P_; }
-  Eigen::VectorXd& mutable_state() { return x_; }
-  Eigen::MatrixXd& mutable_covariance() { return P_; }
+  const Eigen::VectorXd& state() const;
+  const Eigen::MatrixXd& covariance() const;
+  Eigen::VectorXd& mutable_state();
+  Eigen::MatrixXd& mutable_covariance();
 
   core::RobotPose robot_pose(int robot) const;
   Eigen::Matrix3d robot_covariance(int robot) const;
-  Eigen::Vector4d object_state(int object) const { return x_.segment<4>(object_index(object)); }
-  Eigen::Matrix4d object_covariance(int object) const {
-    return P_.block<4, 4>(object_index(object), object_index(object));
-  }
+  Eigen::Vector4d object_state(int object) const;
+  Eigen::Matrix4d object_covariance(int object) const;
 
   /// Appends a robot (uncorrelated with the rest); returns its index.
   int add_robot(const core::RobotPose& pose, const Eigen::Matrix3d& covariance);
@@ -104,14 +109,38 @@ class AugmentedEkf {
   void symmetrize();
 
  private:
-  /// The general sparse update: H is m x k over the state indices idx.
+  /// A range and bearing between the observer's pose and a point of the
+  /// state: H is 2 x 5 over the state indices idx.
+  Innovation pose_and_point_update(const std::array<int, 5>& idx, const Eigen::Matrix<double, 2, 5>& H,
+                                   const Eigen::Vector2d& y, const Eigen::Matrix2d& R, bool apply);
+  /// A map measurement: H (m x 3) over robot block o's pose alone.
   template <int M>
-  Innovation update(const std::array<int, 7>& idx, int k, const Eigen::Matrix<double, M, 7>& H,
-                    const Eigen::Matrix<double, M, 1>& y, const Eigen::Matrix<double, M, M>& R, bool apply);
-  void normalize_angles();
+  Innovation pose_update(int o, const Eigen::Matrix<double, M, 3>& H, const Eigen::Matrix<double, M, 1>& y,
+                         const Eigen::Matrix<double, M, M>& R, bool apply);
+  /// Robot block o's pose and covariance as they are now (pending included).
+  Eigen::Vector3d pose_now(int o) const;
+  Eigen::Matrix3d pose_covariance_now(int o) const;
+  /// Applies the pending map measurements to the whole state.
+  void apply_pending() const;
+  void normalize_angles() const;
 
-  Eigen::VectorXd x_;
-  Eigen::MatrixXd P_;
+  /// Map measurements applied so far to one robot block only. With C the
+  /// block's columns of P when the run began (P_ and x_ are still as then):
+  /// P = P_ - C M C^T, x = x_ + C g, P[:, block] = C B.
+  struct PendingPoseUpdates {
+    int index = -1;  ///< the robot block's first index; -1: nothing pending
+    Eigen::Vector3d x;
+    Eigen::Matrix3d P;
+    Eigen::Matrix3d B;
+    Eigen::Matrix3d M;
+    Eigen::Vector3d g;
+  };
+
+  // mutable: a const read applies what is pending; the filter it describes
+  // does not change.
+  mutable Eigen::VectorXd x_;
+  mutable Eigen::MatrixXd P_;
+  mutable PendingPoseUpdates pending_;
   int robots_ = 0;
   int objects_ = 0;
 };

@@ -1,0 +1,154 @@
+// The augmented EKF's updates against the textbook EKF: a dense 2 x n
+// Jacobian, K = P H^T S^-1, x += K y, P = (I - K H) P. A run of map
+// measurements is applied to the observer's block first and to the rest of
+// the state later (augmented_ekf.hpp); that must not change the filter.
+#include "slat/core/angle.hpp"
+#include "slat/perception/localization/augmented_ekf.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+
+#include <cmath>
+#include <vector>
+
+namespace slat::perception::localization {
+namespace {
+
+PolarMeasurement polar(double range_mm, double bearing_rad) {
+  PolarMeasurement m;
+  m.z << range_mm, bearing_rad;
+  m.R = Eigen::Vector2d(400.0 + 1e-4 * range_mm * range_mm, 2e-3).asDiagonal();
+  return m;
+}
+
+/// Own robot, two teammates and two objects, correlated by the robots'
+/// sightings of each other and of the objects.
+AugmentedEkf correlated_filter() {
+  AugmentedEkf ekf({-1500.0, 200.0, 0.3}, Eigen::Vector3d(6e4, 4e4, 0.02).asDiagonal());
+  ekf.add_robot({-500.0, 1500.0, -1.0}, Eigen::Vector3d(3e4, 5e4, 0.05).asDiagonal());
+  ekf.add_robot({1000.0, -800.0, 2.5}, Eigen::Vector3d(8e4, 2e4, 0.01).asDiagonal());
+  ekf.add_object(0, polar(1800.0, 0.2), 1e5);
+  ekf.add_object(1, polar(2200.0, -0.6), 1e5);
+  ekf.range_bearing(0, ekf.robot_index(1), Eigen::Vector2d::Zero(), polar(1700.0, 0.65), true);
+  ekf.range_bearing(2, ekf.robot_index(0), Eigen::Vector2d::Zero(), polar(2700.0, 0.6), true);
+  ekf.range_bearing(1, ekf.object_index(0), Eigen::Vector2d::Zero(), polar(1900.0, -0.9), true);
+  ekf.predict_object(0, 0.1, 500.0);
+  return ekf;
+}
+
+/// The textbook update of a range and bearing from robot 0 to a map point.
+void dense_map_update(Eigen::VectorXd& x, Eigen::MatrixXd& P, const Eigen::Vector2d& point,
+                      const PolarMeasurement& m) {
+  const double dx = point.x() - x[0];
+  const double dy = point.y() - x[1];
+  const double q = dx * dx + dy * dy;
+  const double r = std::sqrt(q);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, x.size());
+  H.row(0).head<3>() << -dx / r, -dy / r, 0.0;
+  H.row(1).head<3>() << dy / q, -dx / q, -1.0;
+  const Eigen::Vector2d y(m.z[0] - r, core::angle_difference(m.z[1], std::atan2(dy, dx) - x[2]));
+  const Eigen::Matrix2d S = H * P * H.transpose() + m.R;
+  const Eigen::MatrixXd K = P * H.transpose() * S.inverse();
+  x += K * y;
+  P = ((Eigen::MatrixXd::Identity(x.size(), x.size()) - K * H) * P).eval();
+}
+
+struct MapSighting {
+  Eigen::Vector2d point;
+  PolarMeasurement m;
+};
+
+/// Landmarks seen from robot 0, each a little off what its estimate predicts.
+std::vector<MapSighting> sightings(const AugmentedEkf& ekf) {
+  const core::RobotPose own = ekf.robot_pose(0);
+  std::vector<MapSighting> out;
+  const std::vector<Eigen::Vector2d> points{{0.0, 0.0}, {-3000.0, 1100.0}, {-4500.0, -3000.0}, {-2400.0, -700.0}};
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d d = points[i] - own.translation();
+    const double bearing = core::angle_difference(std::atan2(d.y(), d.x()), own.theta());
+    out.push_back({points[i], polar(d.norm() + 60.0 * (i % 2 == 0 ? 1.0 : -1.0), bearing + 0.03)});
+  }
+  return out;
+}
+
+void expect_near(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double relative) {
+  ASSERT_EQ(a.rows(), b.rows());
+  ASSERT_EQ(a.cols(), b.cols());
+  EXPECT_LE((a - b).norm(), relative * b.norm()) << "got\n" << a << "\nexpected\n" << b;
+}
+
+TEST(AugmentedEkf, ARunOfMapMeasurementsIsTheTextbookSequentialUpdate) {
+  AugmentedEkf ekf = correlated_filter();
+  Eigen::VectorXd x = ekf.state();
+  Eigen::MatrixXd P = ekf.covariance();
+  for (const MapSighting& s : sightings(ekf)) {
+    const auto gated = ekf.range_bearing(0, -1, s.point, s.m, false);
+    ASSERT_TRUE(gated);
+    EXPECT_TRUE(std::isfinite(gated->nis));
+    ekf.range_bearing(0, -1, s.point, s.m, true);
+    dense_map_update(x, P, s.point, s.m);
+    // The observer's pose reads as updated while the rest waits.
+    const core::RobotPose own = ekf.robot_pose(0);
+    EXPECT_NEAR(own.x(), x[0], 1e-6);
+    EXPECT_NEAR(own.y(), x[1], 1e-6);
+    EXPECT_NEAR(own.theta(), x[2], 1e-9);
+  }
+  expect_near(ekf.state(), x, 1e-12);
+  expect_near(ekf.covariance(), P, 1e-10);
+  // The teammates and objects moved with the own pose through the correlations.
+  EXPECT_GT((ekf.state().segment<3>(3) - correlated_filter().state().segment<3>(3)).norm(), 1.0);
+}
+
+TEST(AugmentedEkf, GatingAndOtherUpdatesBetweenMapMeasurementsSeeTheUpdatedFilter) {
+  AugmentedEkf deferred = correlated_filter();
+  AugmentedEkf at_once = correlated_filter();  // reads the whole state after every update
+  const auto seen = sightings(deferred);
+  const Eigen::Vector2d line_point(-3000.0, 0.0);
+  const Eigen::Vector2d normal(1.0, 0.0);
+  const std::vector<PolarMeasurement> line{polar(1500.0, 0.6), polar(1700.0, -0.3)};
+  auto step = [&](AugmentedEkf& ekf, int k, bool read_all) {
+    switch (k) {
+      case 0:
+      case 1:
+        ekf.range_bearing(0, -1, seen[static_cast<std::size_t>(k)].point, seen[static_cast<std::size_t>(k)].m, true);
+        break;
+      case 2:
+        ekf.points_on_line(0, line.data(), 2, line_point, normal, true);
+        break;
+      case 3:
+        // A robot measurement needs the whole state: what is pending goes in first.
+        ekf.range_bearing(0, ekf.object_index(1), Eigen::Vector2d::Zero(), polar(2900.0, 0.1), true);
+        break;
+      case 4:
+        ekf.points_on_line(0, line.data(), 1, line_point, normal, true);
+        break;
+      case 5:
+        // Another observer's map measurement.
+        ekf.range_bearing(1, -1, seen[2].point, seen[2].m, true);
+        break;
+      default:
+        ekf.range_bearing(0, -1, seen[3].point, seen[3].m, true);
+    }
+    if (read_all) (void)ekf.covariance();
+  };
+  for (int k = 0; k < 7; ++k) {
+    step(deferred, k, false);
+    step(at_once, k, true);
+    const auto a = deferred.range_bearing(0, -1, seen[3].point, seen[3].m, false);
+    const auto b = at_once.range_bearing(0, -1, seen[3].point, seen[3].m, false);
+    ASSERT_TRUE(a && b);
+    EXPECT_NEAR(a->nis, b->nis, 1e-9 * (1.0 + b->nis)) << "after step " << k;
+    EXPECT_NEAR(a->log_det_ratio, b->log_det_ratio, 1e-9) << "after step " << k;
+  }
+  expect_near(deferred.state(), at_once.state(), 1e-12);
+  expect_near(deferred.covariance(), at_once.covariance(), 1e-10);
+  // A copy carries what is pending with it.
+  AugmentedEkf copy = correlated_filter();
+  copy.range_bearing(0, -1, seen[0].point, seen[0].m, true);
+  const AugmentedEkf copied = copy;
+  expect_near(copied.covariance(), copy.covariance(), 0.0);
+}
+
+}  // namespace
+}  // namespace slat::perception::localization
