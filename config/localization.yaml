@@ -5,8 +5,8 @@ odometry:                     # noise of the odometry motion model: variances gr
   translation_per_sqrt_mm: 1.4    # sigma of x and y: 1.4 sqrt(mm walked), 44 mm after 1 m
   rotation_per_sqrt_rad: 0.045    # sigma of theta: 0.045 sqrt(rad turned), 0.08 rad after a half turn
   rotation_per_sqrt_mm: 0.0012    # and 0.0012 sqrt(mm walked), 0.038 rad after 1 m
-  translation_per_second_mm: 5    # per sqrt(s)
-  rotation_per_second_rad: 0.005  # per sqrt(s)
+  translation_per_second_mm: 1    # per sqrt(s), walking or not (a standing robot's odometry is exact)
+  rotation_per_second_rad: 0.001  # per sqrt(s)
 
 teammates:
   walk_sigma_mm_per_sqrt_s: 60      # random walk between their messages
@@ -86,6 +86,7 @@ ball:
   rest_sigma_mm_per_sqrt_s: 5    # the resting model's random walk
   min_rolling_speed_mm_s: 100    # it rolls when at least this fast
   rolling_chi2: 9.21             # and its velocity is significant (2 dof, 99 %)
+  edge_restitution: 0.5          # the carpet's edge sends it back with this share of its speed (0: it stops there)
   own_kick:                      # the own kick: the ball leaves along the heading
     speed_mm_s: 1800
     speed_sigma_mm_s: 450

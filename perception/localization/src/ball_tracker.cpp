@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace slat::perception::localization {
@@ -24,6 +25,12 @@ BallMeasurement ball_in_field(core::Nanoseconds stamp, const core::RobotPose& ob
   out.position = observer.translation() + rot * local;
   out.covariance = G_r * observer_covariance * G_r.transpose() + G_z * m.R * G_z.transpose();
   return out;
+}
+
+core::FieldRect ball_area(const core::FieldModel& field) {
+  const core::FieldRect carpet = field.carpet_area();
+  const double r = field.dimensions().ball_diameter / 2.0;
+  return {carpet.x_min + r, carpet.x_max - r, carpet.y_min + r, carpet.y_max - r};
 }
 
 void BallTracker::predict_estimate(Estimate& e, core::Nanoseconds to) const {
@@ -57,6 +64,7 @@ void BallTracker::predict_estimate(Estimate& e, core::Nanoseconds to) const {
   }
   e.x = F * e.x;
   e.P = F * e.P * F.transpose() + Q;
+  bounce_off_the_edge(e);
   const double walk = params_.rest_sigma_mm_per_sqrt_s;
   e.rest_P += Eigen::Matrix2d::Identity() * walk * walk * dt;
   if (e.rolling) {
@@ -145,6 +153,26 @@ void BallTracker::apply(Estimate& e, const BallMeasurement& m) const {
   e.misses = 0;
   e.last_seen = std::max(e.last_seen, m.stamp);
   e.last_nis = e.rolling ? rolling_fit.nis : resting_fit.nis;
+}
+
+void BallTracker::bounce_off_the_edge(Estimate& e) const {
+  // Per axis: the way beyond the edge comes back shortened by the
+  // restitution, and the velocity turns with it (a linear map, so the
+  // covariance goes through it as through F).
+  const double r = params_.edge_restitution;
+  const std::array<std::array<double, 2>, 2> bounds{{{area_.x_min, area_.x_max}, {area_.y_min, area_.y_max}}};
+  for (int axis = 0; axis < 2; ++axis) {
+    const auto [lo, hi] = bounds[static_cast<std::size_t>(axis)];
+    const double p = e.x[axis];
+    if (p >= lo && p <= hi) continue;
+    const double edge = p < lo ? lo : hi;
+    e.x[axis] = std::clamp(edge - r * (p - edge), lo, hi);
+    e.x[axis + 2] *= -r;
+    Eigen::Matrix4d J = Eigen::Matrix4d::Identity();
+    J(axis, axis) = -r;
+    J(axis + 2, axis + 2) = -r;
+    e.P = (J * e.P * J.transpose()).eval();
+  }
 }
 
 bool BallTracker::rolls(const Estimate& e) const {

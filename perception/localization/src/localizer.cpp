@@ -109,7 +109,7 @@ int Hypothesis::slot_of(int player) const {
 
 Localizer::Localizer(const LocalizationParams& params, const core::FieldModel& field, int own_player,
                      std::uint8_t own_jersey)
-    : params_(params), field_(&field), own_player_(own_player), own_jersey_(own_jersey), ball_(params.ball) {
+    : params_(params), field_(&field), own_player_(own_player), own_jersey_(own_jersey), ball_(params.ball, ball_area(field)) {
   if (own_player < 1 || own_player > static_cast<int>(WorldModel::kMaxTeammates)) {
     throw std::invalid_argument("Localizer: player must be in [1,7], got " + std::to_string(own_player));
   }

@@ -140,6 +140,7 @@ void read_ball(const ConfigNode& n, BallParams& p) {
   positive(n, "rest_sigma_mm_per_sqrt_s", p.rest_sigma_mm_per_sqrt_s);
   non_negative(n, "min_rolling_speed_mm_s", p.min_rolling_speed_mm_s);
   positive(n, "rolling_chi2", p.rolling_chi2);
+  probability(n, "edge_restitution", p.edge_restitution);
   if (const auto k = n.optional_child("own_kick")) read_own_kick(*k, p.own_kick);
 }
 

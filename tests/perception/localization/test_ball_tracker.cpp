@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <random>
 #include <set>
 
@@ -15,8 +17,11 @@ namespace {
 using testing::kFrame;
 
 /// A ball rolling from the centre, slowed by friction until it stops.
+/// On the carpet, it bounces off its edge as the sim's ball does (stops
+/// there, and half its speed turns back).
 struct RollingBall {
   BallParams params;
+  core::FieldRect area = ball_area(core::FieldModel::from_dimensions({}));
   Eigen::Vector2d position{0.0, 0.0};
   Eigen::Vector2d velocity{1500.0, 500.0};
   std::mt19937 rng{9};
@@ -28,6 +33,13 @@ struct RollingBall {
     const double tau = std::min(dt, speed / a);
     position += velocity / speed * (speed * tau - 0.5 * a * tau * tau);
     velocity *= std::max(speed - a * tau, 0.0) / speed;
+    const std::array<std::array<double, 2>, 2> bounds{{{area.x_min, area.x_max}, {area.y_min, area.y_max}}};
+    for (int axis = 0; axis < 2; ++axis) {
+      const auto [lo, hi] = bounds[static_cast<std::size_t>(axis)];
+      if (position[axis] >= lo && position[axis] <= hi) continue;
+      position[axis] = std::clamp(position[axis], lo, hi);
+      velocity[axis] *= -0.5;
+    }
   }
   BallMeasurement measure(core::Nanoseconds stamp, double sigma = 30.0) {
     std::normal_distribution<double> n(0.0, sigma);
@@ -53,7 +65,7 @@ core::Nanoseconds watch(BallTracker& tracker, RollingBall& ball, core::Nanosecon
 
 TEST(BallTracker, FollowsARollingBallUntilItStops) {
   RollingBall ball;
-  BallTracker tracker(ball.params);
+  BallTracker tracker(ball.params, ball.area);
   EXPECT_FALSE(tracker.valid());
   core::Nanoseconds t = 0;
   for (int i = 0; i < 60; ++i) {  // 2 s, seen every frame
@@ -90,7 +102,7 @@ TEST(BallTracker, AStillBallKeepsItsCloseSightingAgainstFarRoughOnes) {
   // estimate stays at the close sighting: the kick needs it.
   RollingBall ball;
   ball.velocity.setZero();
-  BallTracker tracker(ball.params);
+  BallTracker tracker(ball.params, ball.area);
   core::Nanoseconds t = watch(tracker, ball, 0, 30, 10.0);
   for (int i = 0; i < 135; ++i) {  // 1.5 s unseen, then 3 s of the teammate
     t += kFrame;
@@ -119,10 +131,31 @@ TEST(BallTracker, AStillBallKeepsItsCloseSightingAgainstFarRoughOnes) {
   EXPECT_LT((tracker.state().head<2>() - ball.position).norm(), 40.0);
 }
 
+TEST(BallTracker, AnUnseenBallBouncesOffTheCarpetsEdge) {
+  // Seen rolling towards the opponent goal until 4.5 m, then not any more
+  // (into the goal, behind the robots): it hits the boards at 1 m/s and
+  // comes back to rest about 0.4 m in front of them.
+  RollingBall ball;
+  ball.position = {3500.0, 300.0};
+  ball.velocity = {1500.0, 0.0};
+  BallTracker tracker(ball.params, ball.area);
+  core::Nanoseconds t = 0;
+  while (ball.position.x() < 4500.0) t = watch(tracker, ball, t, 1);
+  for (int i = 0; i < 120; ++i) {
+    t += kFrame;
+    ball.roll(core::to_seconds(kFrame));
+    tracker.predict(t);
+    EXPECT_LE(tracker.state().x(), ball.area.x_max) << "at frame " << i << " unseen";
+  }
+  ASSERT_LT(ball.position.x(), ball.area.x_max - 300.0) << "the truth came back";
+  EXPECT_LT((tracker.state().head<2>() - ball.position).norm(), 150.0)
+      << "estimate " << tracker.state().head<2>().transpose() << ", truth " << ball.position.transpose();
+}
+
 TEST(BallTracker, AppliesLateMeasurementsAtTheirStamp) {
   RollingBall ball;
-  BallTracker in_order(ball.params);
-  BallTracker late(ball.params);
+  BallTracker in_order(ball.params, ball.area);
+  BallTracker late(ball.params, ball.area);
   std::vector<BallMeasurement> teammate;
   core::Nanoseconds t = 0;
   for (int i = 0; i < 60; ++i) {
@@ -153,7 +186,7 @@ TEST(BallTracker, AppliesLateMeasurementsAtTheirStamp) {
 TEST(BallTracker, RestartsWhereTheBallIsAfterAKick) {
   RollingBall ball;
   ball.velocity.setZero();
-  BallTracker tracker(ball.params);
+  BallTracker tracker(ball.params, ball.area);
   core::Nanoseconds t = watch(tracker, ball, 0, 30);
   ball.position = {2000.0, -1000.0};  // moved far away (a kick, a referee)
   for (int i = 0; i < 10; ++i) {
@@ -170,7 +203,7 @@ TEST(BallTracker, FollowsABallKickedWhileNobodyLooked) {
   // apart (the gate's). Between them the estimate rolls along with it.
   RollingBall ball;
   ball.velocity.setZero();
-  BallTracker tracker(ball.params);
+  BallTracker tracker(ball.params, ball.area);
   core::Nanoseconds t = watch(tracker, ball, 0, 30);
   for (int i = 0; i < 45; ++i) {  // 1.5 s unseen, then the kick
     t += kFrame;
@@ -200,7 +233,7 @@ TEST(BallTracker, TakesTheOwnKickAsAControlInput) {
   // after the first sighting, it stays with the ball.
   RollingBall ball;
   ball.velocity.setZero();
-  BallTracker tracker(ball.params);
+  BallTracker tracker(ball.params, ball.area);
   core::Nanoseconds t = watch(tracker, ball, 0, 30);
   for (int i = 0; i < 45; ++i) {
     t += kFrame;
@@ -235,7 +268,7 @@ TEST(BallTracker, TakesTheOwnKickAsAControlInput) {
 
 TEST(BallTracker, DropsAKickWithoutABall) {
   BallParams params;
-  BallTracker tracker(params);
+  BallTracker tracker(params, ball_area(core::FieldModel::from_dimensions({})));
   BallKick kick;
   kick.stamp = kFrame;
   kick.velocity = {1800.0, 0.0};
@@ -248,7 +281,7 @@ TEST(BallTracker, AppliesALateKickBeforeTheMeasurementsAfterIt) {
   // its place, as if it had known in time.
   RollingBall ball;
   ball.velocity.setZero();
-  BallTracker in_time(ball.params), late(ball.params);
+  BallTracker in_time(ball.params, ball.area), late(ball.params, ball.area);
   core::Nanoseconds t = 0;
   for (int i = 0; i < 30; ++i) {
     t += kFrame;

@@ -302,13 +302,13 @@ void write_report(const std::vector<ReportRun>& runs, const fs::path& page, cons
 
   md << "\n## Teammates, tracks, the ball and consistency (tau = 0.6, first seed)\n\n| robot | teammates RMSE | "
         "tracks RMSE (matched) | track samples without a robot within 1 m | ball RMSE (seen < 1 s) | own-pose NEES "
-        "mean | NEES below the 99 % bound |\n|---|---|---|---|---|---|---|\n";
+        "mean | NEES below the 99 % bound | NEES within the two-sided 99 % bounds |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : robots) {
     if (!table.count("tau0.6") || table["tau0.6"][r].empty()) break;
     const auto& e = table["tau0.6"][r].front();
     md << "| " << r << " | " << fmt(e.teammates_mm.rmse) << " mm | " << fmt(e.tracks_mm.rmse) << " mm | "
        << e.tracks_unmatched << " | " << fmt(e.ball_mm.rmse) << " mm | " << fmt(e.nees_mean, 2) << " | "
-       << fmt(100 * e.nees_within_99, 1) << " % |\n";
+       << fmt(100 * e.nees_within_99, 1) << " % | " << fmt(100 * e.nees_within_bounds, 1) << " % |\n";
   }
   md << "\n";
   keyframe_section(md, keyframe_results);

@@ -194,6 +194,9 @@ RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignmen
     r.nees_mean = std::accumulate(nees.begin(), nees.end(), 0.0) / n;
     r.nees_within_99 = static_cast<double>(std::count_if(nees.begin(), nees.end(),
                                                          [](double x) { return x <= core::kChiSquare3Dof99; })) / n;
+    r.nees_within_bounds = static_cast<double>(std::count_if(nees.begin(), nees.end(), [](double x) {
+                             return x >= core::kChiSquare3DofLow995 && x <= core::kChiSquare3DofHigh995;
+                           })) / n;
   }
   return r;
 }
@@ -220,7 +223,7 @@ nlohmann::json to_json(const RobotEval& r) {
           {"tracks_unmatched", r.tracks_unmatched},
           {"ball_mm", to_json(r.ball_mm)},
           {"hypotheses_mean", r.hypotheses_mean},
-          {"nees", {{"frames", r.nees_frames}, {"mean", r.nees_mean}, {"within_99", r.nees_within_99}}},
+          {"nees", {{"frames", r.nees_frames}, {"mean", r.nees_mean}, {"within_99", r.nees_within_99}, {"within_bounds", r.nees_within_bounds}}},
           {"perception_ms_per_s", r.perception_ms_per_s},
           {"team_messages_per_minute", r.team_messages_per_minute ? nlohmann::json(*r.team_messages_per_minute) : nlohmann::json(nullptr)},
           {"team_bytes_per_minute", r.team_bytes_per_minute ? nlohmann::json(*r.team_bytes_per_minute) : nlohmann::json(nullptr)},

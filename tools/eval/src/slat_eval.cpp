@@ -92,8 +92,9 @@ int run_command(const std::string& run, const Common& c) {
     print_stats("ball (seen < 1 s)", r.ball_mm);
     std::printf("  %-22s %.2f mean, %zu track samples with no robot within 1 m\n", "hypotheses", r.hypotheses_mean,
                 r.tracks_unmatched);
-    std::printf("  %-22s mean %.2f (3 if consistent), %.1f %% of %zu frames below the 99 %% bound\n",
-                "own pose NEES (3 dof)", r.nees_mean, 100 * r.nees_within_99, r.nees_frames);
+    std::printf("  %-22s mean %.2f (3 if consistent), of %zu frames %.1f %% below the 99 %% bound, %.1f %% within "
+                "the two-sided 99 %% bounds\n",
+                "own pose NEES (3 dof)", r.nees_mean, r.nees_frames, 100 * r.nees_within_99, 100 * r.nees_within_bounds);
     std::printf("  %-22s %.1f ms per second, %.0f keyframes (team messages) per minute\n", "perception",
                 r.perception_ms_per_s, r.keyframes_per_minute);
     if (r.team_bytes_per_minute) {

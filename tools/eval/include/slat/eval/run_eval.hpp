@@ -34,7 +34,8 @@ struct RobotEval {
   /// against the truth: its mean (3 if consistent) and the share of frames
   /// below the chi-square 99 % bound (11.34).
   double nees_mean = 0;
-  double nees_within_99 = 0;
+  double nees_within_99 = 0;      ///< share below the one-sided 99 % bound
+  double nees_within_bounds = 0;  ///< share inside the two-sided 99 % interval
   std::size_t nees_frames = 0;
   double perception_ms_per_s = 0;  // perception's CPU time per second of sim time
   double keyframes_per_minute = 0; // = team messages per minute (one per keyframe)

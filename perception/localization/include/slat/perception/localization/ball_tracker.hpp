@@ -14,6 +14,11 @@
 // the own ball measurements and the teammates', each placed on the field
 // with its observer's pose and covariance.
 //
+// The ball stays on the carpet: where the prediction takes it over the
+// carpet's edge, it bounces back (edge_restitution). Unseen, it would
+// otherwise roll on through the boards (a ball that went into the goal and
+// came back off the boards was estimated 400 mm behind them).
+//
 // The own robot's kick is a control input: at its contact time the rolling
 // model restarts where the ball lay, with the kick's velocity and its
 // uncertainty, so that the next sighting, maybe half a second later (the
@@ -24,6 +29,7 @@
 // history_s seconds and the events themselves; a late one restores the
 // last state before its stamp and re-applies it and every later event in
 // stamp order.
+#include "slat/core/field.hpp"
 #include "slat/core/pose2d.hpp"
 #include "slat/core/time.hpp"
 #include "slat/perception/localization/augmented_ekf.hpp"
@@ -57,9 +63,12 @@ struct BallKick {
   Eigen::Matrix2d velocity_covariance = Eigen::Matrix2d::Identity();
 };
 
+/// Where a ball's centre can be: on the carpet, a radius from its edge.
+core::FieldRect ball_area(const core::FieldModel& field);
+
 class BallTracker {
  public:
-  explicit BallTracker(const BallParams& params) : params_(params) {}
+  BallTracker(const BallParams& params, const core::FieldRect& area) : params_(params), area_(area) {}
 
   /// Moves the estimate to `now` (every frame); stamps only go forward.
   void predict(core::Nanoseconds now);
@@ -110,8 +119,10 @@ class BallTracker {
   void start(Estimate& e, const BallMeasurement& m) const;
   void forget_before(core::Nanoseconds stamp);
   bool rolls(const Estimate& e) const;
+  void bounce_off_the_edge(Estimate& e) const;
 
   BallParams params_;
+  core::FieldRect area_;
   Estimate current_;
   core::Nanoseconds now_ = 0;
   std::deque<Event> events_;    // stamp order

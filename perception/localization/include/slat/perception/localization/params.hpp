@@ -27,8 +27,12 @@ struct OdometryNoise {
   double translation_per_sqrt_mm = 1.4;    // 44 mm after 1 m
   double rotation_per_sqrt_rad = 0.045;    // 0.08 rad after a half turn
   double rotation_per_sqrt_mm = 0.0012;    // 0.038 rad after 1 m
-  double translation_per_second_mm = 5.0;  // per sqrt(s)
-  double rotation_per_second_rad = 0.005;  // per sqrt(s)
+  // Per sqrt(s), walking or not: small, since a standing robot's odometry
+  // is exact and a pushed one relocalizes. 5 mm and 0.005 rad made a
+  // goalkeeper that stood still 2 mm from the truth claim a sigma of 25 mm
+  // (its NEES below the two-sided 99 % bounds in 21 % of the frames).
+  double translation_per_second_mm = 1.0;
+  double rotation_per_second_rad = 0.001;
 };
 
 /// The odometry noise of one step of `delta` over dt_s.
@@ -166,6 +170,10 @@ struct BallParams {
   /// rolling_chi2 (chi-square 2 dof, 99 %).
   double min_rolling_speed_mm_s = 100.0;
   double rolling_chi2 = 9.21;
+  /// The carpet's edge (the boards around the sim's field) sends the ball
+  /// back with this share of its speed; 0: it stops there. The sim's boards
+  /// give back half.
+  double edge_restitution = 0.5;
   /// The own robot's kick, a control input as the odometry is for the
   /// robot: when the kick motion reaches the ball (its contact_s, on the
   /// motion board) with
