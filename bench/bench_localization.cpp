@@ -207,23 +207,12 @@ void BM_RangeBearingUpdate(benchmark::State& state) {
     state.ResumeTiming();
     if (!dense) {
       benchmark::DoNotOptimize(ekf.range_bearing(0, -1, landmark, m, true));
+      // A single map measurement waits for the rest of the state: reading
+      // the covariance applies it, so that both sides do the whole update.
+      benchmark::DoNotOptimize(ekf.covariance().data());
     } else {
-      // Textbook: the full 2 x n Jacobian, K = P H^T S^-1, P = (I - K H) P.
-      Eigen::VectorXd& x = ekf.mutable_state();
-      Eigen::MatrixXd& P = ekf.mutable_covariance();
-      const double dx = landmark.x() - x[0];
-      const double dy = landmark.y() - x[1];
-      const double q = dx * dx + dy * dy;
-      const double r = std::sqrt(q);
-      Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, n);
-      H.row(0).head<3>() << -dx / r, -dy / r, 0.0;
-      H.row(1).head<3>() << dy / q, -dx / q, -1.0;
-      const Eigen::Vector2d y(m.z[0] - r, core::angle_difference(m.z[1], std::atan2(dy, dx) - x[2]));
-      const Eigen::Matrix2d S = H * P * H.transpose() + m.R;
-      const Eigen::MatrixXd K = P * H.transpose() * S.inverse();
-      x += K * y;
-      P = ((Eigen::MatrixXd::Identity(n, n) - K * H) * P).eval();
-      benchmark::DoNotOptimize(P.data());
+      localization::testing::textbook_map_update(ekf.mutable_state(), ekf.mutable_covariance(), landmark, m);
+      benchmark::DoNotOptimize(ekf.covariance().data());
     }
   }
   state.counters["state_dim"] = n;

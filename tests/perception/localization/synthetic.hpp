@@ -5,10 +5,13 @@
 // robots, the ball) with known range/bearing noise. Nothing here is tuned
 // to the filter beyond sharing its noise models, so that the filter's
 // consistency (NEES) can be tested against the truth.
+#include "slat/core/angle.hpp"
 #include "slat/core/field.hpp"
 #include "slat/core/pose2d.hpp"
 #include "slat/perception/localization/localizer.hpp"
 #include "slat/perception/representations.hpp"
+
+#include <Eigen/LU>
 
 #include <cmath>
 #include <optional>
@@ -152,5 +155,24 @@ inline double nees(const core::RobotPose& truth, const core::RobotPose& estimate
 }
 
 constexpr core::Nanoseconds kFrame = 33'333'333;  // 30 Hz
+
+/// The textbook EKF update of a range and bearing from robot 0 to a map
+/// point: the dense 2 x n Jacobian, K = P H^T S^-1, x += K y,
+/// P = (I - K H) P. What the augmented EKF is tested and benchmarked against.
+inline void textbook_map_update(Eigen::VectorXd& x, Eigen::MatrixXd& P, const Eigen::Vector2d& point,
+                                const PolarMeasurement& m) {
+  const double dx = point.x() - x[0];
+  const double dy = point.y() - x[1];
+  const double q = dx * dx + dy * dy;
+  const double r = std::sqrt(q);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, x.size());
+  H.row(0).head<3>() << -dx / r, -dy / r, 0.0;
+  H.row(1).head<3>() << dy / q, -dx / q, -1.0;
+  const Eigen::Vector2d y(m.z[0] - r, core::angle_difference(m.z[1], std::atan2(dy, dx) - x[2]));
+  const Eigen::Matrix2d S = H * P * H.transpose() + m.R;
+  const Eigen::MatrixXd K = P * H.transpose() * S.inverse();
+  x += K * y;
+  P = ((Eigen::MatrixXd::Identity(x.size(), x.size()) - K * H) * P).eval();
+}
 
 }  // namespace slat::perception::localization::testing

@@ -2,12 +2,12 @@
 // Jacobian, K = P H^T S^-1, x += K y, P = (I - K H) P. A run of map
 // measurements is applied to the observer's block first and to the rest of
 // the state later (augmented_ekf.hpp); that must not change the filter.
+#include "synthetic.hpp"
+
 #include "slat/core/angle.hpp"
 #include "slat/perception/localization/augmented_ekf.hpp"
 
 #include <gtest/gtest.h>
-
-#include <Eigen/LU>
 
 #include <cmath>
 #include <vector>
@@ -35,23 +35,6 @@ AugmentedEkf correlated_filter() {
   ekf.range_bearing(1, ekf.object_index(0), Eigen::Vector2d::Zero(), polar(1900.0, -0.9), true);
   ekf.predict_object(0, 0.1, 500.0);
   return ekf;
-}
-
-/// The textbook update of a range and bearing from robot 0 to a map point.
-void dense_map_update(Eigen::VectorXd& x, Eigen::MatrixXd& P, const Eigen::Vector2d& point,
-                      const PolarMeasurement& m) {
-  const double dx = point.x() - x[0];
-  const double dy = point.y() - x[1];
-  const double q = dx * dx + dy * dy;
-  const double r = std::sqrt(q);
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, x.size());
-  H.row(0).head<3>() << -dx / r, -dy / r, 0.0;
-  H.row(1).head<3>() << dy / q, -dx / q, -1.0;
-  const Eigen::Vector2d y(m.z[0] - r, core::angle_difference(m.z[1], std::atan2(dy, dx) - x[2]));
-  const Eigen::Matrix2d S = H * P * H.transpose() + m.R;
-  const Eigen::MatrixXd K = P * H.transpose() * S.inverse();
-  x += K * y;
-  P = ((Eigen::MatrixXd::Identity(x.size(), x.size()) - K * H) * P).eval();
 }
 
 struct MapSighting {
@@ -87,7 +70,7 @@ TEST(AugmentedEkf, ARunOfMapMeasurementsIsTheTextbookSequentialUpdate) {
     ASSERT_TRUE(gated);
     EXPECT_TRUE(std::isfinite(gated->nis));
     ekf.range_bearing(0, -1, s.point, s.m, true);
-    dense_map_update(x, P, s.point, s.m);
+    testing::textbook_map_update(x, P, s.point, s.m);
     // The observer's pose reads as updated while the rest waits.
     const core::RobotPose own = ekf.robot_pose(0);
     EXPECT_NEAR(own.x(), x[0], 1e-6);
