@@ -33,6 +33,19 @@ core::FieldRect ball_area(const core::FieldModel& field) {
   return {carpet.x_min + r, carpet.x_max - r, carpet.y_min + r, carpet.y_max - r};
 }
 
+namespace {
+
+bool inside(const core::FieldRect& area, const Eigen::Vector4d& x) {
+  return x[0] >= area.x_min && x[0] <= area.x_max && x[1] >= area.y_min && x[1] <= area.y_max;
+}
+
+/// Sub-steps of a prediction that reaches the carpet's edge: the bounce
+/// happens at most this long after the impact, so that a replay that
+/// predicts a second at once ends where frame-by-frame prediction does.
+constexpr double kBounceStepS = 1.0 / 60.0;
+
+}  // namespace
+
 void BallTracker::predict_estimate(Estimate& e, core::Nanoseconds to) const {
   if (!e.valid || to <= e.stamp) {
     e.stamp = std::max(e.stamp, to);
@@ -40,6 +53,29 @@ void BallTracker::predict_estimate(Estimate& e, core::Nanoseconds to) const {
   }
   const double dt = core::to_seconds(to - e.stamp);
   e.stamp = to;
+  const Eigen::Vector4d x_before = e.x;
+  const Eigen::Matrix4d P_before = e.P;
+  roll(e, dt);
+  if (!inside(area_, e.x)) {
+    e.x = x_before;
+    e.P = P_before;
+    const int steps = static_cast<int>(std::ceil(dt / kBounceStepS));
+    for (int i = 0; i < steps; ++i) {
+      roll(e, dt / steps);
+      bounce_off_the_edge(e);
+    }
+  }
+  const double walk = params_.rest_sigma_mm_per_sqrt_s;
+  e.rest_P += Eigen::Matrix2d::Identity() * walk * walk * dt;
+  if (e.rolling) {
+    // Unseen, it rolls on until the friction stops it, and rests there.
+    e.rest = e.x.head<2>();
+    e.rest_P = e.P.topLeftCorner<2, 2>();
+    e.rolling = e.x.tail<2>().norm() >= params_.min_rolling_speed_mm_s;
+  }
+}
+
+void BallTracker::roll(Estimate& e, double dt) const {
   const Eigen::Vector2d v = e.x.tail<2>();
   const double speed = v.norm();
   // Rolling friction: the speed falls by a * t until the ball stops.
@@ -64,15 +100,6 @@ void BallTracker::predict_estimate(Estimate& e, core::Nanoseconds to) const {
   }
   e.x = F * e.x;
   e.P = F * e.P * F.transpose() + Q;
-  bounce_off_the_edge(e);
-  const double walk = params_.rest_sigma_mm_per_sqrt_s;
-  e.rest_P += Eigen::Matrix2d::Identity() * walk * walk * dt;
-  if (e.rolling) {
-    // Unseen, it rolls on until the friction stops it, and rests there.
-    e.rest = e.x.head<2>();
-    e.rest_P = e.P.topLeftCorner<2, 2>();
-    e.rolling = e.x.tail<2>().norm() >= params_.min_rolling_speed_mm_s;
-  }
 }
 
 namespace {
@@ -157,21 +184,26 @@ void BallTracker::apply(Estimate& e, const BallMeasurement& m) const {
 
 void BallTracker::bounce_off_the_edge(Estimate& e) const {
   // Per axis: the way beyond the edge comes back shortened by the
-  // restitution, and the velocity turns with it (a linear map, so the
-  // covariance goes through it as through F).
+  // restitution, and the velocity turns with it. The covariance: where
+  // the ball lies is as uncertain as before (not shrunk by r), and the
+  // velocity's spread takes that of the restitution on top (boards differ;
+  // with r = 0 the velocity would otherwise be certain).
   const double r = params_.edge_restitution;
+  constexpr double kRestitutionSigma = 0.2;
   const std::array<std::array<double, 2>, 2> bounds{{{area_.x_min, area_.x_max}, {area_.y_min, area_.y_max}}};
   for (int axis = 0; axis < 2; ++axis) {
     const auto [lo, hi] = bounds[static_cast<std::size_t>(axis)];
     const double p = e.x[axis];
     if (p >= lo && p <= hi) continue;
     const double edge = p < lo ? lo : hi;
+    const double v = e.x[axis + 2];
     e.x[axis] = std::clamp(edge - r * (p - edge), lo, hi);
-    e.x[axis + 2] *= -r;
+    e.x[axis + 2] = -r * v;
     Eigen::Matrix4d J = Eigen::Matrix4d::Identity();
-    J(axis, axis) = -r;
+    J(axis, axis) = -1.0;
     J(axis + 2, axis + 2) = -r;
     e.P = (J * e.P * J.transpose()).eval();
+    e.P(axis + 2, axis + 2) += kRestitutionSigma * kRestitutionSigma * v * v;
   }
 }
 

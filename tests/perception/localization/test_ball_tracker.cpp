@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <array>
 #include <random>
@@ -150,6 +152,52 @@ TEST(BallTracker, AnUnseenBallBouncesOffTheCarpetsEdge) {
   ASSERT_LT(ball.position.x(), ball.area.x_max - 300.0) << "the truth came back";
   EXPECT_LT((tracker.state().head<2>() - ball.position).norm(), 150.0)
       << "estimate " << tracker.state().head<2>().transpose() << ", truth " << ball.position.transpose();
+}
+
+TEST(BallTracker, ABounceComesOutTheSameHoweverThePredictionIsSplit) {
+  // A replay (a late teammate's measurement) predicts from one event to the
+  // next at once, not frame by frame: the bounce must not depend on that.
+  RollingBall ball;
+  ball.position = {3500.0, 300.0};
+  ball.velocity = {1500.0, 0.0};
+  BallTracker per_frame(ball.params, ball.area);
+  BallTracker at_once(ball.params, ball.area);
+  core::Nanoseconds t = 0;
+  while (ball.position.x() < 4500.0) {
+    t += kFrame;
+    ball.roll(core::to_seconds(kFrame));
+    const BallMeasurement m = ball.measure(t);
+    for (BallTracker* tracker : {&per_frame, &at_once}) {
+      tracker->predict(t);
+      tracker->update(m);
+    }
+  }
+  for (int i = 0; i < 90; ++i) per_frame.predict(t + (i + 1) * kFrame);
+  at_once.predict(t + 90 * kFrame);
+  EXPECT_LT((per_frame.state() - at_once.state()).norm(), 20.0)
+      << "frame by frame " << per_frame.state().transpose() << ", at once " << at_once.state().transpose();
+}
+
+TEST(BallTracker, ABallThatStopsAtTheEdgeKeepsAnUncertainty) {
+  // edge_restitution 0 (no boards): it stops at the edge, and neither its
+  // position nor its velocity becomes certain there.
+  RollingBall ball;
+  ball.params.edge_restitution = 0.0;
+  ball.position = {4000.0, 0.0};
+  ball.velocity = {1500.0, 0.0};
+  BallTracker tracker(ball.params, ball.area);
+  core::Nanoseconds t = watch(tracker, ball, 0, 10);
+  int frames = 0;
+  while (tracker.state().x() < ball.area.x_max - 1.0 && frames++ < 60) {
+    t += kFrame;
+    tracker.predict(t);
+  }
+  ASSERT_NEAR(tracker.state().x(), ball.area.x_max, 1.0) << "after " << frames << " frames unseen";
+  // Right after the frame that reached the edge.
+  const Eigen::Matrix4d P = tracker.covariance();
+  EXPECT_GT(P(0, 0), 100.0);
+  EXPECT_EQ(Eigen::LLT<Eigen::Matrix2d>(P.bottomRightCorner<2, 2>()).info(), Eigen::Success);
+  EXPECT_GT(P(2, 2), 1.0);
 }
 
 TEST(BallTracker, AppliesLateMeasurementsAtTheirStamp) {

@@ -119,6 +119,8 @@ class BallTracker {
   void start(Estimate& e, const BallMeasurement& m) const;
   void forget_before(core::Nanoseconds stamp);
   bool rolls(const Estimate& e) const;
+  /// The rolling model's step over dt (friction, white acceleration).
+  void roll(Estimate& e, double dt) const;
   void bounce_off_the_edge(Estimate& e) const;
 
   BallParams params_;
