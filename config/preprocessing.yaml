@@ -8,8 +8,6 @@
 boundary:
   column_step: 8          # px between scan columns (at most 80 columns)
   min_score: 8            # a column has field when green rows - non-green rows reach this
-  dense_rows: 12          # and its boundary lies where at least min_dense_share of the
-  min_dense_share: 0.9    #   dense_rows rows under it are field or white (the carpet), not higher
   spike_px: 20            # a column this far above its neighbours' median is clutter
   min_columns: 3          # fewer columns with field: no boundary
 

@@ -16,10 +16,9 @@ struct ColumnPoint {
 /// The row where the field ends going up from the bottom: the row that
 /// maximises (field rows - non-field rows) below it, so that lines (neutral),
 /// a ball or a robot's feet in the field do not end it early while a wall
-/// above the carpet does; then down to where the carpet is dense. nullopt if
-/// the column has too little field.
+/// above the carpet does. nullopt if the column has too little field.
 std::optional<int> field_top_in_column(const ClassImage& image, int pair, int first_row,
-                                       const BoundaryParams& params) {
+                                       int min_score) {
   int score = 0;
   int best = 0;
   int best_row = image.height;
@@ -34,28 +33,8 @@ std::optional<int> field_top_in_column(const ClassImage& image, int pair, int fi
       --score;
     }
   }
-  if (best < params.min_score) return std::nullopt;
-  // Clutter beyond the carpet that keeps some of its tint (a dark curtain,
-  // a sunlit floor) can be more than half field to the colour table and so
-  // outscore the rest of it; the carpet itself is field nearly everywhere
-  // (white lines lie on it). Go down to the first row under which the next
-  // dense_rows rows are dense enough; a ball or a robot on the carpet ends
-  // no dense run above it, so it does not pull the boundary down.
-  const int window = params.dense_rows;
-  auto on_carpet = [&](int row) {
-    const ColorClass c = image.at(pair, row);
-    return c == ColorClass::field || c == ColorClass::white ? 1 : 0;
-  };
-  if (best_row + window > image.height) return best_row;
-  int dense = 0;
-  for (int row = best_row; row < best_row + window; ++row) dense += on_carpet(row);
-  const double needed = params.min_dense_share * window;
-  for (int top = best_row; top + window <= image.height; ++top) {
-    if (dense >= needed) return top;
-    if (top + window == image.height) break;
-    dense += on_carpet(top + window) - on_carpet(top);
-  }
-  return best_row;  // no dense run below it: as the score says
+  if (best < min_score) return std::nullopt;
+  return best_row;
 }
 
 /// Drops points much higher than the median of their neighbours.
@@ -128,7 +107,7 @@ FieldBoundary find_field_boundary(const ClassImage& image, const core::CameraMod
       if (const auto hv = h->v_at(u)) first = std::max(first, static_cast<int>(std::ceil(*hv)));
     }
     first = std::clamp(first, 0, image.height);
-    if (const auto top = field_top_in_column(image, u / 2, first, params)) {
+    if (const auto top = field_top_in_column(image, u / 2, first, params.min_score)) {
       found.push_back({static_cast<float>(u), static_cast<float>(*top)});
     }
   }

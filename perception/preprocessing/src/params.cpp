@@ -19,8 +19,6 @@ void read_in(const ConfigNode& section, std::string_view key, T& value, T lo, T 
 void read_boundary(const ConfigNode& n, BoundaryParams& p) {
   read_in(n, "column_step", p.column_step, 2, 64);
   read_positive(n, "min_score", p.min_score);
-  read_positive(n, "dense_rows", p.dense_rows);
-  p.min_dense_share = n.get<double>("min_dense_share", p.min_dense_share, core::in_closed(0.0, 1.0));
   read_positive(n, "spike_px", p.spike_px);
   read_in(n, "min_columns", p.min_columns, 2, static_cast<int>(FieldBoundary::kMaxPoints));
 }

@@ -75,10 +75,6 @@ struct BoundaryParams {
   /// A column has field when its best score (green rows minus non-green rows
   /// from the bottom up, white counts zero) reaches this.
   int min_score = 8;
-  /// The boundary lies where at least min_dense_share of the dense_rows rows
-  /// under it are field or white (the carpet), not higher.
-  int dense_rows = 12;
-  double min_dense_share = 0.9;
   /// A column's point higher than its neighbours' median by this is dropped
   /// (single-column green clutter above the edge).
   float spike_px = 20.0f;
