@@ -2,11 +2,17 @@
 # tracker. Every key is optional; these are the defaults. mm, rad, s.
 
 odometry:                     # noise of the odometry motion model: variances grow with the motion, not the steps
-  translation_per_sqrt_mm: 1.4    # sigma of x and y: 1.4 sqrt(mm walked), 44 mm after 1 m
-  rotation_per_sqrt_rad: 0.045    # sigma of theta: 0.045 sqrt(rad turned), 0.08 rad after a half turn
-  rotation_per_sqrt_mm: 0.0012    # and 0.0012 sqrt(mm walked), 0.038 rad after 1 m
+  # The random part: the systematic part is the calibration below.
+  translation_per_sqrt_mm: 0.7    # sigma of x and y: 0.7 sqrt(mm walked), 22 mm after 1 m
+  rotation_per_sqrt_rad: 0.03     # sigma of theta: 0.03 sqrt(rad turned), 0.053 rad after a half turn
+  rotation_per_sqrt_mm: 0.0006    # and 0.0006 sqrt(mm walked), 0.019 rad after 1 m
   translation_per_second_mm: 1    # per sqrt(s), walking or not (a standing robot's odometry is exact)
   rotation_per_second_rad: 0.001  # per sqrt(s)
+  calibration:                    # the own walk's systematic error, estimated in the filter's state from the keyframes
+    enabled: true
+    scale_sigma: 0.1              # prior sigma of the forward, lateral and turn scales (true = odometry x (1 + scale))
+    drift_sigma_rad_per_m: 0.1    # prior sigma of the heading drift while walking
+    change_per_sqrt_s: 0.002      # random walk of the scales (and of the drift, rad/m) per sqrt(s)
 
 teammates:
   walk_sigma_mm_per_sqrt_s: 60      # random walk between their messages

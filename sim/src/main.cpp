@@ -448,6 +448,13 @@ class Simulation {
       record["own_sigma_mm"] = std::round(std::sqrt(w.own.covariance[0] + w.own.covariance[4]));
       record["own_covariance"] = own_covariance(w.own.covariance, flip);
     }
+    if (const auto& c = w.odometry_calibration; c.valid) {
+      const auto rounded = [](float v) { return std::round(static_cast<double>(v) * 1e4) / 1e4; };
+      record["odometry_calibration"] = {{"forward_scale", rounded(c.forward_scale)},
+                                        {"lateral_scale", rounded(c.lateral_scale)},
+                                        {"turn_scale", rounded(c.turn_scale)},
+                                        {"drift_rad_per_m", rounded(c.drift_rad_per_m)}};
+    }
     auto& mates = record["teammates"] = nlohmann::json::array();
     for (const auto& m : w.teammates) {
       if (m.valid) mates.push_back({{"player", m.player}, {"pose", pose(m.pose)}});

@@ -2,13 +2,21 @@
 
 #include "slat/core/angle.hpp"
 #include "slat/perception/localization/object_models.hpp"
+#include "solved_innovation.hpp"
 
 #include <Eigen/Cholesky>
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace slat::perception::localization {
+
+core::OdometryDelta OdometryCalibration::corrected(const core::OdometryDelta& delta) const {
+  const double walked_m = std::hypot(delta.x(), delta.y()) * 1e-3;
+  return {delta.x() * (1.0 + mean[kForwardScale]), delta.y() * (1.0 + mean[kLateralScale]),
+          delta.theta() * (1.0 + mean[kTurnScale]) + mean[kDriftRadPerM] * walked_m};
+}
 
 Eigen::Vector2d polar_to_point(const Eigen::Vector2d& z) {
   return {z[0] * std::cos(z[1]), z[0] * std::sin(z[1])};
@@ -174,18 +182,47 @@ int AugmentedEkf::add_object(int observer, const PolarMeasurement& m, double vel
   G_r << 1.0, 0.0, 0.0, 0.0, 1.0, 0.0;
   G_r.col(2) = rotation_derivative_times(theta, local);
   const Eigen::Matrix2d G_z = rot * polar_to_point_jacobian(m.z);
-
-  const int n = dim();
-  const Eigen::MatrixXd cross = G_r * P_.middleRows(o, 3);  // 2 x n
   const Eigen::Matrix2d block = G_r * P_.block<3, 3>(o, o) * G_r.transpose() + G_z * m.R * G_z.transpose();
-  insert_zero_block(x_, P_, n, kObjectDim);
-  x_.segment<4>(n) << position, 0.0, 0.0;
-  P_.block(n, 0, 2, n) = cross;
-  P_.block(0, n, n, 2) = cross.transpose();
-  P_.block<2, 2>(n, n) = block;
-  P_(n + 2, n + 2) = velocity_variance;
-  P_(n + 3, n + 3) = velocity_variance;
+
+  // After the last object, before the calibration block.
+  const int at = calibration_index();
+  insert_zero_block(x_, P_, at, kObjectDim);
+  const Eigen::MatrixXd cross = G_r * P_.middleRows(o, 3);  // 2 x n, zero over the new block
+  x_.segment<4>(at) << position, 0.0, 0.0;
+  P_.middleRows(at, 2) = cross;
+  P_.middleCols(at, 2) = cross.transpose();
+  P_.block<2, 2>(at, at) = block;
+  P_(at + 2, at + 2) = velocity_variance;
+  P_(at + 3, at + 3) = velocity_variance;
   return objects_++;
+}
+
+void AugmentedEkf::add_odometry_calibration(const OdometryCalibration& prior) {
+  if (calibrated_) throw std::logic_error("AugmentedEkf: the odometry calibration is already there");
+  apply_pending();
+  const int at = dim();
+  insert_zero_block(x_, P_, at, kCalibrationDim);
+  x_.segment<4>(at) = prior.mean;
+  P_.block<4, 4>(at, at) = prior.covariance;
+  calibrated_ = true;
+}
+
+OdometryCalibration AugmentedEkf::odometry_calibration() const {
+  OdometryCalibration c;
+  c.covariance.setZero();
+  if (!calibrated_) return c;
+  apply_pending();
+  const int k = calibration_index();
+  c.mean = x_.segment<4>(k);
+  c.covariance = P_.block<4, 4>(k, k);
+  return c;
+}
+
+void AugmentedEkf::add_calibration_noise(const Eigen::Matrix4d& Q) {
+  if (!calibrated_) return;
+  apply_pending();
+  const int k = calibration_index();
+  P_.block<4, 4>(k, k) += Q;
 }
 
 void AugmentedEkf::remove_robot(int robot) {
@@ -203,23 +240,41 @@ void AugmentedEkf::remove_object(int object) {
 void AugmentedEkf::predict_odometry(int robot, const core::OdometryDelta& delta, const Eigen::Matrix3d& Q) {
   apply_pending();
   const int i = robot_index(robot);
+  const bool corrected = robot == 0 && calibrated_;
+  const int k = calibration_index();
+  const core::OdometryDelta step =
+      corrected ? OdometryCalibration{x_.segment<4>(k), Eigen::Matrix4d::Zero()}.corrected(delta) : delta;
   const double theta = x_[i + 2];
   const double c = std::cos(theta);
   const double s = std::sin(theta);
-  const double dx = delta.x();
-  const double dy = delta.y();
+  const double dx = step.x();
+  const double dy = step.y();
   x_[i] += c * dx - s * dy;
   x_[i + 1] += s * dx + c * dy;
-  x_[i + 2] = core::normalize_angle(theta + delta.theta());
+  x_[i + 2] = core::normalize_angle(theta + step.theta());
 
   // P' = F P F^T with F the identity but for column 2 of the robot's block
-  // (x and y depend on theta): two row and two column updates, O(n).
+  // (x and y depend on theta) and, corrected, the calibration's columns:
+  // row and column updates, O(n). Rows x and y read theta's row before it
+  // changes, and so do the columns.
   const double f02 = -s * dx - c * dy;
   const double f12 = c * dx - s * dy;
   P_.row(i) += f02 * P_.row(i + 2);
   P_.row(i + 1) += f12 * P_.row(i + 2);
-  P_.col(i) += f02 * P_.col(i + 2);
-  P_.col(i + 1) += f12 * P_.col(i + 2);
+  if (corrected) {
+    // d(x, y)/d scales = rotation(theta) (dx_odo, 0) and (0, dy_odo);
+    // d theta / d(turn scale, drift) = dtheta_odo, |d_odo| / 1000.
+    const double walked_m = std::hypot(delta.x(), delta.y()) * 1e-3;
+    P_.row(i) += c * delta.x() * P_.row(k) - s * delta.y() * P_.row(k + 1);
+    P_.row(i + 1) += s * delta.x() * P_.row(k) + c * delta.y() * P_.row(k + 1);
+    P_.row(i + 2) += delta.theta() * P_.row(k + 2) + walked_m * P_.row(k + 3);
+    P_.col(i) += f02 * P_.col(i + 2) + c * delta.x() * P_.col(k) - s * delta.y() * P_.col(k + 1);
+    P_.col(i + 1) += f12 * P_.col(i + 2) + s * delta.x() * P_.col(k) + c * delta.y() * P_.col(k + 1);
+    P_.col(i + 2) += delta.theta() * P_.col(k + 2) + walked_m * P_.col(k + 3);
+  } else {
+    P_.col(i) += f02 * P_.col(i + 2);
+    P_.col(i + 1) += f12 * P_.col(i + 2);
+  }
   Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
   G.topLeftCorner<2, 2>() = rotation(theta);
   P_.block<3, 3>(i, i) += G * Q * G.transpose();
@@ -261,28 +316,18 @@ Innovation AugmentedEkf::pose_and_point_update(const std::array<int, 5>& idx, co
   for (std::size_t a = 0; a < 5; ++a) {
     for (std::size_t b = 0; b < 5; ++b) P_sub(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = P_(idx[a], idx[b]);
   }
-  const Eigen::Matrix2d S = H * P_sub * H.transpose() + R;
-  const Eigen::LLT<Eigen::Matrix2d> llt(S);
-  Innovation out;
-  out.dof = 2;
-  if (llt.info() != Eigen::Success) {
-    out.nis = std::numeric_limits<double>::infinity();
-    return out;
-  }
-  const Eigen::Vector2d Sinv_y = llt.solve(y);
-  out.nis = y.dot(Sinv_y);
-  out.log_det_ratio = std::log(S.determinant() / R.determinant());
-  if (apply) {
+  const SolvedInnovation<2> solved(H * P_sub * H.transpose() + R, y, R);
+  if (apply && solved.solved()) {
     const int n = dim();
     Eigen::Matrix<double, Eigen::Dynamic, 2> PHt = Eigen::Matrix<double, Eigen::Dynamic, 2>::Zero(n, 2);
     for (std::size_t c = 0; c < 5; ++c) PHt.noalias() += P_.col(idx[c]) * H.col(static_cast<Eigen::Index>(c)).transpose();
     // K = P H^T S^-1; P -= K (P H^T)^T.
-    const Eigen::Matrix<double, Eigen::Dynamic, 2> K = PHt * llt.solve(Eigen::Matrix2d::Identity());
+    const Eigen::Matrix<double, Eigen::Dynamic, 2> K = PHt * solved.llt.solve(Eigen::Matrix2d::Identity());
     x_.noalias() += K * y;
     subtract_outer_product<2>(P_, K, PHt);
     normalize_angles();
   }
-  return out;
+  return solved.innovation;
 }
 
 template <int M>
@@ -290,18 +335,8 @@ Innovation AugmentedEkf::pose_update(int o, const Eigen::Matrix<double, M, 3>& H
                                      const Eigen::Matrix<double, M, M>& R, bool apply) {
   if (pending_.index >= 0 && pending_.index != o) apply_pending();
   const Eigen::Matrix3d P = pose_covariance_now(o);
-  const Eigen::Matrix<double, M, M> S = H * P * H.transpose() + R;
-  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
-  Innovation out;
-  out.dof = M;
-  if (llt.info() != Eigen::Success) {
-    out.nis = std::numeric_limits<double>::infinity();
-    return out;
-  }
-  const Eigen::Matrix<double, M, 1> Sinv_y = llt.solve(y);
-  out.nis = y.dot(Sinv_y);
-  out.log_det_ratio = std::log(S.determinant() / R.determinant());
-  if (!apply) return out;
+  const SolvedInnovation<M> solved(H * P * H.transpose() + R, y, R);
+  if (!apply || !solved.solved()) return solved.innovation;
   if (pending_.index < 0) {
     pending_.index = o;
     pending_.x = x_.segment<3>(o);
@@ -312,15 +347,15 @@ Innovation AugmentedEkf::pose_update(int o, const Eigen::Matrix<double, M, 3>& H
   }
   // The sequential update on the block (K = P H^T S^-1), and what it does to
   // the rest of the state through C = P[:, block] (see PendingPoseUpdates).
-  const Eigen::Matrix3d A = H.transpose() * llt.solve(H);  // H^T S^-1 H
-  const Eigen::Vector3d Ht_Sinv_y = H.transpose() * Sinv_y;
+  const Eigen::Matrix3d A = H.transpose() * solved.llt.solve(H);  // H^T S^-1 H
+  const Eigen::Vector3d Ht_Sinv_y = H.transpose() * solved.Sinv_y;
   pending_.g.noalias() += pending_.B * Ht_Sinv_y;
   pending_.M.noalias() += pending_.B * A * pending_.B.transpose();
   pending_.B = (pending_.B * (Eigen::Matrix3d::Identity() - A * P)).eval();
   pending_.x.noalias() += P * Ht_Sinv_y;
   pending_.x[2] = core::normalize_angle(pending_.x[2]);
   pending_.P.noalias() -= P * A * P;
-  return out;
+  return solved.innovation;
 }
 
 std::optional<Innovation> AugmentedEkf::range_bearing(int observer, int target_index,

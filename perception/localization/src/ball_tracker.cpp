@@ -1,6 +1,7 @@
 #include "slat/perception/localization/ball_tracker.hpp"
 
 #include "slat/perception/localization/object_models.hpp"
+#include "solved_innovation.hpp"
 
 #include <Eigen/Cholesky>
 
@@ -108,17 +109,14 @@ namespace {
 /// factorisation and the squared Mahalanobis distance.
 struct ModelInnovation {
   Eigen::Vector2d y;
-  Eigen::LLT<Eigen::Matrix2d> llt;
+  SolvedInnovation<2> solved;
   double nis = 0.0;
   bool inside = false;
 
   ModelInnovation(const Eigen::Vector2d& predicted, const Eigen::Matrix2d& P, const BallMeasurement& m, double gate)
-      : y(m.position - predicted), llt(P + m.covariance) {
-    inside = llt.info() == Eigen::Success;
-    if (inside) {
-      nis = y.dot(llt.solve(y));
-      inside = nis <= gate;
-    }
+      : y(m.position - predicted), solved(P + m.covariance, y, m.covariance) {
+    nis = solved.innovation.nis;
+    inside = solved.solved() && nis <= gate;
   }
 };
 
@@ -126,7 +124,7 @@ struct ModelInnovation {
 template <int N>
 void kalman_update(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, const ModelInnovation& in) {
   const Eigen::Matrix<double, N, 2> PHt = P.template leftCols<2>();
-  const Eigen::Matrix<double, N, 2> K = in.llt.solve(PHt.transpose()).transpose();
+  const Eigen::Matrix<double, N, 2> K = in.solved.llt.solve(PHt.transpose()).transpose();
   x += K * in.y;
   P -= K * PHt.transpose();
   P = (0.5 * (P + P.transpose())).eval();

@@ -172,11 +172,15 @@ bool Localizer::restart_unless_there(StartSituation situation, core::Nanoseconds
 
 void Localizer::reset(const std::vector<PoseGuess>& guesses, core::Nanoseconds stamp, bool with_mirror) {
   if (guesses.empty()) throw std::invalid_argument("Localizer::reset: no pose hypotheses");
+  // The odometry's calibration belongs to the robot, not to where it stands:
+  // it outlives a new start.
+  const std::optional<OdometryCalibration> calibration = odometry_calibration_for_reset();
   hypotheses_.clear();
   for (const auto& g : guesses) {
     for (int m = 0; m < (with_mirror ? 2 : 1); ++m) {
       Hypothesis h;
       h.ekf = AugmentedEkf(m == 0 ? g.pose : mirrored(g.pose), g.covariance);
+      if (calibration) h.ekf.add_odometry_calibration(*calibration);
       h.players = {own_player_};
       hypotheses_.push_back(std::move(h));
     }
@@ -186,6 +190,16 @@ void Localizer::reset(const std::vector<PoseGuess>& guesses, core::Nanoseconds s
   snapshots_.clear();
   if (stamp > now_) now_ = stamp;
   started_ = started_ || stamp > 0;
+}
+
+std::optional<OdometryCalibration> Localizer::odometry_calibration_for_reset() const {
+  const auto& cp = params_.odometry.calibration;
+  if (!cp.enabled) return std::nullopt;
+  if (!hypotheses_.empty() && best().ekf.calibrated()) return best().ekf.odometry_calibration();
+  OdometryCalibration prior;
+  const double scale = cp.scale_sigma * cp.scale_sigma;
+  prior.covariance.diagonal() << scale, scale, scale, cp.drift_sigma_rad_per_m * cp.drift_sigma_rad_per_m;
+  return prior;
 }
 
 void Localizer::relocalize(bool with_mirror) {
@@ -428,8 +442,11 @@ void Localizer::process_odometry(core::Nanoseconds to, const OdometryEvent& e) {
   standing_step.switch_probability = 1.0 - std::exp(-mo.switch_rate_per_s * dt);
   standing_step.stationary_variance = mo.stationary_sigma_mm_per_sqrt_s * mo.stationary_sigma_mm_per_sqrt_s * dt;
   standing_step.min_probability = mo.min_model_probability;
+  const double change = params_.odometry.calibration.change_per_sqrt_s;
+  const Eigen::Matrix4d calibration_noise = Eigen::Matrix4d::Identity() * (change * change * dt);
   for (auto& h : hypotheses_) {
     h.ekf.predict_odometry(0, e.delta, Q);
+    h.ekf.add_calibration_noise(calibration_noise);
     for (int r = 1; r < h.ekf.robot_count(); ++r) h.ekf.add_robot_noise(r, walk);
     for (std::size_t j = 0; j < h.tracks.size(); ++j) {
       Track& t = h.tracks[j];
@@ -1069,6 +1086,16 @@ WorldModel Localizer::world_model() const {
   w.own.valid = 1;
   w.own.pose = h.ekf.robot_pose(0);
   store(h.ekf.robot_covariance(0), w.own.covariance.data());
+  if (h.ekf.calibrated()) {
+    const OdometryCalibration c = h.ekf.odometry_calibration();
+    auto& out = w.odometry_calibration;
+    out.valid = 1;
+    out.forward_scale = static_cast<float>(c.mean[OdometryCalibration::kForwardScale]);
+    out.lateral_scale = static_cast<float>(c.mean[OdometryCalibration::kLateralScale]);
+    out.turn_scale = static_cast<float>(c.mean[OdometryCalibration::kTurnScale]);
+    out.drift_rad_per_m = static_cast<float>(c.mean[OdometryCalibration::kDriftRadPerM]);
+    for (int i = 0; i < 4; ++i) out.sigma[static_cast<std::size_t>(i)] = static_cast<float>(std::sqrt(c.covariance(i, i)));
+  }
   for (int r = 1; r < h.ekf.robot_count(); ++r) {
     const int player = h.players[static_cast<std::size_t>(r)];
     auto& t = w.teammates[static_cast<std::size_t>(player - 1)];

@@ -29,6 +29,12 @@ void read_odometry(const ConfigNode& n, OdometryNoise& p) {
   non_negative(n, "rotation_per_sqrt_mm", p.rotation_per_sqrt_mm);
   positive(n, "translation_per_second_mm", p.translation_per_second_mm);
   positive(n, "rotation_per_second_rad", p.rotation_per_second_rad);
+  if (const auto c = n.optional_child("calibration")) {
+    p.calibration.enabled = c->get<bool>("enabled", p.calibration.enabled);
+    positive(*c, "scale_sigma", p.calibration.scale_sigma);
+    positive(*c, "drift_sigma_rad_per_m", p.calibration.drift_sigma_rad_per_m);
+    non_negative(*c, "change_per_sqrt_s", p.calibration.change_per_sqrt_s);
+  }
 }
 
 void read_point_noise(const ConfigNode& n, PointNoise& p) {

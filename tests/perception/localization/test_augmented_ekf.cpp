@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace slat::perception::localization {
@@ -131,6 +132,93 @@ TEST(AugmentedEkf, GatingAndOtherUpdatesBetweenMapMeasurementsSeeTheUpdatedFilte
   copy.range_bearing(0, -1, seen[0].point, seen[0].m, true);
   const AugmentedEkf copied = copy;
   expect_near(copied.covariance(), copy.covariance(), 0.0);
+}
+
+/// The correlated filter with a calibration that the own robot's
+/// sightings have correlated with the rest of the state.
+AugmentedEkf calibrated_filter() {
+  AugmentedEkf ekf = correlated_filter();
+  OdometryCalibration prior;
+  prior.mean << 0.05, -0.08, 0.03, 0.04;
+  prior.covariance = Eigen::Vector4d(0.01, 0.012, 0.008, 0.01).asDiagonal();
+  ekf.add_odometry_calibration(prior);
+  ekf.predict_odometry(0, {250.0, 60.0, 0.4}, Eigen::Vector3d(30.0, 30.0, 1e-4).asDiagonal());
+  for (const MapSighting& s : sightings(ekf)) ekf.range_bearing(0, -1, s.point, s.m, true);
+  ekf.range_bearing(0, ekf.robot_index(2), Eigen::Vector2d::Zero(), polar(2500.0, -0.4), true);
+  return ekf;
+}
+
+/// The own pose after the calibrated motion model, from the whole state.
+Eigen::VectorXd calibrated_motion(const Eigen::VectorXd& x, int k, const core::OdometryDelta& delta) {
+  const OdometryCalibration c{x.segment<4>(k), Eigen::Matrix4d::Zero()};
+  const core::RobotPose moved = core::RobotPose(x[0], x[1], x[2]) * c.corrected(delta);
+  Eigen::VectorXd out = x;
+  out.head<3>() << moved.x(), moved.y(), moved.theta();
+  return out;
+}
+
+TEST(AugmentedEkf, TheCalibratedOdometryIsTheLinearisedMotionModel) {
+  AugmentedEkf ekf = calibrated_filter();
+  const int k = ekf.calibration_index();
+  ASSERT_EQ(k, ekf.dim() - AugmentedEkf::kCalibrationDim);
+  const Eigen::VectorXd x = ekf.state();
+  const Eigen::MatrixXd P = ekf.covariance();
+  ASSERT_GT((P.block<3, 4>(0, k).norm()), 0.0) << "the sightings did not correlate pose and calibration";
+  const core::OdometryDelta delta(180.0, -40.0, 0.25);
+  const Eigen::Matrix3d Q = Eigen::Vector3d(50.0, 40.0, 2e-4).asDiagonal();
+  ekf.predict_odometry(0, delta, Q);
+
+  // F by central differences of the motion over the whole state.
+  const int n = ekf.dim();
+  Eigen::MatrixXd F(n, n);
+  for (int j = 0; j < n; ++j) {
+    const double h = j == 2 || j >= k ? 1e-6 : 1e-3;
+    Eigen::VectorXd plus = x, minus = x;
+    plus[j] += h;
+    minus[j] -= h;
+    F.col(j) = (calibrated_motion(plus, k, delta) - calibrated_motion(minus, k, delta)) / (2.0 * h);
+  }
+  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
+  G.topLeftCorner<2, 2>() << std::cos(x[2]), -std::sin(x[2]), std::sin(x[2]), std::cos(x[2]);
+  Eigen::MatrixXd expected = F * P * F.transpose();
+  expected.topLeftCorner<3, 3>() += G * Q * G.transpose();
+  expect_near(ekf.state(), calibrated_motion(x, k, delta), 1e-12);
+  expect_near(ekf.covariance(), expected, 1e-7);
+  // The calibration turned the pose by its turn scale and drift.
+  EXPECT_NEAR(core::angle_difference(ekf.state()[2], x[2]), 0.25 * (1.0 + x[k + 2]) + x[k + 3] * std::hypot(180.0, -40.0) * 1e-3, 1e-12);
+  EXPECT_GT(std::abs(x[k + 2]), 0.01);
+  // A teammate's odometry is its own: the calibration leaves it alone.
+  AugmentedEkf mate = calibrated_filter();
+  const core::RobotPose before = mate.robot_pose(1);
+  mate.predict_odometry(1, delta, Q);
+  const core::RobotPose after = before * delta;
+  EXPECT_NEAR(mate.robot_pose(1).x(), after.x(), 1e-9);
+  EXPECT_NEAR(mate.robot_pose(1).theta(), after.theta(), 1e-12);
+}
+
+TEST(AugmentedEkf, TheCalibrationStaysTheLastBlockThroughObjectsAndRobotsComingAndGoing) {
+  AugmentedEkf ekf = calibrated_filter();
+  const OdometryCalibration before = ekf.odometry_calibration();
+  const Eigen::MatrixXd P = ekf.covariance();
+  const int k = ekf.calibration_index();
+  const Eigen::Matrix<double, 3, 4> own_cross = P.block<3, 4>(0, k);
+
+  const int object = ekf.add_object(0, polar(1500.0, 0.3), 1e5);
+  ASSERT_EQ(ekf.calibration_index(), k + AugmentedEkf::kObjectDim);
+  expect_near(ekf.odometry_calibration().mean, before.mean, 0.0);
+  expect_near(ekf.odometry_calibration().covariance, before.covariance, 0.0);
+  expect_near(ekf.covariance().block<3, 4>(0, ekf.calibration_index()), own_cross, 0.0);
+  // The new object is correlated with the calibration through the own pose.
+  const Eigen::MatrixXd Pn = ekf.covariance();
+  EXPECT_GT((Pn.block<2, 4>(ekf.object_index(object), ekf.calibration_index()).norm()), 0.0);
+  expect_near(Pn, Pn.transpose(), 1e-12);
+
+  ekf.remove_robot(1);
+  ekf.remove_object(0);
+  ASSERT_EQ(ekf.calibration_index(), ekf.dim() - AugmentedEkf::kCalibrationDim);
+  expect_near(ekf.odometry_calibration().mean, before.mean, 0.0);
+  expect_near(ekf.covariance().block<3, 4>(0, ekf.calibration_index()), own_cross, 0.0);
+  EXPECT_THROW(ekf.add_odometry_calibration({}), std::logic_error);
 }
 
 }  // namespace

@@ -33,6 +33,9 @@ struct Walk {
   core::Nanoseconds stamp = kFrame;
   std::size_t frame = 0;
   bool head_scans = true;
+  // The walk's systematic error: the truth moves by the odometry as this
+  // corrects it (none by default).
+  OdometryCalibration walk_error{Eigen::Vector4d::Zero(), Eigen::Matrix4d::Zero()};
 
   Walk(unsigned seed, const core::RobotPose& start, const LocalizationParams& p = {}, int player = 1)
       : world(seed, p), params(p), localizer(p, world.field(), player, kOwnJersey), truth(start) {}
@@ -48,7 +51,7 @@ struct Walk {
   /// is a keyframe (every `keyframe_every`-th frame), for tests that make
   /// its detections themselves.
   bool move(const core::OdometryDelta& motion, std::size_t keyframe_every = 3) {
-    truth = truth * motion;
+    truth = truth * walk_error.corrected(motion);
     stamp += kFrame;
     ++frame;
     localizer.predict(stamp, world.odometry(motion, core::to_seconds(kFrame)));
@@ -218,7 +221,8 @@ TEST(Localizer, NeesWithinChiSquareBoundsOnASyntheticRun) {
 // than in one, and the filter sure of a heading 0.11 rad off.
 TEST(Localizer, OdometryNoiseGrowsWithTheTurnNotWithTheNumberOfPredictions) {
   const auto field = core::FieldModel::from_dimensions({});
-  const LocalizationParams params;
+  LocalizationParams params;
+  params.odometry.calibration.enabled = false;  // its turn scale adds (pi sigma)^2, however split
   const auto heading_variance_after_half_turn = [&](int steps) {
     Localizer localizer(params, field, 1, kOwnJersey);
     localizer.reset({{core::RobotPose(-2000.0, 0.0, 0.0), pose_covariance(20.0, 20.0, 0.01)}}, kFrame);
@@ -235,6 +239,49 @@ TEST(Localizer, OdometryNoiseGrowsWithTheTurnNotWithTheNumberOfPredictions) {
   const double expected = 0.01 * 0.01 + n.rotation_per_sqrt_rad * n.rotation_per_sqrt_rad * core::kPi +
                           n.rotation_per_second_rad * n.rotation_per_second_rad * 3.0;
   EXPECT_NEAR(many, expected, 1e-9 * expected);
+}
+
+// A NAO walks further than its odometry says, and turns as it walks. The
+// filter learns that from keyframes, and the odometry between keyframes
+// then follows the truth instead of drifting the same way every time.
+TEST(Localizer, LearnsTheOdometrysSystematicErrorFromItsKeyframes) {
+  const core::RobotPose start(-2500.0, -1000.0, 0.2);
+  struct Outcome {
+    OdometryCalibration learnt;
+    double blind_error_mm = 0;  // of the motion estimated over a blind 2 s walk
+  };
+  const auto walk = [&](bool calibrated) {
+    LocalizationParams p;
+    p.odometry.calibration.enabled = calibrated;
+    // Little random noise (the sim's, drawn from this model too), so that
+    // the systematic error is what the blind walk shows.
+    p.odometry.translation_per_sqrt_mm = 0.3;
+    p.odometry.rotation_per_sqrt_mm = 0.0003;
+    p.odometry.rotation_per_sqrt_rad = 0.01;
+    Walk run(5, start, p);
+    run.walk_error.mean << 0.06, 0.0, -0.04, 0.05;
+    run.localizer.reset({{start, pose_covariance(50.0, 50.0, 0.02)}}, run.stamp);
+    std::size_t i = 0;
+    for (; i < 1800; ++i) run.step(walk_motion(i), 15);  // 60 s, a keyframe every 0.5 s
+    const core::RobotPose truth_before = run.truth;
+    const core::RobotPose estimate_before = run.localizer.best().ekf.robot_pose(0);
+    for (const std::size_t end = i + 60; i < end; ++i) run.move(walk_motion(i + 150), 1000);  // walking and turning
+    const auto truth_motion = relative_pose(truth_before, run.truth);
+    const auto estimated_motion = relative_pose(estimate_before, run.localizer.best().ekf.robot_pose(0));
+    return Outcome{run.localizer.best().ekf.odometry_calibration(),
+                   core::distance(truth_motion.position(), estimated_motion.position())};
+  };
+  const Outcome with = walk(true);
+  const Outcome without = walk(false);
+  RecordProperty("blind_error_calibrated_mm", std::to_string(with.blind_error_mm));
+  RecordProperty("blind_error_uncalibrated_mm", std::to_string(without.blind_error_mm));
+  EXPECT_NEAR(with.learnt.mean[OdometryCalibration::kForwardScale], 0.06, 0.015);
+  EXPECT_NEAR(with.learnt.mean[OdometryCalibration::kTurnScale], -0.04, 0.02);
+  EXPECT_NEAR(with.learnt.mean[OdometryCalibration::kDriftRadPerM], 0.05, 0.015);
+  EXPECT_GT(without.blind_error_mm, 15.0);  // 6 % of 400 mm, and the drift
+  EXPECT_LT(with.blind_error_mm, 0.4 * without.blind_error_mm);
+  // Off, the filter has no calibration block at all.
+  EXPECT_EQ(without.learnt.covariance.norm(), 0.0);
 }
 
 TEST(Localizer, ConvergesFromAWrongInitialPose) {

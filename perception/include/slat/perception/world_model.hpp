@@ -149,10 +149,30 @@ struct FilterStatistics {
   }
 };
 
+/// The own odometry's systematic error as localization has learnt it
+/// (true motion = odometry x (1 + scale); heading drift per metre walked),
+/// with each one's sigma.
+struct OdometryCalibrationEstimate {
+  static constexpr std::string_view kTypeName = "OdometryCalibrationEstimate";
+  static constexpr std::uint32_t kSchemaVersion = 1;
+  std::uint8_t valid = 0;  // 0: calibration off
+  float forward_scale = 0;
+  float lateral_scale = 0;
+  float turn_scale = 0;
+  float drift_rad_per_m = 0;
+  std::array<float, 4> sigma{};  // in the same order
+  static constexpr auto fields() {
+    using S = OdometryCalibrationEstimate;
+    return std::tuple{shm::field("valid", &S::valid), shm::field("forward_scale", &S::forward_scale),
+                      shm::field("lateral_scale", &S::lateral_scale), shm::field("turn_scale", &S::turn_scale),
+                      shm::field("drift_rad_per_m", &S::drift_rad_per_m), shm::field("sigma", &S::sigma)};
+  }
+};
+
 /// Everything localization knows at stamp_ns, from its best hypothesis.
 struct WorldModel {
   static constexpr std::string_view kTypeName = "WorldModel";
-  static constexpr std::uint32_t kSchemaVersion = 1;
+  static constexpr std::uint32_t kSchemaVersion = 2;  // 2: odometry_calibration
   static constexpr std::size_t kMaxTeammates = 7;  // index: player - 1 (the own slot stays empty)
   static constexpr std::size_t kMaxTracks = 16;
   static constexpr std::size_t kMaxHypotheses = 16;
@@ -167,6 +187,7 @@ struct WorldModel {
   std::uint32_t hypothesis_count = 0;
   std::array<HypothesisSummary, kMaxHypotheses> hypotheses{};  // best first
   FilterStatistics statistics;
+  OdometryCalibrationEstimate odometry_calibration;
   static constexpr auto fields() {
     using S = WorldModel;
     return std::tuple{shm::field("stamp_ns", &S::stamp_ns),
@@ -177,7 +198,8 @@ struct WorldModel {
                       shm::field("ball", &S::ball),
                       shm::field("hypothesis_count", &S::hypothesis_count),
                       shm::field("hypotheses", &S::hypotheses),
-                      shm::field("statistics", &S::statistics)};
+                      shm::field("statistics", &S::statistics),
+                      shm::field("odometry_calibration", &S::odometry_calibration)};
   }
 };
 

@@ -4,6 +4,12 @@
 // in the field frame, with the full covariance so that the correlations
 // between robots and objects are kept. Robot 0 is the own robot.
 //
+// Optionally the state ends with the own odometry's calibration C (see
+// OdometryCalibration): a walk's systematic error (a NAO walks a few per
+// cent further than it thinks, and turns as it walks) is a state the
+// keyframes estimate, not noise. Odometry between keyframes is then
+// corrected, instead of drifting the same way each time until the next one.
+//
 // Every measurement touches at most two blocks (observer and target), so the
 // updates work on the few columns of P involved (O(n) for P H^T, O(n^2) for
 // the rank-m downdate) instead of forming a dense Jacobian.
@@ -35,6 +41,21 @@ Eigen::Vector2d polar_to_point(const Eigen::Vector2d& z);
 /// d(point)/d(range, bearing).
 Eigen::Matrix2d polar_to_point_jacobian(const Eigen::Vector2d& z);
 
+/// The own odometry's systematic error, the calibration block of the state:
+///   dx = dx_odo (1 + forward_scale),  dy = dy_odo (1 + lateral_scale),
+///   dtheta = dtheta_odo (1 + turn_scale) + drift_rad_per_m |(dx_odo, dy_odo)| / 1000
+struct OdometryCalibration {
+  static constexpr int kForwardScale = 0;
+  static constexpr int kLateralScale = 1;
+  static constexpr int kTurnScale = 2;
+  static constexpr int kDriftRadPerM = 3;
+  Eigen::Vector4d mean = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Identity();
+
+  /// The delta as this calibration corrects it.
+  core::OdometryDelta corrected(const core::OdometryDelta& delta) const;
+};
+
 /// The result of one measurement's innovation (before or after applying it).
 struct Innovation {
   double nis = 0.0;           ///< y^T S^-1 y
@@ -49,6 +70,7 @@ class AugmentedEkf {
  public:
   static constexpr int kRobotDim = 3;
   static constexpr int kObjectDim = 4;
+  static constexpr int kCalibrationDim = 4;
 
   AugmentedEkf() = default;
   /// A filter holding only the own robot.
@@ -59,6 +81,8 @@ class AugmentedEkf {
   int dim() const { return static_cast<int>(x_.size()); }
   int robot_index(int robot) const { return kRobotDim * robot; }
   int object_index(int object) const { return kRobotDim * robots_ + kObjectDim * object; }
+  /// The calibration block's first index (meaningful when calibrated()).
+  int calibration_index() const { return kRobotDim * robots_ + kObjectDim * objects_; }
 
   const Eigen::VectorXd& state() const;
   const Eigen::MatrixXd& covariance() const;
@@ -83,8 +107,20 @@ class AugmentedEkf {
   /// Marginalises the object out: its rows and columns are dropped.
   void remove_object(int object);
 
+  /// Appends the own odometry's calibration block (uncorrelated with the
+  /// rest). Once only; it stays through every other change of the state.
+  void add_odometry_calibration(const OdometryCalibration& prior);
+  bool calibrated() const { return calibrated_; }
+  /// The calibration's mean and covariance (a zero mean and covariance
+  /// when the filter has none).
+  OdometryCalibration odometry_calibration() const;
+  /// The calibration changes slowly (worn joints, another carpet): noise on its block.
+  void add_calibration_noise(const Eigen::Matrix4d& Q);
+
   /// Odometry motion model (eq. 2.2-2.3): R' = R (+) o, with o's covariance
-  /// Q (in the robot frame of the step's start).
+  /// Q (in the robot frame of the step's start). The own robot's delta is
+  /// corrected by the calibration when the filter has one, and the
+  /// calibration's uncertainty enters the pose's.
   void predict_odometry(int robot, const core::OdometryDelta& delta, const Eigen::Matrix3d& Q);
   /// Adds noise to a robot's block (unknown motion).
   void add_robot_noise(int robot, const Eigen::Matrix3d& Q);
@@ -143,6 +179,7 @@ class AugmentedEkf {
   mutable PendingPoseUpdates pending_;
   int robots_ = 0;
   int objects_ = 0;
+  bool calibrated_ = false;
 };
 
 }  // namespace slat::perception::localization

@@ -231,6 +231,9 @@ class Localizer {
   std::vector<Observation> own_observations(const Detections& d) const;
   std::vector<Observation> team_observations(const net::TeamMeasurement& m, int observer) const;
   Eigen::Matrix3d odometry_noise(const core::OdometryDelta& delta, double dt) const;
+  /// What a new start's filters begin with: the best hypothesis's
+  /// calibration, or the prior (nullopt: calibration off).
+  std::optional<OdometryCalibration> odometry_calibration_for_reset() const;
 
   LocalizationParams params_;
   const core::FieldModel* field_;

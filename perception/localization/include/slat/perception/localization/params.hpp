@@ -13,6 +13,22 @@
 
 namespace slat::perception::localization {
 
+/// The own odometry's calibration (AugmentedEkf's OdometryCalibration): a
+/// walk's systematic error, estimated in the filter's state from the
+/// keyframes. Between two keyframes the odometry is corrected by what the
+/// ones before taught, instead of drifting by the same per cent each time.
+/// In the sim's three-robot run this error (6 % forward, 10 % sideways, 4 %
+/// turn, 0.05 rad per metre) was all of the gap between keyframes and all
+/// frames: without it, tau 0.6 localized as well as all frames.
+struct OdometryCalibrationParams {
+  bool enabled = true;
+  double scale_sigma = 0.1;            // prior sigma of the forward, lateral and turn scales
+  double drift_sigma_rad_per_m = 0.1;  // prior sigma of the heading drift
+  // Random walk per sqrt(s) of the scales (and of the drift, in rad/m): the
+  // error changes with the walk's speed and direction, the joints and the carpet.
+  double change_per_sqrt_s = 0.002;
+};
+
 /// Noise of the odometry motion model (eq. 2.2-2.3), per step, in the
 /// robot frame of the step's start. The variances grow with the distance
 /// walked, the angle turned and the time, not with the number of steps: a
@@ -24,15 +40,18 @@ namespace slat::perception::localization {
 ///   sigma_x,y^2   = translation_per_sqrt_mm^2 |d| + translation_per_second_mm^2 dt
 ///   sigma_theta^2 = rotation_per_sqrt_rad^2 |dtheta| + rotation_per_sqrt_mm^2 |d| + rotation_per_second_rad^2 dt
 struct OdometryNoise {
-  double translation_per_sqrt_mm = 1.4;    // 44 mm after 1 m
-  double rotation_per_sqrt_rad = 0.045;    // 0.08 rad after a half turn
-  double rotation_per_sqrt_mm = 0.0012;    // 0.038 rad after 1 m
+  // The random part of the odometry's error: its systematic part is the
+  // calibration's (half of what served before the calibration was there).
+  double translation_per_sqrt_mm = 0.7;    // 22 mm after 1 m
+  double rotation_per_sqrt_rad = 0.03;     // 0.053 rad after a half turn
+  double rotation_per_sqrt_mm = 0.0006;    // 0.019 rad after 1 m
   // Per sqrt(s), walking or not: small, since a standing robot's odometry
   // is exact and a pushed one relocalizes. 5 mm and 0.005 rad made a
   // goalkeeper that stood still 2 mm from the truth claim a sigma of 25 mm
   // (its NEES below the two-sided 99 % bounds in 21 % of the frames).
   double translation_per_second_mm = 1.0;
   double rotation_per_second_rad = 0.001;
+  OdometryCalibrationParams calibration;
 };
 
 /// The odometry noise of one step of `delta` over dt_s.
