@@ -62,6 +62,10 @@ class LocalizationStage {
   /// The GameController's latest word: this robot is penalised (it stays
   /// so if the GameController falls silent, as behavior's view does).
   bool penalised() const { return penalised_; }
+  /// Odometry corrected by what the filter learnt of this robot's walk.
+  core::OdometryDelta corrected_odometry(const core::OdometryDelta& delta) const {
+    return localizer_.corrected_odometry(delta);
+  }
   /// The localizer's default view, for the caller to aim by its camera.
   localization::ViewCone default_view() const { return localizer_.default_view(); }
 

@@ -293,7 +293,10 @@ class Pipeline {
   void write_team_message(const motion::MotionSample& body, core::Nanoseconds stamp, double utility,
                           const perception::localization::ViewCone& view) {
     std::optional<core::OdometryDelta> moved;
-    if (last_message_odometry_) moved = last_message_odometry_->inverse() * body.odometry;
+    // Corrected by the own calibration: the teammates predict this robot
+    // with it. (Applied to the whole step since the last message, not per
+    // frame: a turn within it mixes forward and lateral scale a little.)
+    if (last_message_odometry_) moved = localization_.corrected_odometry(last_message_odometry_->inverse() * body.odometry);
     last_message_odometry_ = body.odometry;
     auto message = perception::team_message(*detections_, stamp, moved, utility, localization_.world().own);
     if (const auto kick = localization_.take_kick_for_message(stamp)) perception::add_kick(message, *kick);

@@ -1079,6 +1079,11 @@ MovingEstimate Localizer::track_estimate(const Hypothesis& h, std::size_t track)
   return combined_estimate(t.moving_probability, t.standing, moving_model(h.ekf, static_cast<int>(track)));
 }
 
+core::OdometryDelta Localizer::corrected_odometry(const core::OdometryDelta& delta) const {
+  const AugmentedEkf& ekf = best().ekf;
+  return ekf.calibrated() ? ekf.odometry_calibration().corrected(delta) : delta;
+}
+
 WorldModel Localizer::world_model() const {
   WorldModel w;
   w.stamp_ns = now_;

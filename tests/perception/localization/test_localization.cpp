@@ -249,6 +249,7 @@ TEST(Localizer, LearnsTheOdometrysSystematicErrorFromItsKeyframes) {
   struct Outcome {
     OdometryCalibration learnt;
     double blind_error_mm = 0;  // of the motion estimated over a blind 2 s walk
+    core::OdometryDelta corrected;  // 1 m forward as the teammates are told it
   };
   const auto walk = [&](bool calibrated) {
     LocalizationParams p;
@@ -269,7 +270,8 @@ TEST(Localizer, LearnsTheOdometrysSystematicErrorFromItsKeyframes) {
     const auto truth_motion = relative_pose(truth_before, run.truth);
     const auto estimated_motion = relative_pose(estimate_before, run.localizer.best().ekf.robot_pose(0));
     return Outcome{run.localizer.best().ekf.odometry_calibration(),
-                   core::distance(truth_motion.position(), estimated_motion.position())};
+                   core::distance(truth_motion.position(), estimated_motion.position()),
+                   run.localizer.corrected_odometry({1000.0, 0.0, 0.0})};
   };
   const Outcome with = walk(true);
   const Outcome without = walk(false);
@@ -280,6 +282,10 @@ TEST(Localizer, LearnsTheOdometrysSystematicErrorFromItsKeyframes) {
   EXPECT_NEAR(with.learnt.mean[OdometryCalibration::kDriftRadPerM], 0.05, 0.015);
   EXPECT_GT(without.blind_error_mm, 15.0);  // 6 % of 400 mm, and the drift
   EXPECT_LT(with.blind_error_mm, 0.4 * without.blind_error_mm);
+  // The teammates are told the corrected odometry.
+  EXPECT_NEAR(with.corrected.x(), 1000.0 * (1.0 + with.learnt.mean[OdometryCalibration::kForwardScale]), 1e-9);
+  EXPECT_NEAR(with.corrected.theta(), with.learnt.mean[OdometryCalibration::kDriftRadPerM], 1e-12);
+  EXPECT_EQ(without.corrected.x(), 1000.0);
   // Off, the filter has no calibration block at all.
   EXPECT_EQ(without.learnt.covariance.norm(), 0.0);
 }

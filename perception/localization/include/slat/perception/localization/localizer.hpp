@@ -126,6 +126,10 @@ class Localizer {
   /// again.
   void teammate_carried(int player);
 
+  /// The odometry as the best hypothesis's calibration corrects it (as it
+  /// is: calibration off): what the teammates predict this robot with.
+  core::OdometryDelta corrected_odometry(const core::OdometryDelta& delta) const;
+
   WorldModel world_model() const;
   const Hypothesis& best() const { return hypotheses_.front(); }
   const std::vector<Hypothesis>& hypotheses() const { return hypotheses_; }
