@@ -183,7 +183,11 @@ TEST(AugmentedEkf, TheCalibratedOdometryIsTheLinearisedMotionModel) {
   Eigen::MatrixXd expected = F * P * F.transpose();
   expected.topLeftCorner<3, 3>() += G * Q * G.transpose();
   expect_near(ekf.state(), calibrated_motion(x, k, delta), 1e-12);
-  expect_near(ekf.covariance(), expected, 1e-7);
+  // Normalised by the variances: the mm^2 entries would otherwise hide an
+  // error in the heading's and the calibration's (rad^2, 1e-3).
+  const Eigen::VectorXd inv_sigma = expected.diagonal().cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd scaled_error = inv_sigma.asDiagonal() * (ekf.covariance() - expected) * inv_sigma.asDiagonal();
+  EXPECT_LE(scaled_error.cwiseAbs().maxCoeff(), 1e-6) << scaled_error;
   // The calibration turned the pose by its turn scale and drift.
   EXPECT_NEAR(core::angle_difference(ekf.state()[2], x[2]), 0.25 * (1.0 + x[k + 2]) + x[k + 3] * std::hypot(180.0, -40.0) * 1e-3, 1e-12);
   EXPECT_GT(std::abs(x[k + 2]), 0.01);
