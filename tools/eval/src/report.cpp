@@ -100,8 +100,12 @@ void thesis_claims(std::ostream& md, Table& table, const std::set<std::string>& 
      << " is better than odometry by " << gains << ". The thesis measured 1.08x-1.67x.\n"
      << "- *The best keyframe run reaches about 85 % of the performance of all frames* (performance: all-frames "
         "ATE / keyframe ATE): **" << (worst_share_of_all >= 0.85 ? "reproduced" : "not reproduced") << "**: "
-     << shares << ". All frames localize every robot within " << fmt(all_frames_worst)
-     << " mm here, so that a few millimetres more with keyframes are a large share.\n";
+     << shares << ".";
+  if (worst_share_of_all < 0.85) {
+    md << " All frames localize every robot within " << fmt(all_frames_worst)
+       << " mm here, so that a few millimetres more with keyframes are a large share.";
+  }
+  md << "\n";
   if (table.count("fixed") && table.count("tau0.6") && table.count("all") && !robots.empty()) {
     bool beats = true;
     double fixed_lo = 1e9, fixed_hi = 0, fixed_share = 0;
@@ -119,9 +123,17 @@ void thesis_claims(std::ostream& md, Table& table, const std::set<std::string>& 
     // error comes from averaging white measurement noise loses about
     // sqrt(1 / share) when it updates on that share of the frames.
     md << " Evenly spaced keyframes at a " << fmt(100 * fixed_share, 0) << " % share are themselves "
-       << fmt(fixed_lo, 2) << "-" << fmt(fixed_hi, 2) << "x the all-frames ATE; with white measurement noise a "
-       << "filter that updates on that share of the frames would lose about "
-       << fmt(std::sqrt(1.0 / std::max(fixed_share, 1e-9)), 1) << "x.\n";
+       << fmt(fixed_lo, 2) << "-" << fmt(fixed_hi, 2) << "x the all-frames ATE";
+    if (fixed_hi > 1.2) {
+      md << "; with white measurement noise a filter that updates on that share of the frames would lose about "
+         << fmt(std::sqrt(1.0 / std::max(fixed_share, 1e-9)), 1) << "x.\n";
+    } else {
+      // Measured (session 17): without the odometry's systematic error, and
+      // with it learnt in the state, tau 0.6 is as good as all frames.
+      md << ": once the odometry's systematic error is learnt, the frames between keyframes add little (the "
+         << "next frames of a scene repeat its detections' errors, which do not average as white noise would), "
+         << "so any sparse choice of frames does about as well.\n";
+    }
   }
 }
 
