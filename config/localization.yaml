@@ -2,10 +2,11 @@
 # tracker. Every key is optional; these are the defaults. mm, rad, s.
 
 odometry:                     # noise of the odometry motion model: variances grow with the motion, not the steps
-  # The random part: the systematic part is the calibration below.
-  translation_per_sqrt_mm: 0.7    # sigma of x and y: 0.7 sqrt(mm walked), 22 mm after 1 m
+  # The random part: the systematic part is the calibration below (4 % of
+  # each 50 mm step, independent from step to step, is 0.28 sqrt(mm)).
+  translation_per_sqrt_mm: 0.35   # sigma of x and y: 0.35 sqrt(mm walked), 11 mm after 1 m
   rotation_per_sqrt_rad: 0.03     # sigma of theta: 0.03 sqrt(rad turned), 0.053 rad after a half turn
-  rotation_per_sqrt_mm: 0.0006    # and 0.0006 sqrt(mm walked), 0.019 rad after 1 m
+  rotation_per_sqrt_mm: 0.0003    # and 0.0003 sqrt(mm walked), 0.0095 rad after 1 m
   translation_per_second_mm: 1    # per sqrt(s), walking or not (a standing robot's odometry is exact)
   rotation_per_second_rad: 0.001  # per sqrt(s)
   calibration:                    # the own walk's systematic error, estimated in the filter's state from the keyframes

@@ -41,10 +41,12 @@ struct OdometryCalibrationParams {
 ///   sigma_theta^2 = rotation_per_sqrt_rad^2 |dtheta| + rotation_per_sqrt_mm^2 |d| + rotation_per_second_rad^2 dt
 struct OdometryNoise {
   // The random part of the odometry's error: its systematic part is the
-  // calibration's (half of what served before the calibration was there).
-  double translation_per_sqrt_mm = 0.7;    // 22 mm after 1 m
+  // calibration's. 4 % of each 50 mm step, independent from step to step,
+  // is 0.28 sqrt(mm). (1.4 and 0.0012 served while the systematic part was
+  // noise too: the filter was 3-5x less sure than its error on the sim.)
+  double translation_per_sqrt_mm = 0.35;   // 11 mm after 1 m
   double rotation_per_sqrt_rad = 0.03;     // 0.053 rad after a half turn
-  double rotation_per_sqrt_mm = 0.0006;    // 0.019 rad after 1 m
+  double rotation_per_sqrt_mm = 0.0003;    // 0.0095 rad after 1 m
   // Per sqrt(s), walking or not: small, since a standing robot's odometry
   // is exact and a pushed one relocalizes. 5 mm and 0.005 rad made a
   // goalkeeper that stood still 2 mm from the truth claim a sigma of 25 mm
