@@ -62,12 +62,19 @@ void insert_zero_block(Eigen::VectorXd& x, Eigen::MatrixXd& P, int at, int rows)
   P = std::move(nP);
 }
 
-/// P -= A B^T (A, B: n x m, m small), one pass over P: Eigen's general
-/// product costs more than the update itself at these sizes.
+/// P -= A B^T (A, B: n x m, m small) where A B^T is symmetric (both the
+/// Kalman downdate K (P H^T)^T and C M C^T are): the lower triangle column
+/// by column, then mirrored, so P stays exactly symmetric at about half the
+/// flops. Eigen's general product costs more than the update itself at
+/// these sizes.
 template <int M>
-void subtract_outer_product(Eigen::MatrixXd& P, const Eigen::Matrix<double, Eigen::Dynamic, M>& A,
-                            const Eigen::Matrix<double, Eigen::Dynamic, M>& B) {
-  for (Eigen::Index j = 0; j < P.cols(); ++j) P.col(j).noalias() -= A * B.row(j).transpose();
+void subtract_symmetric_outer_product(Eigen::MatrixXd& P, const Eigen::Matrix<double, Eigen::Dynamic, M>& A,
+                                      const Eigen::Matrix<double, Eigen::Dynamic, M>& B) {
+  const Eigen::Index n = P.cols();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    P.col(j).tail(n - j).noalias() -= A.bottomRows(n - j) * B.row(j).transpose();
+  }
+  for (Eigen::Index j = 1; j < n; ++j) P.col(j).head(j) = P.row(j).head(j).transpose();
 }
 
 void erase_block(Eigen::VectorXd& x, Eigen::MatrixXd& P, int at, int rows) {
@@ -145,7 +152,7 @@ void AugmentedEkf::apply_pending() const {
   const Eigen::Matrix<double, Eigen::Dynamic, 3> C = P_.middleCols<3>(s);
   x_.noalias() += C * pending_.g;
   const Eigen::Matrix<double, Eigen::Dynamic, 3> CM = C * pending_.M;
-  subtract_outer_product<3>(P_, CM, C);
+  subtract_symmetric_outer_product<3>(P_, CM, C);
   // The block itself as the run computed it (equal up to rounding).
   x_.segment<3>(s) = pending_.x;
   P_.block<3, 3>(s, s) = pending_.P;
@@ -324,7 +331,7 @@ Innovation AugmentedEkf::pose_and_point_update(const std::array<int, 5>& idx, co
     // K = P H^T S^-1; P -= K (P H^T)^T.
     const Eigen::Matrix<double, Eigen::Dynamic, 2> K = PHt * solved.llt.solve(Eigen::Matrix2d::Identity());
     x_.noalias() += K * y;
-    subtract_outer_product<2>(P_, K, PHt);
+    subtract_symmetric_outer_product<2>(P_, K, PHt);
     normalize_angles();
   }
   return solved.innovation;
