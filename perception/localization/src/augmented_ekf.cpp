@@ -12,10 +12,20 @@
 
 namespace slat::perception::localization {
 
-core::OdometryDelta OdometryCalibration::corrected(const core::OdometryDelta& delta) const {
+namespace {
+
+/// The delta as the calibration `c` (OdometryCalibration's layout) corrects it.
+core::OdometryDelta corrected_by(const Eigen::Vector4d& c, const core::OdometryDelta& delta) {
+  using C = OdometryCalibration;
   const double walked_m = std::hypot(delta.x(), delta.y()) * 1e-3;
-  return {delta.x() * (1.0 + mean[kForwardScale]), delta.y() * (1.0 + mean[kLateralScale]),
-          delta.theta() * (1.0 + mean[kTurnScale]) + mean[kDriftRadPerM] * walked_m};
+  return {delta.x() * (1.0 + c[C::kForwardScale]), delta.y() * (1.0 + c[C::kLateralScale]),
+          delta.theta() * (1.0 + c[C::kTurnScale]) + c[C::kDriftRadPerM] * walked_m};
+}
+
+}  // namespace
+
+core::OdometryDelta OdometryCalibration::corrected(const core::OdometryDelta& delta) const {
+  return corrected_by(mean, delta);
 }
 
 Eigen::Vector2d polar_to_point(const Eigen::Vector2d& z) {
@@ -249,8 +259,7 @@ void AugmentedEkf::predict_odometry(int robot, const core::OdometryDelta& delta,
   const int i = robot_index(robot);
   const bool corrected = robot == 0 && calibrated_;
   const int k = calibration_index();
-  const core::OdometryDelta step =
-      corrected ? OdometryCalibration{x_.segment<4>(k), Eigen::Matrix4d::Zero()}.corrected(delta) : delta;
+  const core::OdometryDelta step = corrected ? corrected_by(x_.segment<4>(k), delta) : delta;
   const double theta = x_[i + 2];
   const double c = std::cos(theta);
   const double s = std::sin(theta);
@@ -266,22 +275,19 @@ void AugmentedEkf::predict_odometry(int robot, const core::OdometryDelta& delta,
   // changes, and so do the columns.
   const double f02 = -s * dx - c * dy;
   const double f12 = c * dx - s * dy;
-  P_.row(i) += f02 * P_.row(i + 2);
-  P_.row(i + 1) += f12 * P_.row(i + 2);
-  if (corrected) {
-    // d(x, y)/d scales = rotation(theta) (dx_odo, 0) and (0, dy_odo);
-    // d theta / d(turn scale, drift) = dtheta_odo, |d_odo| / 1000.
-    const double walked_m = std::hypot(delta.x(), delta.y()) * 1e-3;
-    P_.row(i) += c * delta.x() * P_.row(k) - s * delta.y() * P_.row(k + 1);
-    P_.row(i + 1) += s * delta.x() * P_.row(k) + c * delta.y() * P_.row(k + 1);
-    P_.row(i + 2) += delta.theta() * P_.row(k + 2) + walked_m * P_.row(k + 3);
-    P_.col(i) += f02 * P_.col(i + 2) + c * delta.x() * P_.col(k) - s * delta.y() * P_.col(k + 1);
-    P_.col(i + 1) += f12 * P_.col(i + 2) + s * delta.x() * P_.col(k) + c * delta.y() * P_.col(k + 1);
-    P_.col(i + 2) += delta.theta() * P_.col(k + 2) + walked_m * P_.col(k + 3);
-  } else {
-    P_.col(i) += f02 * P_.col(i + 2);
-    P_.col(i + 1) += f12 * P_.col(i + 2);
-  }
+  // d(x, y)/d scales = rotation(theta) (dx_odo, 0) and (0, dy_odo);
+  // d theta / d(turn scale, drift) = dtheta_odo, |d_odo| / 1000.
+  const double walked_m = std::hypot(delta.x(), delta.y()) * 1e-3;
+  const auto apply_F = [&](auto line) {  // line(j): row j (F P) or column j ((F P) F^T)
+    line(i) += f02 * line(i + 2);
+    line(i + 1) += f12 * line(i + 2);
+    if (!corrected) return;
+    line(i) += c * delta.x() * line(k) - s * delta.y() * line(k + 1);
+    line(i + 1) += s * delta.x() * line(k) + c * delta.y() * line(k + 1);
+    line(i + 2) += delta.theta() * line(k + 2) + walked_m * line(k + 3);
+  };
+  apply_F([&](int j) { return P_.row(j); });
+  apply_F([&](int j) { return P_.col(j); });
   Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
   G.topLeftCorner<2, 2>() = rotation(theta);
   P_.block<3, 3>(i, i) += G * Q * G.transpose();
