@@ -75,7 +75,7 @@ void run_stage(benchmark::State& state, const Frame& f, Stage stage) {
   const pre::YuyvView view{f.yuyv, f.camera.width(), f.camera.height()};
   pre::ClassImage classes;
   pre::segment(view, f.camera, table(), classes);
-  const auto boundary = pre::find_field_boundary(classes, f.camera);
+  const auto boundary = pre::find_field_boundary(classes, view, f.camera);
   pre::Preprocessor all(table());
   pre::PreprocessingOutput out;
   for (auto _ : state) {
@@ -84,7 +84,7 @@ void run_stage(benchmark::State& state, const Frame& f, Stage stage) {
         pre::segment(view, f.camera, table(), classes);
         benchmark::DoNotOptimize(classes.classes.data());
         break;
-      case Stage::boundary: benchmark::DoNotOptimize(pre::find_field_boundary(classes, f.camera)); break;
+      case Stage::boundary: benchmark::DoNotOptimize(pre::find_field_boundary(classes, view, f.camera)); break;
       case Stage::lines: benchmark::DoNotOptimize(pre::find_line_candidates(classes, boundary, f.camera)); break;
       case Stage::objects: benchmark::DoNotOptimize(pre::find_moving_objects(classes, boundary, f.camera)); break;
       case Stage::all:

@@ -8,7 +8,12 @@
 boundary:
   column_step: 8          # px between scan columns (at most 80 columns)
   min_score: 8            # a column has field when green rows - non-green rows reach this
-  spike_px: 20            # a column this far above its neighbours' median is clutter
+  min_field_chroma: 16    # field pixels fainter than this count as non-field here (the colour table's
+                          #   field starts at 10 so that lines' blended edges stay field; the grey floor
+                          #   beyond the real carpet is 11-14, the carpet 17-22 at its 5th percentile)
+  fit_tolerance_px: 6     # a column's field top this close to the fitted edge line supports it
+  fit_iterations: 60      # RANSAC draws per edge line
+  second_line_min_gain: 6 # a second edge line (a field corner) must explain this many more columns
   min_columns: 3          # fewer columns with field: no boundary
 
 lines:

@@ -235,10 +235,13 @@ int main(int argc, char** argv) {
     spdlog::info("team {} player {}: domain {}, partition {}, GameController port {}", opts.team, opts.player,
                  config.domain_id, net::team_partition(opts.ns, opts.team), config.gc_port);
 
-    // Each part returns whether the team board changed.
-    const auto send_own = [&](core::Nanoseconds now) {
+    // Each part returns whether the team board changed. before_sending runs
+    // only when there is a message to send (lockstep waits there for the
+    // teammates' readers, so that the first messages are not lost).
+    const auto send_own = [&](core::Nanoseconds now, auto&& before_sending) {
       auto m = outgoing.next();
       if (!m) return false;
+      before_sending();
       m->team = opts.team;
       m->player = opts.player;
       if (governor && governor->offer(now, m->entropy, game_budget(game)) != net::BudgetDecision::send) {
@@ -284,8 +287,7 @@ int main(int argc, char** argv) {
       });
       const auto send_step = [&] {
         const core::Nanoseconds now = ctx.now();
-        delivery.wait_until_heard(*transport);
-        bool team_changed = send_own(now);
+        bool team_changed = send_own(now, [&] { delivery.wait_until_heard(*transport); });
         team_changed = tracker.check_silence(now) || team_changed;
         if (team_changed) teammates_out.write(tracker.status(), now);
         keep_game(now);
@@ -304,7 +306,7 @@ int main(int argc, char** argv) {
     } else {
       const auto cycle = [&] {
         const core::Nanoseconds now = ctx.now();
-        bool team_changed = send_own(now);
+        bool team_changed = send_own(now, [] {});
         incoming.clear();
         transport->receive(incoming);
         team_changed = take_incoming(now) || team_changed;

@@ -54,19 +54,53 @@ LineShape line_shape(std::span<const Eigen::Vector2d> points, const FittedLine& 
 
 namespace {
 
+/// The runs of a line's points between gaps much wider than their spacing,
+/// each as a line of its own extent: the Hough transform may join an arc of
+/// the circle and the end of another line beyond a gap into one line that
+/// is long and looks nearly straight, while each run shows what it is.
+std::vector<FittedLine> runs_of(std::span<const Eigen::Vector2d> points, const FittedLine& line,
+                                const CircleParams& params) {
+  std::vector<std::pair<double, std::uint16_t>> along;
+  for (const auto i : line.inliers) along.emplace_back(line.direction.dot(points[i] - line.point), i);
+  std::sort(along.begin(), along.end());
+  std::vector<double> spacing;
+  for (std::size_t k = 1; k < along.size(); ++k) spacing.push_back(along[k].first - along[k - 1].first);
+  double max_gap = params.run_gap_min_mm;
+  if (!spacing.empty()) {
+    std::nth_element(spacing.begin(), spacing.begin() + static_cast<std::ptrdiff_t>(spacing.size() / 2), spacing.end());
+    max_gap = std::max(max_gap, params.run_gap_spacings * spacing[spacing.size() / 2]);
+  }
+  std::vector<FittedLine> runs;
+  for (std::size_t k = 0; k < along.size(); ++k) {
+    if (k == 0 || along[k].first - along[k - 1].first > max_gap) {
+      runs.push_back(line);
+      runs.back().inliers.clear();
+      runs.back().t0 = along[k].first;
+    }
+    runs.back().inliers.push_back(along[k].second);
+    runs.back().t1 = along[k].first;
+  }
+  return runs;
+}
+
 /// Which points may support a circle: in range and not on a line that is
 /// clearly straight (a circle of the right radius touches every straight
 /// line along a chord, so an L corner's two arms would otherwise look like
-/// an arc) or long.
+/// an arc) or long, unless their run of the line is short and clearly bent
+/// like the circle.
 std::vector<char> eligible_points(std::span<const Eigen::Vector2d> points, std::span<const FittedLine> lines,
                                   const CircleParams& params) {
   std::vector<char> eligible(points.size(), 0);
   for (std::size_t i = 0; i < points.size(); ++i) eligible[i] = points[i].norm() <= params.max_range_mm ? 1 : 0;
+  const auto may_be_arc = [&](const FittedLine& l) {
+    return l.length() < params.long_line_mm && line_shape(points, l, params.radius_mm) != LineShape::straight;
+  };
   for (const auto& line : lines) {
-    if (line.length() < params.long_line_mm && line_shape(points, line, params.radius_mm) != LineShape::straight) {
-      continue;
+    if (may_be_arc(line)) continue;
+    for (const auto& run : runs_of(points, line, params)) {
+      if (run.length() < params.long_line_mm && line_shape(points, run, params.radius_mm) == LineShape::curved) continue;
+      for (const auto i : run.inliers) eligible[i] = 0;
     }
-    for (const auto i : line.inliers) eligible[i] = 0;
   }
   return eligible;
 }

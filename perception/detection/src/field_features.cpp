@@ -12,15 +12,16 @@ namespace {
 
 RobotPoint robot_point(const Eigen::Vector2d& v) { return RobotPoint(v); }
 
-/// Lines most of whose points are on the circle are chords of it, not lines.
-void drop_circle_chords(std::vector<FittedLine>& lines, const FittedCircle& circle, double long_line_mm) {
+/// Lines most of whose points are on the circle are chords of it, not lines,
+/// however long (a chord and the end of a line beyond it can be one Hough
+/// line); a field line crossing the circle shares only the crossings.
+void drop_circle_chords(std::vector<FittedLine>& lines, const FittedCircle& circle) {
   std::vector<char> on_circle;
   for (const auto i : circle.inliers) {
     if (on_circle.size() <= i) on_circle.resize(static_cast<std::size_t>(i) + 1u, 0);
     on_circle[i] = 1;
   }
   std::erase_if(lines, [&](const FittedLine& line) {
-    if (line.length() >= long_line_mm) return false;
     std::size_t shared = 0;
     for (const auto i : line.inliers) shared += (i < on_circle.size() && on_circle[i]) ? 1u : 0u;
     return 2u * shared >= line.inliers.size();
@@ -189,7 +190,7 @@ void detect_field_features(const LineCandidates& candidates, const core::CameraM
 
   std::vector<FittedLine> lines = fit_lines(points, params.lines);
   const std::optional<FittedCircle> circle = fit_circle(points, lines, params.circle);
-  if (circle) drop_circle_chords(lines, *circle, params.circle.long_line_mm);
+  if (circle) drop_circle_chords(lines, *circle);
   // Pieces that bend like the circle are no straight lines, circle or not.
   std::erase_if(lines, [&](const FittedLine& line) {
     return line_shape(points, line, params.circle.radius_mm) == LineShape::curved;

@@ -60,6 +60,8 @@ void read_circle(const ConfigNode& n, CircleParams& p) {
   read(n, "min_coverage_rad", p.min_coverage_rad);
   read(n, "coverage_bin_rad", p.coverage_bin_rad);
   read(n, "long_line_mm", p.long_line_mm);
+  read(n, "run_gap_spacings", p.run_gap_spacings);
+  read(n, "run_gap_min_mm", p.run_gap_min_mm);
   read(n, "max_range_mm", p.max_range_mm);
   read_any(n, "seed", p.seed);
 }

@@ -229,6 +229,18 @@ Eigen::Matrix4d BallTracker::covariance() const {
   return P;
 }
 
+std::optional<std::pair<Eigen::Vector2d, Eigen::Matrix2d>> BallTracker::position_at(core::Nanoseconds stamp) const {
+  // The estimate after the last event before the stamp, predicted to it.
+  const auto after = std::upper_bound(events_.begin(), events_.end(), stamp,
+                                      [](core::Nanoseconds s, const Event& b) { return s < stamp_of(b); });
+  if (after == events_.begin()) return std::nullopt;
+  Estimate e = after_[static_cast<std::size_t>(after - events_.begin()) - 1];
+  if (!e.valid) return std::nullopt;
+  predict_estimate(e, stamp);
+  if (e.rolling) return std::pair{Eigen::Vector2d(e.x.head<2>()), Eigen::Matrix2d(e.P.topLeftCorner<2, 2>())};
+  return std::pair{e.rest, e.rest_P};
+}
+
 void BallTracker::predict(core::Nanoseconds now) {
   if (now <= now_) return;
   now_ = now;

@@ -268,14 +268,17 @@ void Localizer::update_keyframe(core::Nanoseconds stamp, const Detections& detec
   }
 }
 
-bool Localizer::kicked_by(const Hypothesis& h, int slot) const {
-  // Our ball lies where the teammate could reach it (its pose and our ball
-  // each within about three sigmas): else it kicked a ball we do not know
-  // of, and setting ours rolling would only mislead.
-  const Eigen::Vector2d ball = ball_.state().head<2>();
+bool Localizer::kicked_by(const Hypothesis& h, int slot, core::Nanoseconds kick_stamp) const {
+  // Our ball lay where the teammate could reach it when it kicked (its pose
+  // and our ball each within about three sigmas): else it kicked a ball we
+  // do not know of, and setting ours rolling would only mislead. Where the
+  // ball lay then, not now: by the time the message comes, we may have
+  // seen it roll away from the teammate's feet already.
+  const auto then = ball_.position_at(kick_stamp);
+  const Eigen::Vector2d ball = then ? then->first : Eigen::Vector2d(ball_.state().head<2>());
+  const Eigen::Matrix2d ball_P = then ? then->second : Eigen::Matrix2d(ball_.covariance().topLeftCorner<2, 2>());
   const Eigen::Vector2d mate = h.ekf.robot_pose(slot).translation();
-  const double spread = std::sqrt(h.ekf.robot_covariance(slot).topLeftCorner<2, 2>().trace() +
-                                  ball_.covariance().topLeftCorner<2, 2>().trace());
+  const double spread = std::sqrt(h.ekf.robot_covariance(slot).topLeftCorner<2, 2>().trace() + ball_P.trace());
   return (ball - mate).norm() <= params_.ball.own_kick.ahead_max_mm + 3.0 * spread;
 }
 
@@ -360,7 +363,7 @@ MessageResult Localizer::add_teammate_message(const net::TeamMeasurement& m) {
   ++stats_.teammate_messages;
   const auto& h = best();
   const int slot = h.slot_of(m.player);
-  if (m.kick_stamp_ns != 0 && slot >= 0 && ball_.valid() && kicked_by(h, slot)) {
+  if (m.kick_stamp_ns != 0 && slot >= 0 && ball_.valid() && kicked_by(h, slot, m.kick_stamp_ns)) {
     // The teammate's kick, as it took it itself (its velocity in the field).
     BallKick kick;
     kick.stamp = m.kick_stamp_ns;

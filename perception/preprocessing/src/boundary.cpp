@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
+#include <random>
+#include <vector>
 
 namespace slat::perception::preprocessing {
 
@@ -16,14 +19,21 @@ struct ColumnPoint {
 /// The row where the field ends going up from the bottom: the row that
 /// maximises (field rows - non-field rows) below it, so that lines (neutral),
 /// a ball or a robot's feet in the field do not end it early while a wall
-/// above the carpet does. nullopt if the column has too little field.
-std::optional<int> field_top_in_column(const ClassImage& image, int pair, int first_row,
-                                       int min_score) {
+/// above the carpet does. Field pixels of less than min_field_chroma count
+/// as non-field here: the colour table keeps faint green as field, so that
+/// the blended edges of lines stay field, but a grey floor beyond the carpet
+/// is faint green too. nullopt if the column has too little field.
+std::optional<int> field_top_in_column(const ClassImage& image, const YuyvView& frame, int pair, int first_row,
+                                       const BoundaryParams& params) {
   int score = 0;
   int best = 0;
   int best_row = image.height;
   for (int row = image.height - 1; row >= first_row; --row) {
-    const ColorClass c = image.at(pair, row);
+    ColorClass c = image.at(pair, row);
+    if (c == ColorClass::field) {
+      const core::Yuv p = frame.at(2 * pair, row);
+      if (chroma(p.u, p.v) < params.min_field_chroma) c = ColorClass::other;
+    }
     if (c == ColorClass::field) {
       if (++score > best) {
         best = score;
@@ -33,63 +43,120 @@ std::optional<int> field_top_in_column(const ClassImage& image, int pair, int fi
       --score;
     }
   }
-  if (best < min_score) return std::nullopt;
+  if (best < params.min_score) return std::nullopt;
   return best_row;
 }
 
-/// Drops points much higher than the median of their neighbours.
-std::vector<ColumnPoint> drop_spikes(const std::vector<ColumnPoint>& points, float spike_px) {
-  std::vector<ColumnPoint> kept;
-  kept.reserve(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    std::array<float, 4> around{};
-    std::size_t n = 0;
-    for (std::size_t j = (i >= 2 ? i - 2 : 0); j <= std::min(points.size() - 1, i + 2); ++j) {
-      if (j != i) around[n++] = points[j].v;
-    }
-    if (n >= 2) {
-      // Insertion sort of at most four values.
-      for (std::size_t a = 1; a < n; ++a) {
-        for (std::size_t b = a; b > 0 && around[b - 1] > around[b]; --b) std::swap(around[b - 1], around[b]);
-      }
-      const float median = around[n / 2];
-      if (points[i].v < median - spike_px) continue;
-    }
-    kept.push_back(points[i]);
+/// A straight carpet edge in the image: v = slope u + offset.
+struct EdgeLine {
+  float slope = 0;
+  float offset = 0;
+  float at(float u) const { return slope * u + offset; }
+};
+
+/// The boundary of one edge, or of two that meet at a field corner: the
+/// field lies below both lines, so the boundary is the lower one (larger v).
+struct EdgeModel {
+  std::array<EdgeLine, 2> lines{};
+  int count = 0;
+  float at(float u) const {
+    float v = lines[0].at(u);
+    for (int i = 1; i < count; ++i) v = std::max(v, lines[static_cast<std::size_t>(i)].at(u));
+    return v;
   }
-  return kept;
+  bool fits(const ColumnPoint& p, float tolerance) const { return std::abs(p.v - at(p.u)) <= tolerance; }
+  int inliers(const std::vector<ColumnPoint>& points, float tolerance) const {
+    return static_cast<int>(std::count_if(points.begin(), points.end(), [&](const auto& p) { return fits(p, tolerance); }));
+  }
+};
+
+std::optional<EdgeLine> line_through(const ColumnPoint& a, const ColumnPoint& b) {
+  if (a.u == b.u) return std::nullopt;
+  const float slope = (b.v - a.v) / (b.u - a.u);
+  return EdgeLine{slope, a.v - slope * a.u};
 }
 
-/// The upper envelope (smallest v) that is convex as the field is: Andrew's
-/// monotone chain on points sorted by u.
-std::vector<ColumnPoint> upper_envelope(const std::vector<ColumnPoint>& points) {
-  std::vector<ColumnPoint> hull;
-  for (const ColumnPoint& p : points) {
-    while (hull.size() >= 2) {
-      const ColumnPoint& a = hull[hull.size() - 2];
-      const ColumnPoint& b = hull.back();
-      const float cross = (b.u - a.u) * (p.v - a.v) - (b.v - a.v) * (p.u - a.u);
-      if (cross > 0) break;  // b stays above the chord a-p
-      hull.pop_back();
-    }
-    hull.push_back(p);
+/// Least squares v = slope u + offset over the points; keeps `line` when
+/// they cannot determine one.
+EdgeLine refit(const std::vector<ColumnPoint>& points, EdgeLine line) {
+  if (points.size() < 2) return line;
+  double su = 0, sv = 0;
+  for (const auto& p : points) {
+    su += static_cast<double>(p.u);
+    sv += static_cast<double>(p.v);
   }
-  return hull;
+  const double n = static_cast<double>(points.size());
+  const double mu = su / n, mv = sv / n;
+  double suu = 0, suv = 0;
+  for (const auto& p : points) {
+    const double du = static_cast<double>(p.u) - mu;
+    suu += du * du;
+    suv += du * (static_cast<double>(p.v) - mv);
+  }
+  if (suu < 1e-6) return line;
+  const double slope = suv / suu;
+  return {static_cast<float>(slope), static_cast<float>(mv - slope * mu)};
 }
 
-float interpolate(const std::vector<ColumnPoint>& hull, float u) {
-  for (std::size_t i = 1; i < hull.size(); ++i) {
-    if (u <= hull[i].u) {
-      const float t = (u - hull[i - 1].u) / std::max(1e-6f, hull[i].u - hull[i - 1].u);
-      return hull[i - 1].v + t * (hull[i].v - hull[i - 1].v);
-    }
+/// RANSAC over pairs of `candidates` for the line that, added to `base`,
+/// makes the model with the most inliers among `points`. The generator has
+/// a fixed seed, so that a frame gives the same boundary on every run.
+std::pair<EdgeModel, int> best_line(const std::vector<ColumnPoint>& candidates, const std::vector<ColumnPoint>& points,
+                                    const EdgeModel& base, const BoundaryParams& params) {
+  std::pair<EdgeModel, int> best{base, -1};
+  if (candidates.size() < 2) return best;
+  std::minstd_rand pick(1);
+  for (int i = 0; i < params.fit_iterations; ++i) {
+    const auto a = pick() % candidates.size();
+    const auto b = pick() % candidates.size();
+    const auto line = line_through(candidates[a], candidates[b]);
+    if (!line) continue;
+    EdgeModel model = base;
+    model.lines[static_cast<std::size_t>(model.count++)] = *line;
+    const int score = model.inliers(points, params.fit_tolerance_px);
+    if (score > best.second) best = {model, score};
   }
-  return hull.back().v;
+  return best;
+}
+
+/// Refits every line of the model to the inliers where it is the boundary.
+EdgeModel refined(const EdgeModel& model, const std::vector<ColumnPoint>& points, float tolerance) {
+  EdgeModel out = model;
+  for (int i = 0; i < model.count; ++i) {
+    const EdgeLine& line = model.lines[static_cast<std::size_t>(i)];
+    std::vector<ColumnPoint> own;
+    for (const auto& p : points) {
+      if (model.fits(p, tolerance) && line.at(p.u) >= model.at(p.u)) own.push_back(p);
+    }
+    out.lines[static_cast<std::size_t>(i)] = refit(own, line);
+  }
+  return out;
+}
+
+/// The carpet's edge through the columns' field tops: one line, or two at a
+/// field corner. Robust, because both kinds of outlier are common: columns
+/// below the edge (a robot, a ball or a post in front of it) and columns
+/// above it (clutter beyond the carpet that the colour table takes for
+/// field). A second line is taken only when it explains clearly more
+/// columns, and it can only lower the boundary, so clutter above the edge
+/// cannot make it.
+EdgeModel fit_edge(const std::vector<ColumnPoint>& points, const BoundaryParams& params) {
+  const float tolerance = params.fit_tolerance_px;
+  auto [one, one_score] = best_line(points, points, EdgeModel{}, params);
+  one = refined(one, points, tolerance);
+  one_score = one.inliers(points, tolerance);
+  std::vector<ColumnPoint> below;
+  for (const auto& p : points) {
+    if (p.v - one.at(p.u) > tolerance) below.push_back(p);
+  }
+  auto [two, two_score] = best_line(below, points, one, params);
+  if (two_score < one_score + params.second_line_min_gain) return one;
+  return refined(two, points, tolerance);
 }
 
 }  // namespace
 
-FieldBoundary find_field_boundary(const ClassImage& image, const core::CameraModel& camera,
+FieldBoundary find_field_boundary(const ClassImage& image, const YuyvView& frame, const core::CameraModel& camera,
                                   const BoundaryParams& params) {
   FieldBoundary out;
   const int frame_width = image.width * 2;
@@ -99,6 +166,7 @@ FieldBoundary find_field_boundary(const ClassImage& image, const core::CameraMod
   const int columns = std::min(static_cast<int>(FieldBoundary::kMaxPoints), frame_width / step);
   std::vector<ColumnPoint> found;
   found.reserve(static_cast<std::size_t>(columns));
+  std::vector<int> first_rows(static_cast<std::size_t>(columns));
   for (int k = 0; k < columns; ++k) {
     const int u = step / 2 + k * step;
     // The field lies on the ground: start at the horizon of this column.
@@ -107,7 +175,8 @@ FieldBoundary find_field_boundary(const ClassImage& image, const core::CameraMod
       if (const auto hv = h->v_at(u)) first = std::max(first, static_cast<int>(std::ceil(*hv)));
     }
     first = std::clamp(first, 0, image.height);
-    if (const auto top = field_top_in_column(image, u / 2, first, params.min_score)) {
+    first_rows[static_cast<std::size_t>(k)] = first;
+    if (const auto top = field_top_in_column(image, frame, u / 2, first, params)) {
       found.push_back({static_cast<float>(u), static_cast<float>(*top)});
     }
   }
@@ -117,14 +186,16 @@ FieldBoundary find_field_boundary(const ClassImage& image, const core::CameraMod
                                                static_cast<float>(image.height)};
   }
   if (static_cast<int>(found.size()) < params.min_columns) return out;
-  const std::vector<ColumnPoint> hull = upper_envelope(drop_spikes(found, params.spike_px));
-  if (hull.empty()) return out;
+  const EdgeModel edge = fit_edge(found, params);
   out.valid = 1;
-  const float u_first = hull.front().u;
-  const float u_last = hull.back().u;
+  const float u_first = found.front().u;
+  const float u_last = found.back().u;
   for (int k = 0; k < columns; ++k) {
     Pixel& p = out.points[static_cast<std::size_t>(k)];
-    if (p.u >= u_first && p.u <= u_last) p.v = interpolate(hull, p.u);
+    if (p.u < u_first || p.u > u_last) continue;
+    // The field lies on the ground: never above the column's first scanned row.
+    p.v = std::clamp(edge.at(p.u), static_cast<float>(first_rows[static_cast<std::size_t>(k)]),
+                     static_cast<float>(image.height));
   }
   return out;
 }

@@ -25,7 +25,7 @@ std::vector<int> channel(const std::vector<YuvSample>& s, int which) {
 std::vector<int> chroma_of(const std::vector<YuvSample>& s) {
   std::vector<int> out;
   out.reserve(s.size());
-  for (const YuvSample& x : s) out.push_back(std::max(std::abs(x.u - 128), std::abs(x.v - 128)));
+  for (const YuvSample& x : s) out.push_back(chroma(x.u, x.v));
   return out;
 }
 
@@ -55,7 +55,7 @@ AutoCalibration calibrate_auto(const std::vector<YuvSample>& samples, const Colo
   std::vector<int> hist(kBins * kBins, 0);
   const auto bin = [](int u, int v) { return (u / kBin) * kBins + v / kBin; };
   for (const YuvSample& s : samples) {
-    if (std::max(std::abs(s.u - 128), std::abs(s.v - 128)) > 6 && s.y > 20) ++hist[static_cast<std::size_t>(bin(s.u, s.v))];
+    if (chroma(s.u, s.v) > 6 && s.y > 20) ++hist[static_cast<std::size_t>(bin(s.u, s.v))];
   }
   const auto peak = std::max_element(hist.begin(), hist.end());
   if (*peak == 0) return out;

@@ -8,8 +8,6 @@ namespace slat::perception::preprocessing {
 
 namespace {
 
-int chroma(int u, int v) { return std::max(std::abs(u - 128), std::abs(v - 128)); }
-
 ByteRange read_range(const core::ConfigNode& node, std::string_view key, ByteRange fallback) {
   const auto values =
       node.get<std::vector<int>>(key, {fallback.lo, fallback.hi},

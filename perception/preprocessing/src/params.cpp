@@ -19,7 +19,10 @@ void read_in(const ConfigNode& section, std::string_view key, T& value, T lo, T 
 void read_boundary(const ConfigNode& n, BoundaryParams& p) {
   read_in(n, "column_step", p.column_step, 2, 64);
   read_positive(n, "min_score", p.min_score);
-  read_positive(n, "spike_px", p.spike_px);
+  read_in(n, "min_field_chroma", p.min_field_chroma, 0, 128);
+  read_positive(n, "fit_tolerance_px", p.fit_tolerance_px);
+  read_in(n, "fit_iterations", p.fit_iterations, 1, 10000);
+  read_in(n, "second_line_min_gain", p.second_line_min_gain, 0, static_cast<int>(FieldBoundary::kMaxPoints));
   read_in(n, "min_columns", p.min_columns, 2, static_cast<int>(FieldBoundary::kMaxPoints));
 }
 

@@ -104,7 +104,7 @@ void Preprocessor::run(const YuyvView& frame, const core::CameraModel& camera,
   out.segmentation_ms = ms_since(t);
   out.camera_matrix = camera_matrix(camera);
   t = clock::now();
-  out.boundary = find_field_boundary(classes_, camera, params_.boundary);
+  out.boundary = find_field_boundary(classes_, frame, camera, params_.boundary);
   out.boundary_ms = ms_since(t);
   t = clock::now();
   out.lines = find_line_candidates(classes_, out.boundary, camera, params_.lines);

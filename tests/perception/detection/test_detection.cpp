@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -94,6 +95,48 @@ TEST(DetectionCircle, FindsTheCircleButNotAnLCorner) {
   const auto arm = segment_points({1000, -1500}, {3500, -1500}, 50);
   corner.insert(corner.end(), arm.begin(), arm.end());
   EXPECT_FALSE(fit_circle(corner, fit_lines(corner, p.lines), p.circle));
+}
+
+TEST(DetectionCircle, AnArcThatTheHoughTransformJoinedToAnotherLinesEndStillSupportsIt) {
+  // As on the real image of pose 2: the Hough transform took 60 degrees of
+  // the circle's near arc and, beyond a gap, the far end of the halfway
+  // line for one line 1.3 m long that looks almost straight. The rest of
+  // the arc alone covers too little for a circle.
+  const auto p = DetectionParams::load(slat::test::config_dir());
+  const Eigen::Vector2d centre(2667, 48);
+  const auto on_circle = [&](double deg) {
+    const double a = deg * std::numbers::pi / 180.0;
+    return Eigen::Vector2d(centre + 750.0 * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  };
+  std::vector<Eigen::Vector2d> points;
+  for (double deg = 130; deg < 190; deg += 2.5) points.push_back(on_circle(deg));  // on no line
+  const std::size_t joined_from = points.size();
+  for (double deg = 190; deg <= 250; deg += 1.5) points.push_back(on_circle(deg));
+  for (const auto& q : segment_points({2580, -980}, {2580, -1200}, 15)) points.push_back(q);
+  // The joined line, as fit_lines gives it: the points' principal axis.
+  FittedLine joined;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (std::size_t i = joined_from; i < points.size(); ++i) {
+    joined.inliers.push_back(static_cast<std::uint16_t>(i));
+    mean += points[i];
+  }
+  mean /= static_cast<double>(joined.inliers.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const auto i : joined.inliers) scatter += (points[i] - mean) * (points[i] - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> axes(scatter);
+  joined.point = mean;
+  joined.direction = axes.eigenvectors().col(1);
+  joined.t0 = 1e9;
+  joined.t1 = -1e9;
+  for (const auto i : joined.inliers) {
+    const double t = joined.direction.dot(points[i] - mean);
+    joined.t0 = std::min(joined.t0, t);
+    joined.t1 = std::max(joined.t1, t);
+  }
+  ASSERT_GT(joined.length(), p.circle.long_line_mm);
+  const auto circle = fit_circle(points, std::vector<FittedLine>{joined}, p.circle);
+  ASSERT_TRUE(circle);
+  EXPECT_LT((circle->centre - centre).norm(), 30.0);
 }
 
 TEST(DetectionMeasurement, VarianceGrowsWithDistance) {

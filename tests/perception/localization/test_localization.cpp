@@ -832,6 +832,48 @@ TEST(TeammateMessages, ATeammatesKickSetsOurBallRolling) {
   EXPECT_NEAR(w.ball.vx, 1500.0 - 0.2 * t.run.params.ball.friction_deceleration_mm_s2, 20.0);
 }
 
+TEST(TeammateMessages, ALateKickStillCountsWhenWeSawTheBallRollAwayMeanwhile) {
+  // The teammate stands behind the ball 1.5 m ahead of us and kicks it; its
+  // message comes 0.5 s later. Meanwhile we saw the ball four times rolling
+  // away, and took it for a ball that had been moved: our estimate left the
+  // teammate's feet, but the ball lay there when it kicked.
+  TeamRun t;
+  auto& loc = t.run.localizer;
+  const core::Point2<core::FieldFrame> lying(0.0, 300.0);
+  t.mate = core::RobotPose(-200.0, 300.0, 0.0);
+  loc.teammate_carried(3);
+  for (std::uint32_t i = 0; i < 30; ++i) {
+    t.run.step({}, 1, {}, lying);
+    if (i % 10 == 0) {
+      ASSERT_EQ(loc.add_teammate_message(t.message(i + 1, t.run.stamp)), MessageResult::applied);
+    }
+  }
+  ASSERT_TRUE(loc.ball().resting());
+  const double speed = 1500.0, friction = t.run.params.ball.friction_deceleration_mm_s2;
+  const core::Nanoseconds kick_stamp = t.run.stamp;
+  const auto rolled = [&](core::Nanoseconds stamp) {
+    const double s = core::to_seconds(stamp - kick_stamp);
+    return speed * s - 0.5 * friction * s * s;
+  };
+  for (std::size_t i = 1; i <= 15; ++i) {
+    if (i % 3 == 1 && i > 1) {
+      t.run.step({}, 1, {}, core::Point2<core::FieldFrame>(rolled(t.run.stamp + kFrame), 300.0));
+    } else {
+      t.run.step({}, 1);
+    }
+  }
+  auto m = t.message(40, t.run.stamp);
+  m.kick_stamp_ns = kick_stamp;
+  m.kick_vx_mm_s = speed;
+  m.kick_vy_mm_s = 0.0;
+  m.kick_velocity_covariance = {300.0 * 300.0, 0.0, 100.0 * 100.0};
+  ASSERT_EQ(loc.add_teammate_message(m), MessageResult::applied);
+  const auto w = loc.world_model();
+  EXPECT_FALSE(loc.ball().resting());
+  EXPECT_NEAR(w.ball.position.x, rolled(t.run.stamp), 60.0);
+  EXPECT_NEAR(w.ball.vx, speed - friction * core::to_seconds(t.run.stamp - kick_stamp), 150.0);
+}
+
 TEST(TeammateMessages, ATrackInATeammatesViewThatItDoesNotSeeIsRemoved) {
   // We saw a robot 1.5 m ahead, then turned away, and it left. The teammate
   // facing the spot sees nobody there: the track should have been seen and

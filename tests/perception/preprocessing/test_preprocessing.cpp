@@ -270,6 +270,67 @@ TEST(Frames, UniformFramesGiveNoCandidates) {
   }
 }
 
+/// A YUYV frame painted pixel by pixel.
+template <class Paint>
+std::vector<std::uint8_t> painted_frame(int width, int height, Paint paint) {
+  std::vector<std::uint8_t> buf(render::yuyv_size(width, height));
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; u += 2) {
+      const core::Yuv a = paint(u, v), b = paint(u + 1, v);
+      const std::size_t i = (static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + static_cast<std::size_t>(u)) * 2u;
+      buf[i] = a.y;
+      buf[i + 1] = a.u;
+      buf[i + 2] = b.y;
+      buf[i + 3] = a.v;
+    }
+  }
+  return buf;
+}
+
+constexpr core::Yuv kCarpet{140, 95, 115};      // chroma 33
+constexpr core::Yuv kFaintGreen{150, 116, 126};  // chroma 12: field to the table, as a real grey floor is
+constexpr core::Yuv kWall{100, 128, 128};        // grey: neither field, white nor black
+constexpr core::Yuv kRobot{60, 128, 140};
+
+/// The field boundary of a painted 640x480 frame, seen by an upright upper
+/// camera, against `edge`: its largest distance over the columns it covers.
+template <class Edge, class Paint>
+double worst_boundary_error(Edge edge, Paint paint) {
+  const core::CameraConfig config = core::CameraConfig::nao_v6();
+  const auto camera = core::camera_model(config, core::CameraId::upper, config.upright(), 0, 0.2);
+  EXPECT_LT(pre::first_ground_row(camera), 120);  // the painted edges lie below the horizon
+  const auto frame = painted_frame(640, 480, paint);
+  pre::Preprocessor p(table());
+  pre::PreprocessingOutput out;
+  p.run({frame, 640, 480}, camera, out);
+  EXPECT_EQ(out.boundary.valid, 1);
+  double worst = 0;
+  for (std::size_t i = 0; i < out.boundary.count; ++i) {
+    const auto& b = out.boundary.points[i];
+    worst = std::max(worst, std::abs(static_cast<double>(b.v) - edge(b.u)));
+  }
+  return worst;
+}
+
+TEST(Boundary, TheEdgeLineIgnoresClutterAboveAndObjectsInFrontOfIt) {
+  const auto edge = [](double u) { return 200.0 + 0.05 * u; };  // a slightly tilted carpet edge
+  EXPECT_LE(worst_boundary_error(edge,
+                                 [&](int u, int v) {
+                                   if (u >= 80 && u < 130 && v >= 120) return kCarpet;  // a green curtain beyond the carpet, as in pose 3
+                                   if (u >= 140 && u < 480 && v < edge(u)) return kFaintGreen;  // grey floor, faintly green, as in pose 4
+                                   if (u >= 500 && u < 560 && v >= 150 && v < 260) return kRobot;  // a robot standing in front of the edge
+                                   return v >= edge(u) ? kCarpet : kWall;
+                                 }),
+            2.0);
+}
+
+TEST(Boundary, AFieldCornerIsTwoLinesMeetingAtItsTop) {
+  // The goal line runs right of the corner at u 400, the sideline comes down
+  // to the left: the field lies below both.
+  const auto edge = [](double u) { return std::max(180.0 + 0.02 * (u - 400), 180.0 - 0.4 * (u - 400)); };
+  EXPECT_LE(worst_boundary_error(edge, [&](int u, int v) { return v >= edge(u) ? kCarpet : kWall; }), 2.0);
+}
+
 TEST(CameraMatrix, HorizonRowsMatchTheModel) {
   const core::CameraConfig config = core::CameraConfig::nao_v6();
   const auto camera = core::camera_model(config, core::CameraId::upper, config.upright(), 0.2, 0.1);
@@ -440,12 +501,34 @@ bool looks_like_line_pixel(const cv::Mat& yuv, const pre::ColorTable& t, double 
   return false;
 }
 
+/// The hand-labelled carpet edge of an upper image (real_carpet_edges.yaml):
+/// its row at pixel column u.
+struct CarpetEdge {
+  std::vector<double> u, v;
+  double row_at(double x) const {
+    const auto hi = std::upper_bound(u.begin(), u.end(), x);
+    if (hi == u.begin()) return v.front();
+    if (hi == u.end()) return v.back();
+    const auto i = static_cast<std::size_t>(hi - u.begin());
+    return v[i - 1] + (x - u[i - 1]) / (u[i] - u[i - 1]) * (v[i] - v[i - 1]);
+  }
+};
+
+CarpetEdge labelled_edge(const std::string& pose) {
+  const auto root = core::ConfigNode::load(SLAT_SOURCE_DIR "/tests/perception/preprocessing/real_carpet_edges.yaml");
+  const auto node = root.child(pose);
+  CarpetEdge e{node.require<std::vector<double>>("u"), node.require<std::vector<double>>("v")};
+  if (e.u.size() != e.v.size() || e.u.size() < 2 || !std::is_sorted(e.u.begin(), e.u.end())) node.fail("u and v: not a polyline");
+  return e;
+}
+
 TEST(Real, LineCandidatesLieOnWhiteLinePixelsAndBoundaryFollowsTheCarpet) {
   const auto dir = pre::real_data_dir(SLAT_SOURCE_DIR "/../shared/datasets/nao-v6-field-poses");
   if (!dir) GTEST_SKIP() << "real NAO v6 images not found (set SLAT_REAL_DATA to nao-v6-field-poses)";
   const auto images = real_images(*dir);
   ASSERT_EQ(images.size(), 10u);
-  std::size_t lines = 0, on_white = 0, boundary_points = 0, boundary_good = 0, below_horizon = 0;
+  constexpr double kNearEdgePx = 8.0;
+  std::size_t lines = 0, on_white = 0, boundary_points = 0, near_edge = 0, below_horizon = 0, columns = 0;
   pre::Preprocessor p(table());
   for (const RealImage& im : images) {
     pre::PreprocessingOutput out;
@@ -457,46 +540,46 @@ TEST(Real, LineCandidatesLieOnWhiteLinePixelsAndBoundaryFollowsTheCarpet) {
     }
     lines += out.lines.count;
     on_white += here;
-    // Boundary: below the horizon, field under it and no field over it
-    // (rows 3-15 away, majority vote), where the column has both in view.
-    std::size_t bp = 0, bg = 0;
+    columns += out.boundary.count;
     for (std::size_t i = 0; i < out.boundary.count; ++i) {
       const auto& b = out.boundary.points[i];
-      if (b.v < 16 || b.v > static_cast<float>(im.camera.height() - 16)) continue;
-      ++bp;
       below_horizon += im.camera.is_below_horizon(b.u, static_cast<double>(b.v) + 1.0) ? 1u : 0u;
-      int green_below = 0, green_above = 0;
-      for (int d = 3; d <= 15; ++d) {
-        const auto& lo = im.yuv.at<cv::Vec3b>(static_cast<int>(b.v) + d, static_cast<int>(b.u));
-        const auto& hi = im.yuv.at<cv::Vec3b>(static_cast<int>(b.v) - d, static_cast<int>(b.u));
-        // Lines lie on the field: white under the edge counts as field.
-        const ColorClass below = table().classify(lo[0], lo[1], lo[2]);
-        green_below += below == ColorClass::field || below == ColorClass::white ? 1 : 0;
-        green_above += table().classify(hi[0], hi[1], hi[2]) == ColorClass::field ? 1 : 0;
-      }
-      bg += green_below >= green_above + 4 ? 1u : 0u;
     }
-    boundary_points += bp;
-    boundary_good += bg;
-    std::printf("[ real     ] %s: %u line candidates, %.0f%% on line pixels; boundary %zu/%zu columns edge-like; %u objects\n",
-                im.name.c_str(), out.lines.count, 100.0 * static_cast<double>(here) / std::max<double>(1, out.lines.count), bg, bp,
-                out.objects.count);
+    std::string edge_text = "no edge in view";
+    if (im.name.ends_with("imagetop.jpg")) {
+      // Every column, the boundary against the labelled carpet edge.
+      ASSERT_EQ(out.boundary.valid, 1) << im.name;
+      const CarpetEdge edge = labelled_edge(im.name.substr(0, im.name.find('/')));
+      std::vector<double> errors;
+      for (std::size_t i = 0; i < out.boundary.count; ++i) {
+        const auto& b = out.boundary.points[i];
+        errors.push_back(std::abs(static_cast<double>(b.v) - edge.row_at(static_cast<double>(b.u))));
+      }
+      const auto near = static_cast<std::size_t>(std::count_if(errors.begin(), errors.end(), [](double e) { return e <= kNearEdgePx; }));
+      std::sort(errors.begin(), errors.end());
+      boundary_points += errors.size();
+      near_edge += near;
+      char text[96];
+      std::snprintf(text, sizeof text, "boundary %zu/%zu columns within %.0f px of the carpet edge, median %.1f px", near, errors.size(),
+                    kNearEdgePx, errors[errors.size() / 2]);
+      edge_text = text;
+      // Each image on its own: most of its edge, not most of the others'.
+      EXPECT_GE(static_cast<double>(near), 0.8 * static_cast<double>(errors.size())) << im.name;
+    }
+    std::printf("[ real     ] %s: %u line candidates, %.0f%% on line pixels; %s; %u objects\n", im.name.c_str(), out.lines.count,
+                100.0 * static_cast<double>(here) / std::max<double>(1, out.lines.count), edge_text.c_str(), out.objects.count);
   }
   const double line_share = static_cast<double>(on_white) / std::max<double>(1, static_cast<double>(lines));
-  const double edge_share = static_cast<double>(boundary_good) / std::max<double>(1, static_cast<double>(boundary_points));
-  std::printf("[ real     ] all: %zu line candidates, %.1f%% on white line pixels; boundary %.1f%% edge-like, %zu/%zu below the horizon\n",
-              lines, 100.0 * line_share, 100.0 * edge_share, below_horizon, boundary_points);
-  EXPECT_GT(lines, 300u);
+  const double edge_share = static_cast<double>(near_edge) / std::max<double>(1, static_cast<double>(boundary_points));
+  std::printf("[ real     ] all: %zu line candidates, %.1f%% on white line pixels; boundary %.1f%% within %.0f px of the carpet edge\n",
+              lines, 100.0 * line_share, 100.0 * edge_share, kNearEdgePx);
+  EXPECT_GT(lines, 1000u);
   EXPECT_GE(line_share, 0.80);
-  // Measured 58.5% (65% before the camera calibration: the uncalibrated
-  // horizon lay 50-70 px too low and cut the scans off at it, in pose 2
-  // below the carpet's real edge; 48.7% calibrated before the colour
-  // table's field.chroma_min). The check misses where the sideline runs
-  // just under the edge, and the boundary itself still lies above the edge
-  // in parts of poses 1-3, where a dark curtain and sunlit floor beyond the
-  // carpet keep some of the carpet's tint. 55% keeps what is reached.
-  EXPECT_GE(edge_share, 0.55);
-  EXPECT_EQ(below_horizon, boundary_points);
+  // Measured 95.0% (22.5% before the edge was fitted as lines and faint
+  // green stopped counting as field for it: the grey floor and a dark
+  // curtain beyond the carpet lifted whole stretches of it).
+  EXPECT_GE(edge_share, 0.90);
+  EXPECT_EQ(below_horizon, columns);
 }
 
 }  // namespace

@@ -39,6 +39,8 @@
 
 #include <cstddef>
 #include <deque>
+#include <optional>
+#include <utility>
 #include <variant>
 
 namespace slat::perception::localization {
@@ -87,6 +89,10 @@ class BallTracker {
   /// (x, y, vx, vy) of the more probable model (resting: no velocity).
   Eigen::Vector4d state() const;
   Eigen::Matrix4d covariance() const;
+  /// The ball's position and its covariance at a past `stamp` (as the
+  /// history estimated it then, with what was known by then), or nullopt
+  /// before the history or without a ball then.
+  std::optional<std::pair<Eigen::Vector2d, Eigen::Matrix2d>> position_at(core::Nanoseconds stamp) const;
   /// Whether the ball lies still (the estimate is the resting model's).
   bool resting() const { return !current_.rolling; }
   /// Squared Mahalanobis distance of the last accepted measurement (of the

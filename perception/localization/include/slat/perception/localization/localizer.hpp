@@ -194,8 +194,8 @@ class Localizer {
   };
 
   void process(const Event& e);
-  /// Whether our ball lies within reach of the robot in `slot` (a teammate's kick).
-  bool kicked_by(const Hypothesis& h, int slot) const;
+  /// Whether our ball lay within reach of the robot in `slot` at a teammate's kick.
+  bool kicked_by(const Hypothesis& h, int slot, core::Nanoseconds kick_stamp) const;
   void process_odometry(core::Nanoseconds to, const OdometryEvent& e);
   void process_keyframe(core::Nanoseconds stamp, const KeyframeEvent& e);
   void process_team(core::Nanoseconds stamp, const TeamEvent& e);

@@ -7,12 +7,17 @@
 #include "slat/core/config.hpp"
 #include "slat/perception/representations.hpp"
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 namespace slat::perception::preprocessing {
+
+/// How far (U, V) lies from grey: max(|U - 128|, |V - 128|).
+inline int chroma(int u, int v) { return std::max(std::abs(u - 128), std::abs(v - 128)); }
 
 /// An inclusive range of 8-bit values.
 struct ByteRange {

@@ -75,19 +75,28 @@ struct BoundaryParams {
   /// A column has field when its best score (green rows minus non-green rows
   /// from the bottom up, white counts zero) reaches this.
   int min_score = 8;
-  /// A column's point higher than its neighbours' median by this is dropped
-  /// (single-column green clutter above the edge).
-  float spike_px = 20.0f;
+  /// A field pixel counts as field here only with this chroma (see
+  /// chroma()): the grey floor beyond a real carpet is faintly green.
+  int min_field_chroma = 16;
+  /// A column's field top within this of the fitted edge supports it (px;
+  /// a top lies a few rows into the carpet where its edge blurs).
+  float fit_tolerance_px = 6.0f;
+  /// RANSAC draws per fitted line.
+  int fit_iterations = 60;
+  /// A second edge line (a field corner) must explain this many more columns.
+  int second_line_min_gain = 6;
   /// Fewer columns with field than this: no boundary.
   int min_columns = 3;
 };
 
-/// Per scan column the first row that is field, as a convex upper envelope
-/// (the field seen from inside is convex, so robots and goal posts standing
-/// in front of the edge, which pull single columns down, fall under it).
-/// Columns without field beyond the envelope get v = height. points[i].u is
-/// the column's pixel centre.
-FieldBoundary find_field_boundary(const ClassImage& image, const core::CameraModel& camera,
+/// Per scan column the row where the field ends going up, and through those
+/// the carpet's edge fitted robustly as one straight line or two that meet
+/// at a field corner (the field seen from inside is convex): robots and
+/// posts in front of the edge pull single columns down, clutter beyond the
+/// carpet that looks like field pushes them up, and neither moves the fit.
+/// Columns outside the first and last with field get v = height.
+/// points[i].u is the column's pixel centre.
+FieldBoundary find_field_boundary(const ClassImage& image, const YuyvView& frame, const core::CameraModel& camera,
                                   const BoundaryParams& params = {});
 
 /// The boundary's row at pixel column u (linear between scan columns;
