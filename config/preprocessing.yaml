@@ -14,6 +14,8 @@ boundary:
   fit_tolerance_px: 6     # a column's field top this close to the fitted edge line supports it
   fit_iterations: 60      # RANSAC draws per edge line
   second_line_min_gain: 6 # a second edge line (a field corner) must explain this many more columns
+  envelope_above_fit_px: 2  # columns further above the fitted edge are clutter; the boundary is the
+                            #   convex envelope of the rest (it bridges what robots in front hide)
   min_columns: 3          # fewer columns with field: no boundary
 
 lines:

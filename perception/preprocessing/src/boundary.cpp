@@ -154,6 +154,33 @@ EdgeModel fit_edge(const std::vector<ColumnPoint>& points, const BoundaryParams&
   return refined(two, points, tolerance);
 }
 
+/// The upper envelope (smallest v) that is convex as the field is: Andrew's
+/// monotone chain on points sorted by u.
+std::vector<ColumnPoint> upper_envelope(const std::vector<ColumnPoint>& points) {
+  std::vector<ColumnPoint> hull;
+  for (const ColumnPoint& p : points) {
+    while (hull.size() >= 2) {
+      const ColumnPoint& a = hull[hull.size() - 2];
+      const ColumnPoint& b = hull.back();
+      const float cross = (b.u - a.u) * (p.v - a.v) - (b.v - a.v) * (p.u - a.u);
+      if (cross > 0) break;  // b stays above the chord a-p
+      hull.pop_back();
+    }
+    hull.push_back(p);
+  }
+  return hull;
+}
+
+float interpolate(const std::vector<ColumnPoint>& hull, float u) {
+  for (std::size_t i = 1; i < hull.size(); ++i) {
+    if (u <= hull[i].u) {
+      const float t = (u - hull[i - 1].u) / std::max(1e-6f, hull[i].u - hull[i - 1].u);
+      return hull[i - 1].v + t * (hull[i].v - hull[i - 1].v);
+    }
+  }
+  return hull.back().v;
+}
+
 }  // namespace
 
 FieldBoundary find_field_boundary(const ClassImage& image, const YuyvView& frame, const core::CameraModel& camera,
@@ -166,7 +193,6 @@ FieldBoundary find_field_boundary(const ClassImage& image, const YuyvView& frame
   const int columns = std::min(static_cast<int>(FieldBoundary::kMaxPoints), frame_width / step);
   std::vector<ColumnPoint> found;
   found.reserve(static_cast<std::size_t>(columns));
-  std::vector<int> first_rows(static_cast<std::size_t>(columns));
   for (int k = 0; k < columns; ++k) {
     const int u = step / 2 + k * step;
     // The field lies on the ground: start at the horizon of this column.
@@ -175,7 +201,6 @@ FieldBoundary find_field_boundary(const ClassImage& image, const YuyvView& frame
       if (const auto hv = h->v_at(u)) first = std::max(first, static_cast<int>(std::ceil(*hv)));
     }
     first = std::clamp(first, 0, image.height);
-    first_rows[static_cast<std::size_t>(k)] = first;
     if (const auto top = field_top_in_column(image, frame, u / 2, first, params)) {
       found.push_back({static_cast<float>(u), static_cast<float>(*top)});
     }
@@ -186,16 +211,21 @@ FieldBoundary find_field_boundary(const ClassImage& image, const YuyvView& frame
                                                static_cast<float>(image.height)};
   }
   if (static_cast<int>(found.size()) < params.min_columns) return out;
+  // The fit tells the clutter, columns above the edge; the boundary is the
+  // convex envelope of the others, which bridges the stretches that robots
+  // in front of the edge hide as the edge runs behind them (a straight line
+  // through the visible rest would cut a robot standing at a hidden corner).
   const EdgeModel edge = fit_edge(found, params);
+  std::vector<ColumnPoint> kept;
+  for (const auto& p : found) {
+    if (edge.at(p.u) - p.v <= params.envelope_above_fit_px) kept.push_back(p);
+  }
+  const std::vector<ColumnPoint> hull = upper_envelope(kept);
+  if (hull.empty()) return out;
   out.valid = 1;
-  const float u_first = found.front().u;
-  const float u_last = found.back().u;
   for (int k = 0; k < columns; ++k) {
     Pixel& p = out.points[static_cast<std::size_t>(k)];
-    if (p.u < u_first || p.u > u_last) continue;
-    // The field lies on the ground: never above the column's first scanned row.
-    p.v = std::clamp(edge.at(p.u), static_cast<float>(first_rows[static_cast<std::size_t>(k)]),
-                     static_cast<float>(image.height));
+    if (p.u >= hull.front().u && p.u <= hull.back().u) p.v = interpolate(hull, p.u);
   }
   return out;
 }

@@ -23,6 +23,7 @@ void read_boundary(const ConfigNode& n, BoundaryParams& p) {
   read_positive(n, "fit_tolerance_px", p.fit_tolerance_px);
   read_in(n, "fit_iterations", p.fit_iterations, 1, 10000);
   read_in(n, "second_line_min_gain", p.second_line_min_gain, 0, static_cast<int>(FieldBoundary::kMaxPoints));
+  p.envelope_above_fit_px = n.get<float>("envelope_above_fit_px", p.envelope_above_fit_px, core::in_closed(0.0f, 100.0f));
   read_in(n, "min_columns", p.min_columns, 2, static_cast<int>(FieldBoundary::kMaxPoints));
 }
 

@@ -85,16 +85,20 @@ struct BoundaryParams {
   int fit_iterations = 60;
   /// A second edge line (a field corner) must explain this many more columns.
   int second_line_min_gain = 6;
+  /// Columns more than this above the fitted edge are clutter; the boundary
+  /// is the convex envelope of the others (px).
+  float envelope_above_fit_px = 2.0f;
   /// Fewer columns with field than this: no boundary.
   int min_columns = 3;
 };
 
-/// Per scan column the row where the field ends going up, and through those
-/// the carpet's edge fitted robustly as one straight line or two that meet
-/// at a field corner (the field seen from inside is convex): robots and
-/// posts in front of the edge pull single columns down, clutter beyond the
-/// carpet that looks like field pushes them up, and neither moves the fit.
-/// Columns outside the first and last with field get v = height.
+/// Per scan column the row where the field ends going up; through those the
+/// carpet's edge fitted robustly as one straight line or two that meet at a
+/// field corner (robots and posts in front of the edge pull single columns
+/// down, clutter beyond the carpet that looks like field pushes them up,
+/// and neither moves the fit); and the boundary as the convex upper
+/// envelope (the field seen from inside is convex) of the columns that are
+/// not above that edge. Columns beyond the envelope get v = height.
 /// points[i].u is the column's pixel centre.
 FieldBoundary find_field_boundary(const ClassImage& image, const YuyvView& frame, const core::CameraModel& camera,
                                   const BoundaryParams& params = {});
