@@ -33,7 +33,7 @@ circle:                     # RANSAC with the known radius
   inlier_per_mm2: 4.0e-6
   min_coverage_rad: 1.4     # longest arc of occupied bins (~80 degrees)
   coverage_bin_rad: 0.1745
-  long_line_mm: 1100        # points of longer lines never support a circle
+  long_line_mm: 1100        # points of longer lines support no circle, but for runs of them that bend like it
   run_gap_spacings: 8       # ... judged in runs of a line's points split at gaps this many times their spacing
   run_gap_min_mm: 150       #   and at least this (a Hough line may join an arc and another line's end)
   max_range_mm: 6000

@@ -98,6 +98,9 @@ std::vector<char> eligible_points(std::span<const Eigen::Vector2d> points, std::
   for (const auto& line : lines) {
     if (may_be_arc(line)) continue;
     for (const auto& run : runs_of(points, line, params)) {
+      // (A run of a few points may pass for curved by chance; requiring
+      // min_support points of it gave one more false circle on 500
+      // rendered frames, not one fewer.)
       if (run.length() < params.long_line_mm && line_shape(points, run, params.radius_mm) == LineShape::curved) continue;
       for (const auto i : run.inliers) eligible[i] = 0;
     }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace slat::perception::preprocessing {
@@ -185,6 +186,11 @@ float interpolate(const std::vector<ColumnPoint>& hull, float u) {
 
 FieldBoundary find_field_boundary(const ClassImage& image, const YuyvView& frame, const core::CameraModel& camera,
                                   const BoundaryParams& params) {
+  if (frame.width != 2 * image.width || frame.height != image.height || !frame.valid()) {
+    throw FrameError("field boundary: the frame (" + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                     ") is not the one the class image (" + std::to_string(2 * image.width) + "x" +
+                     std::to_string(image.height) + ") was made of");
+  }
   FieldBoundary out;
   const int frame_width = image.width * 2;
   const int step = std::max({2, params.column_step,
@@ -193,6 +199,7 @@ FieldBoundary find_field_boundary(const ClassImage& image, const YuyvView& frame
   const int columns = std::min(static_cast<int>(FieldBoundary::kMaxPoints), frame_width / step);
   std::vector<ColumnPoint> found;
   found.reserve(static_cast<std::size_t>(columns));
+  std::vector<int> first_rows(static_cast<std::size_t>(columns));
   for (int k = 0; k < columns; ++k) {
     const int u = step / 2 + k * step;
     // The field lies on the ground: start at the horizon of this column.
@@ -201,6 +208,7 @@ FieldBoundary find_field_boundary(const ClassImage& image, const YuyvView& frame
       if (const auto hv = h->v_at(u)) first = std::max(first, static_cast<int>(std::ceil(*hv)));
     }
     first = std::clamp(first, 0, image.height);
+    first_rows[static_cast<std::size_t>(k)] = first;
     if (const auto top = field_top_in_column(image, frame, u / 2, first, params)) {
       found.push_back({static_cast<float>(u), static_cast<float>(*top)});
     }
@@ -215,17 +223,25 @@ FieldBoundary find_field_boundary(const ClassImage& image, const YuyvView& frame
   // convex envelope of the others, which bridges the stretches that robots
   // in front of the edge hide as the edge runs behind them (a straight line
   // through the visible rest would cut a robot standing at a hidden corner).
+  // The envelope takes the upper ones of the edge's inliers, so it may lie
+  // envelope_above_fit_px above the fitted line, which averages them.
   const EdgeModel edge = fit_edge(found, params);
   std::vector<ColumnPoint> kept;
   for (const auto& p : found) {
     if (edge.at(p.u) - p.v <= params.envelope_above_fit_px) kept.push_back(p);
   }
+  if (static_cast<int>(kept.size()) < params.min_columns) return out;
   const std::vector<ColumnPoint> hull = upper_envelope(kept);
-  if (hull.empty()) return out;
   out.valid = 1;
   for (int k = 0; k < columns; ++k) {
     Pixel& p = out.points[static_cast<std::size_t>(k)];
-    if (p.u >= hull.front().u && p.u <= hull.back().u) p.v = interpolate(hull, p.u);
+    if (p.u >= hull.front().u && p.u <= hull.back().u) {
+      p.v = interpolate(hull, p.u);
+    } else if (p.u >= found.front().u && p.u <= found.back().u) {
+      // Clutter at the image's side: the field reaches there, up to the edge.
+      p.v = std::clamp(edge.at(p.u), static_cast<float>(first_rows[static_cast<std::size_t>(k)]),
+                       static_cast<float>(image.height));
+    }
   }
   return out;
 }

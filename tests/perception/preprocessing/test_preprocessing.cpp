@@ -327,8 +327,15 @@ TEST(Boundary, TheEdgeLineIgnoresClutterAboveAndObjectsInFrontOfIt) {
 TEST(Boundary, AFieldCornerIsTwoLinesMeetingAtItsTop) {
   // The goal line runs right of the corner at u 400, the sideline comes down
   // to the left: the field lies below both.
+  // Clutter above the goal line, below the sideline's extension: only the
+  // corner's two lines tell it.
   const auto edge = [](double u) { return std::max(180.0 + 0.02 * (u - 400), 180.0 - 0.4 * (u - 400)); };
-  EXPECT_LE(worst_boundary_error(edge, [&](int u, int v) { return v >= edge(u) ? kCarpet : kWall; }), 2.0);
+  EXPECT_LE(worst_boundary_error(edge,
+                                 [&](int u, int v) {
+                                   if (u >= 500 && u < 540 && v >= 150) return kCarpet;
+                                   return v >= edge(u) ? kCarpet : kWall;
+                                 }),
+            2.0);
 }
 
 TEST(CameraMatrix, HorizonRowsMatchTheModel) {
@@ -575,9 +582,11 @@ TEST(Real, LineCandidatesLieOnWhiteLinePixelsAndBoundaryFollowsTheCarpet) {
               lines, 100.0 * line_share, 100.0 * edge_share, kNearEdgePx);
   EXPECT_GT(lines, 1000u);
   EXPECT_GE(line_share, 0.80);
-  // Measured 95.0% (22.5% before the edge was fitted as lines and faint
+  // Measured 92.2% (22.5% before the edge was fitted as lines and faint
   // green stopped counting as field for it: the grey floor and a dark
-  // curtain beyond the carpet lifted whole stretches of it).
+  // curtain beyond the carpet lifted whole stretches of it; 95.0% with the
+  // fitted line as the boundary, which cut robots in front of a hidden
+  // corner on the renders).
   EXPECT_GE(edge_share, 0.90);
   EXPECT_EQ(below_horizon, columns);
 }

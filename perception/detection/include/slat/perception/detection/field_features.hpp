@@ -47,8 +47,9 @@ struct FittedCircle {
 };
 
 /// RANSAC for a circle of the known radius: two points give the (two)
-/// possible centres; points on long lines do not count as support (their
-/// tangent stretches fake arcs); the best hypothesis is refined by least
+/// possible centres; points on long or straight lines do not count as
+/// support (their tangent stretches fake arcs), but for runs of them that
+/// bend like the circle (see eligible_points); the best hypothesis is refined by least
 /// squares and accepted with enough support and angular coverage.
 std::optional<FittedCircle> fit_circle(std::span<const Eigen::Vector2d> points,
                                        std::span<const FittedLine> lines, const CircleParams& params);

@@ -56,7 +56,7 @@ struct CircleParams {
   double inlier_per_mm2 = 4e-6;
   double min_coverage_rad = 1.2;  // angular span of occupied bins (~70 degrees)
   double coverage_bin_rad = 0.1745;  // 10 degrees
-  double long_line_mm = 1100.0;      // inliers on lines longer than this do not count for a circle
+  double long_line_mm = 1100.0;      // inliers on longer lines do not count for a circle, unless their run bends like it
   // A line's points are judged in runs split at gaps wider than this many
   // times their median spacing, and at least run_gap_min_mm.
   double run_gap_spacings = 8.0;

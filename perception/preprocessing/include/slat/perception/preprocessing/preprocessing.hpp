@@ -4,7 +4,8 @@
 // and moving-object candidates (c_MO). Plain functions with explicit
 // parameters; the caller owns every buffer so that a frame allocates nothing.
 //
-//   YuyvView --segment()--> ClassImage --find_field_boundary()--> FieldBoundary
+//   YuyvView --segment()--> ClassImage
+//   ClassImage + YuyvView --find_field_boundary()--> FieldBoundary
 //   ClassImage + FieldBoundary --find_line_candidates()--> LineCandidates
 //   ClassImage + FieldBoundary --find_moving_objects()-->  MovingObjectCandidates
 #include "slat/core/camera.hpp"
