@@ -582,7 +582,7 @@ TEST(Real, LineCandidatesLieOnWhiteLinePixelsAndBoundaryFollowsTheCarpet) {
               lines, 100.0 * line_share, 100.0 * edge_share, kNearEdgePx);
   EXPECT_GT(lines, 1000u);
   EXPECT_GE(line_share, 0.80);
-  // Measured 92.2% (22.5% before the edge was fitted as lines and faint
+  // Measured 94.0% (22.5% before the edge was fitted as lines and faint
   // green stopped counting as field for it: the grey floor and a dark
   // curtain beyond the carpet lifted whole stretches of it; 95.0% with the
   // fitted line as the boundary, which cut robots in front of a hidden
