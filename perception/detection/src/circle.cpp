@@ -60,9 +60,7 @@ namespace {
 /// is long and looks nearly straight, while each run shows what it is.
 std::vector<FittedLine> runs_of(std::span<const Eigen::Vector2d> points, const FittedLine& line,
                                 const CircleParams& params) {
-  std::vector<std::pair<double, std::uint16_t>> along;
-  for (const auto i : line.inliers) along.emplace_back(line.direction.dot(points[i] - line.point), i);
-  std::sort(along.begin(), along.end());
+  const auto along = line.inliers_along(points);
   std::vector<double> spacing;
   for (std::size_t k = 1; k < along.size(); ++k) spacing.push_back(along[k].first - along[k - 1].first);
   double max_gap = params.run_gap_min_mm;
@@ -73,9 +71,11 @@ std::vector<FittedLine> runs_of(std::span<const Eigen::Vector2d> points, const F
   std::vector<FittedLine> runs;
   for (std::size_t k = 0; k < along.size(); ++k) {
     if (k == 0 || along[k].first - along[k - 1].first > max_gap) {
-      runs.push_back(line);
-      runs.back().inliers.clear();
-      runs.back().t0 = along[k].first;
+      FittedLine run;
+      run.point = line.point;
+      run.direction = line.direction;
+      run.t0 = along[k].first;
+      runs.push_back(std::move(run));
     }
     runs.back().inliers.push_back(along[k].second);
     runs.back().t1 = along[k].first;

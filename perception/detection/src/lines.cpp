@@ -122,9 +122,7 @@ std::vector<std::uint16_t> near_points(std::span<const Eigen::Vector2d> points, 
 /// distance; each piece is refitted.
 std::vector<FittedLine> split_at_gaps(std::span<const Eigen::Vector2d> points, const FittedLine& line,
                                       const LineParams& params) {
-  std::vector<std::pair<double, std::uint16_t>> along;
-  for (const auto i : line.inliers) along.emplace_back(line.direction.dot(points[i] - line.point), i);
-  std::sort(along.begin(), along.end());
+  const auto along = line.inliers_along(points);
   std::vector<FittedLine> pieces;
   FittedLine piece;
   auto close_piece = [&] {
@@ -179,6 +177,14 @@ void merge_lines(std::span<const Eigen::Vector2d> points, std::vector<FittedLine
 double FittedLine::distance(const Eigen::Vector2d& q) const {
   const Eigen::Vector2d d = q - point;
   return std::abs(d.x() * direction.y() - d.y() * direction.x());
+}
+
+std::vector<std::pair<double, std::uint16_t>> FittedLine::inliers_along(std::span<const Eigen::Vector2d> points) const {
+  std::vector<std::pair<double, std::uint16_t>> along;
+  along.reserve(inliers.size());
+  for (const auto i : inliers) along.emplace_back(direction.dot(points[i] - point), i);
+  std::sort(along.begin(), along.end());
+  return along;
 }
 
 std::vector<FittedLine> fit_lines(std::span<const Eigen::Vector2d> points, const LineParams& params) {

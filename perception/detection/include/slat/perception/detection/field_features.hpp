@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace slat::perception::detection {
@@ -27,6 +28,8 @@ struct FittedLine {
   double length() const { return t1 - t0; }
   /// Unsigned distance of q from the infinite line.
   double distance(const Eigen::Vector2d& q) const;
+  /// The inliers as (position along the line, index), in order along it.
+  std::vector<std::pair<double, std::uint16_t>> inliers_along(std::span<const Eigen::Vector2d> points) const;
 };
 
 /// Hough transform over (theta, rho) of the points, the strongest peak first;
