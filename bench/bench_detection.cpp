@@ -25,6 +25,7 @@ struct Input {
   det::test::Frame frame;
   LineCandidates lines;
   MovingObjectCandidates objects;
+  FieldBoundary boundary;  // none for the truth candidates: no posts at the carpet's edge are looked for
 };
 
 const std::filesystem::path kConfig = std::filesystem::path(SLAT_SOURCE_DIR) / "config";
@@ -34,7 +35,7 @@ const std::vector<Input>& truth_inputs() {
   static const std::vector<Input> inputs = [] {
     std::vector<Input> out;
     for (std::uint32_t seed = 1; out.size() < 32; ++seed) {
-      Input in{det::test::random_frame(seed), {}, {}};
+      Input in{det::test::random_frame(seed), {}, {}, {}};
       if (in.frame.camera.width() != 640) continue;
       std::mt19937 rng(seed * 7919u);
       in.lines = det::test::synthetic_line_candidates(in.frame, rng);
@@ -62,7 +63,7 @@ void over_frames(benchmark::State& state, const std::vector<Input>& inputs, Run 
 
 void BM_DetectTruthCandidates(benchmark::State& state) {
   over_frames(state, truth_inputs(), [](const Input& in, const det::DetectionParams& p, Detections& out) {
-    det::detect(in.lines, in.objects, in.frame.camera, in.frame.view(), p, out);
+    det::detect(in.lines, in.objects, in.boundary, in.frame.camera, in.frame.view(), p, out);
   });
 }
 BENCHMARK(BM_DetectTruthCandidates)->Unit(benchmark::kMicrosecond);
@@ -76,7 +77,7 @@ BENCHMARK(BM_FieldFeaturesTruthCandidates)->Unit(benchmark::kMicrosecond);
 
 void BM_ObjectsTruthCandidates(benchmark::State& state) {
   over_frames(state, truth_inputs(), [](const Input& in, const det::DetectionParams& p, Detections& out) {
-    det::detect_objects(in.objects, in.frame.camera, in.frame.view(), p, out);
+    det::detect_objects(in.objects, in.boundary, in.frame.camera, in.frame.view(), p, out);
   });
 }
 BENCHMARK(BM_ObjectsTruthCandidates)->Unit(benchmark::kMicrosecond);
@@ -87,11 +88,12 @@ const std::vector<Input>& preprocessed_inputs() {
     std::vector<Input> out;
     preprocessing::Preprocessor pre = preprocessing::Preprocessor::load(kConfig);
     for (const Input& t : truth_inputs()) {
-      Input in{t.frame, {}, {}};
+      Input in{t.frame, {}, {}, {}};
       preprocessing::PreprocessingOutput candidates;
       pre.run({in.frame.yuyv, in.frame.camera.width(), in.frame.camera.height()}, in.frame.camera, candidates);
       in.lines = candidates.lines;
       in.objects = candidates.objects;
+      in.boundary = candidates.boundary;
       out.push_back(std::move(in));
     }
     return out;
@@ -101,7 +103,7 @@ const std::vector<Input>& preprocessed_inputs() {
 
 void BM_DetectPreprocessedCandidates(benchmark::State& state) {
   over_frames(state, preprocessed_inputs(), [](const Input& in, const det::DetectionParams& p, Detections& out) {
-    det::detect(in.lines, in.objects, in.frame.camera, in.frame.view(), p, out);
+    det::detect(in.lines, in.objects, in.boundary, in.frame.camera, in.frame.view(), p, out);
   });
 }
 BENCHMARK(BM_DetectPreprocessedCandidates)->Unit(benchmark::kMicrosecond);
@@ -125,7 +127,7 @@ void BM_ObjectsPreprocessed(benchmark::State& state) {
   for (auto _ : state) {
     const std::size_t k = i++ % inputs.size();
     out = features[k];
-    det::detect_objects(inputs[k].objects, inputs[k].frame.camera, inputs[k].frame.view(), params, out);
+    det::detect_objects(inputs[k].objects, inputs[k].boundary, inputs[k].frame.camera, inputs[k].frame.view(), params, out);
     benchmark::DoNotOptimize(&out);
     benchmark::ClobberMemory();
   }

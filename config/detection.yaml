@@ -57,11 +57,18 @@ goal_post:
   diameter_mm: 100
   min_width_ratio: 0.5
   max_width_ratio: 2.5
+  max_column_width_ratio: 1.6  # a post is a narrow white column up to the goal's height: no wall or window behind
   min_white_share: 0.3
   max_range_mm: 6000        # farther foot points are too imprecise
   min_rise_mm: 680         # unbroken white column from the foot this high (robots: 575)
   max_field_gap_mm: 100    # field green this near in front of the foot: a post stands on the carpet
   white_y_min: 175
+  edge_probe_px: 4         # a post at the carpet's far edge (no candidate holds it) is white this far above the boundary
+  edge_window_px: 30       # and its white runs are looked for this far above that
+  edge_candidate_gap_px: 8  # not above a candidate whose top is this near the boundary: what rises there is its own
+  edge_foot_px: 12          # its foot is this near the boundary (real images: up to 11 px, a goal's base frame)
+  edge_min_rise_mm: 600     # its rise (the hall's goal is about 690 mm high)
+  edge_white_y_min: 140    # in a hall's shade (real images: 125-200); the sim's grey walls are white at 140
 
 robots:
   height_mm: 575

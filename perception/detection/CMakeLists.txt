@@ -11,4 +11,4 @@ slat_library(perception_detection
     src/corners.cpp
     src/field_features.cpp
     src/objects.cpp
-  DEPS slat::perception_representations slat::core slat::core_image)
+  DEPS slat::perception_representations slat::perception_preprocessing slat::core slat::core_image)

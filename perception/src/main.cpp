@@ -199,7 +199,7 @@ class Pipeline {
     info.keyframes = keyframes_;
     if (score.keyframe) {  // only keyframes go on to object detection and the team
       const auto detection_start = std::chrono::steady_clock::now();
-      perception::detection::detect(preprocessed_.lines, preprocessed_.objects, model,
+      perception::detection::detect(preprocessed_.lines, preprocessed_.objects, preprocessed_.boundary, model,
                                     {image.pixels(), image.width, image.height}, detection_params_, *detections_);
       timing.detection_ms = ms_since(detection_start);
     }

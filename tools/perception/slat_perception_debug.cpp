@@ -194,6 +194,19 @@ struct Frame {
   std::optional<core::Point2<core::FieldFrame>> truth;  // where the robot stood, if known
 };
 
+/// The detections without goal posts. The real dataset's hall has its own
+/// goals at its carpet's edge: their posts are found 4.2-5.4 m away where
+/// the SPL field model (config/field.yaml) has them 6-7.3 m away, so they
+/// would pull a pose found on that model off (pose 2 by 2.5 m).
+Detections without_goal_posts(const Detections& d) {
+  Detections out = d;
+  out.landmark_count = 0;
+  for (std::uint32_t i = 0; i < d.landmark_count; ++i) {
+    if (d.landmarks[i].kind != LandmarkKind::goal_post) out.landmarks[out.landmark_count++] = d.landmarks[i];
+  }
+  return out;
+}
+
 /// --localize: the pose found from this frame alone, searched over the field
 /// half the robot stood in (the only prior), against where it stood.
 nlohmann::json localize(const Frame& f, const Detections& d, const std::string& config_dir) {
@@ -241,7 +254,7 @@ std::optional<double> circle_distance(const RealPose& pose, core::CameraConfig c
   const core::CameraModel camera = pre::real_camera(cameras, core::CameraId::upper, pose.record, pose.width, pose.height);
   pre::PreprocessingOutput result;
   preprocessor.run({pose.yuyv, pose.width, pose.height}, camera, result);
-  det::detect(result.lines, result.objects, camera, {pose.yuyv, pose.width, pose.height}, params, detections);
+  det::detect(result.lines, result.objects, result.boundary, camera, {pose.yuyv, pose.width, pose.height}, params, detections);
   std::optional<double> best;
   for (std::size_t i = 0; i < detections.landmark_count; ++i) {
     if (detections.landmarks[i].kind != LandmarkKind::centre_circle) continue;
@@ -477,7 +490,7 @@ int main(int argc, char** argv) {
     for (const Frame& f : frames) {
       pre::PreprocessingOutput result;
       preprocessor.run({f.yuyv, f.camera.width(), f.camera.height()}, f.camera, result);
-      det::detect(result.lines, result.objects, f.camera, {f.yuyv, f.camera.width(), f.camera.height()},
+      det::detect(result.lines, result.objects, result.boundary, f.camera, {f.yuyv, f.camera.width(), f.camera.height()},
                   detection_params, *detections);
       const auto png = std::filesystem::path(out_dir) / (f.name + ".png");
       cv::Mat overlay = draw(f.bgr, f.camera, result);
@@ -492,7 +505,9 @@ int main(int argc, char** argv) {
       all[f.name] = summary(result);
       all[f.name]["detections"] = detections_json(*detections);
       const bool upper = f.name.ends_with("upper");
-      if (localize_frame && upper) all[f.name]["localized"] = localize(f, *detections, config_dir);
+      if (localize_frame && upper) {
+        all[f.name]["localized"] = localize(f, real_pose > 0 ? without_goal_posts(*detections) : *detections, config_dir);
+      }
       if (!json) {
         std::cout << png.string() << ": boundary " << (result.boundary.valid ? "valid" : "none")
                   << ", " << result.lines.count << " line candidates, " << result.objects.count

@@ -3,6 +3,7 @@
 
 #include "image_tests.hpp"
 #include "slat/core/segment.hpp"
+#include "slat/perception/preprocessing/preprocessing.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -289,9 +290,40 @@ std::vector<std::pair<int, int>> post_runs(const YuyvView& image, const core::Ca
   return runs;
 }
 
-/// A post rises as an unbroken white column from its foot to above a
-/// robot's height (or out of the image); a robot's white parts are broken by
-/// its grey joints and its jersey.
+/// Whether row v is white at column u in a run no wider than a post
+/// (expected_px wide) and, if post_wide, no narrower either: a post is a
+/// narrow white column, a wall or a sunlit window behind it is white far to
+/// the sides. (A post's shaded side may be too dark for white.)
+bool narrow_white_at(const YuyvView& image, int u, int v, double expected_px, bool post_wide,
+                     const DetectionParams& params) {
+  const auto white = [&](int x) {
+    return internal::is_white(image.at(x, v), params.color, params.goal_post.white_y_min);
+  };
+  if (v < 0 || v >= image.height || !white(u)) return false;
+  const int widest = static_cast<int>(std::floor(params.goal_post.max_column_width_ratio * expected_px));
+  int left = u, right = u;
+  while (left > 0 && right - left < widest && white(left - 1)) --left;
+  while (right + 1 < image.width && right - left < widest && white(right + 1)) ++right;
+  return right - left < widest && (!post_wide || right - left + 1 >= params.goal_post.min_width_ratio * expected_px);
+}
+
+/// The share of the rows v0..v1 (v0 <= v1) in which column u is a narrow
+/// white column (see narrow_white_at).
+double narrow_white_share(const YuyvView& image, int u, int v0, int v1, double expected_px, bool post_wide,
+                          const DetectionParams& params) {
+  int narrow = 0;
+  for (int v = v0; v <= v1; ++v) narrow += narrow_white_at(image, u, v, expected_px, post_wide, params) ? 1 : 0;
+  return narrow / static_cast<double>(v1 - v0 + 1);
+}
+
+/// A post's width in the image (px) at its foot's ground point.
+double post_width_px(const core::CameraModel& camera, const RobotPoint& ground, const DetectionParams& params) {
+  return camera.intrinsics().fx * params.goal_post.diameter_mm / camera_distance(camera, {ground.x, ground.y, 0.0});
+}
+
+/// A post rises as an unbroken narrow white column from its foot to above
+/// a robot's height (or out of the image); a robot's white parts are broken
+/// by its grey joints and its jersey.
 bool rises(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v, const RobotPoint& ground,
            const DetectionParams& params) {
   const auto top = camera.project(core::Point3<core::RobotFrame>(ground.x, ground.y, params.goal_post.min_rise_mm));
@@ -306,7 +338,12 @@ bool rises(const YuyvView& image, const core::CameraModel& camera, int u, int fo
   for (int v = foot_v; v >= top_v; --v) {
     white += internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min) ? 1 : 0;
   }
-  return white >= static_cast<int>(0.85 * (foot_v - top_v + 1));
+  // Narrow in its middle: at the foot a goal's base frame and at the top
+  // its crossbar join the post's white.
+  const int span = foot_v - top_v;
+  const double narrow = narrow_white_share(image, u, top_v + span * 15 / 100, foot_v - span * 15 / 100,
+                                           post_width_px(camera, ground, params), false, params);
+  return white >= static_cast<int>(0.85 * (span + 1)) && (!params.goal_post.narrow_column || narrow >= 0.85);
 }
 
 /// A post stands on the carpet: field green lies within
@@ -327,9 +364,8 @@ bool stands_on_field(const YuyvView& image, const core::CameraModel& camera, int
 }
 
 /// A post ends at the goal's height: the column from 100 to 300 mm above
-/// it is not all white. A window frame or a wall's edge runs on; behind a
-/// post against a white wall nothing can tell the two apart, and a missed
-/// post costs less than a false one.
+/// it is no narrow white column. A window frame runs on; behind a post
+/// against a white wall or a sunlit window the column is white but wide.
 bool ends_at_goal_height(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v,
                          const RobotPoint& ground, const DetectionParams& params) {
   const double h = params.goal_post.goal_height_mm;
@@ -339,15 +375,20 @@ bool ends_at_goal_height(const YuyvView& image, const core::CameraModel& camera,
   const int v0 = high ? std::max(0, static_cast<int>(std::lround(high->y()))) : 0;
   const int v1 = std::min(foot_v, static_cast<int>(std::lround(low->y())));
   if (v1 - v0 < 2) return true;  // above the image: nothing to check
-  int white = 0;
-  for (int v = v0; v <= v1; ++v) white += internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min) ? 1 : 0;
-  return white < static_cast<int>(0.85 * (v1 - v0 + 1));
+  if (!params.goal_post.narrow_column) {
+    int white = 0;
+    for (int v = v0; v <= v1; ++v) white += internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min) ? 1 : 0;
+    return white < static_cast<int>(0.85 * (v1 - v0 + 1));
+  }
+  return narrow_white_share(image, u, v0, v1, post_width_px(camera, ground, params), true, params) < 0.85;
 }
 
-std::vector<PostHit> posts_in(const MovingObjectCandidate& c, const YuyvView& image, const core::CameraModel& camera,
+/// Posts in a window of the image: white runs of a post's width in its
+/// lower half, each followed down to its foot and checked to be a post's.
+std::vector<PostHit> posts_in(const Box& window, const YuyvView& image, const core::CameraModel& camera,
                               const DetectionParams& params) {
   std::vector<PostHit> hits;
-  const Box box = box_of(c).clipped(image.width, image.height);
+  const Box box = window.clipped(image.width, image.height);
   if (box.empty()) return hits;
   const int step = std::max(2, (box.v1 - box.v0) / 16);
   for (int v = box.v1; v >= box.v0 + (box.v1 - box.v0) / 2; v -= step) {
@@ -372,6 +413,37 @@ std::vector<PostHit> posts_in(const MovingObjectCandidate& c, const YuyvView& im
     }
   }
   return hits;
+}
+
+/// Windows just above the field boundary where white rises out of the
+/// field: a post standing at the carpet's far edge (a hall whose carpet ends
+/// behind the goal) cuts no boundary, so no candidate holds it.
+std::vector<Box> post_windows_at_the_edge(const FieldBoundary& boundary, const YuyvView& image,
+                                          const DetectionParams& params) {
+  std::vector<Box> windows;
+  if (boundary.valid == 0) return windows;
+  const int probe = params.goal_post.edge_probe_px;
+  int start = -1, low = 0;
+  for (int u = 0; u <= image.width; ++u) {
+    bool white = false;
+    int edge = 0;
+    if (u < image.width) {
+      edge = static_cast<int>(std::lround(preprocessing::boundary_row_at(boundary, static_cast<float>(u), image.height)));
+      const int v = edge - probe;
+      white = v >= 0 && edge < image.height &&
+              internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min);
+    }
+    if (white && start < 0) {
+      start = u;
+      low = edge;
+    } else if (white) {
+      low = std::max(low, edge);
+    } else if (start >= 0) {
+      windows.push_back({start, low - probe - params.goal_post.edge_window_px, u - 1, low - probe});
+      start = -1;
+    }
+  }
+  return windows;
 }
 
 bool could_hold_posts(const MovingObjectCandidate& c, const DetectionParams& params) {
@@ -756,8 +828,9 @@ void add_post(Detections& out, const PostHit& hit, const core::CameraModel& came
 
 }  // namespace
 
-void detect_objects(const MovingObjectCandidates& candidates, const core::CameraModel& camera,
-                    const YuyvView& image, const DetectionParams& params, Detections& out) {
+void detect_objects(const MovingObjectCandidates& candidates, const FieldBoundary& boundary,
+                    const core::CameraModel& camera, const YuyvView& image, const DetectionParams& params,
+                    Detections& out) {
   const std::size_t n = std::min<std::size_t>(candidates.count, MovingObjectCandidates::kMax);
   std::vector<char> used(n, 0);
   // The ball: the nearest candidate that is one. There is one ball in a
@@ -779,10 +852,35 @@ void detect_objects(const MovingObjectCandidates& candidates, const core::Camera
     for (std::size_t i = 0; i < n; ++i) {
       const auto& c = candidates.candidates[i];
       if (used[i] || !could_hold_posts(c, params)) continue;
-      const auto hits = posts_in(c, image, camera, params);
+      const auto hits = posts_in(box_of(c), image, camera, params);
       for (const auto& hit : hits) add_post(out, hit, camera, params);
       // A region holding a post is the goal (perhaps with the net), not a robot.
       if (!hits.empty()) used[i] = 1;
+    }
+    // Posts at the carpet's far edge stand against what lies beyond it, in
+    // the light and shade of a hall: white is looked for down to a shaded
+    // post's brightness, and the checks' narrowness tells a wall or a
+    // window behind.
+    DetectionParams at_the_edge = params;
+    at_the_edge.goal_post.white_y_min = params.goal_post.edge_white_y_min;
+    at_the_edge.goal_post.min_rise_mm = params.goal_post.edge_min_rise_mm;
+    at_the_edge.goal_post.narrow_column = true;
+    for (const Box& window : post_windows_at_the_edge(boundary, image, at_the_edge)) {
+      // White rising above a candidate that reaches the boundary there is
+      // its own (a robot's shell, or a post the candidates' search saw).
+      const int edge_v = window.v1 + params.goal_post.edge_probe_px;
+      const bool on_a_candidate = std::any_of(candidates.candidates.begin(), candidates.candidates.begin() + n,
+                                              [&](const MovingObjectCandidate& c) {
+                                                return c.u0 <= window.u1 && c.u1 >= window.u0 &&
+                                                       c.v0 <= edge_v + params.goal_post.edge_candidate_gap_px;
+                                              });
+      if (on_a_candidate) continue;
+      for (const auto& hit : posts_in(window, image, camera, at_the_edge)) {
+        // Its foot is at the edge: one further down stands on the carpet,
+        // in front of the edge, where its candidate would have held it.
+        const float edge = preprocessing::boundary_row_at(boundary, static_cast<float>(hit.u), image.height);
+        if (std::abs(hit.v - static_cast<double>(edge)) <= params.goal_post.edge_foot_px) add_post(out, hit, camera, params);
+      }
     }
   }
   out.robot_count = 0;
@@ -808,11 +906,11 @@ std::string_view robot_rejection(const MovingObjectCandidate& candidate, const c
                                                                                                   : why;
 }
 
-void detect(const LineCandidates& lines, const MovingObjectCandidates& objects, const core::CameraModel& camera,
-            const YuyvView& image, const DetectionParams& params, Detections& out) {
+void detect(const LineCandidates& lines, const MovingObjectCandidates& objects, const FieldBoundary& boundary,
+            const core::CameraModel& camera, const YuyvView& image, const DetectionParams& params, Detections& out) {
   out = Detections{};
   detect_field_features(lines, camera, image, params, out);
-  detect_objects(objects, camera, image, params, out);
+  detect_objects(objects, boundary, camera, image, params, out);
 }
 
 }  // namespace slat::perception::detection

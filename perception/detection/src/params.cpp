@@ -86,11 +86,18 @@ void read_post(const ConfigNode& n, GoalPostParams& p) {
   read(n, "diameter_mm", p.diameter_mm);
   read(n, "min_width_ratio", p.min_width_ratio);
   read(n, "max_width_ratio", p.max_width_ratio);
+  read(n, "max_column_width_ratio", p.max_column_width_ratio);
   read(n, "min_white_share", p.min_white_share);
   read(n, "min_rise_mm", p.min_rise_mm);
   read(n, "max_field_gap_mm", p.max_field_gap_mm);
   read(n, "max_range_mm", p.max_range_mm);
   read(n, "white_y_min", p.white_y_min);
+  read(n, "edge_probe_px", p.edge_probe_px);
+  read(n, "edge_window_px", p.edge_window_px);
+  read(n, "edge_white_y_min", p.edge_white_y_min);
+  read(n, "edge_min_rise_mm", p.edge_min_rise_mm);
+  read(n, "edge_foot_px", p.edge_foot_px);
+  read(n, "edge_candidate_gap_px", p.edge_candidate_gap_px);
 }
 
 void read_robots(const ConfigNode& n, RobotParams& p) {

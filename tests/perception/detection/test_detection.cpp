@@ -171,7 +171,7 @@ TEST(DetectionAccuracy, OnRenderedFramesFromTruthCandidates) {
     const MovingObjectCandidates objects = test::synthetic_object_candidates(frame, rng);
     Detections det;
     const auto t0 = std::chrono::steady_clock::now();
-    detect(lines, objects, frame.camera, frame.view(), params, det);
+    detect(lines, objects, FieldBoundary{}, frame.camera, frame.view(), params, det);
     detect_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const int fp_before = scores.robot_detections - scores.robot_true_detections;
     const int fp_marks_before = scores.marks - scores.marks_true + scores.posts - scores.posts_true;

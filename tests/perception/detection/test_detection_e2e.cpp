@@ -88,7 +88,7 @@ TEST(DetectionEndToEnd, PreprocessingCandidatesOnRenderedFrames) {
     preprocessing::PreprocessingOutput candidates;
     pre.run({frame.yuyv, frame.camera.width(), frame.camera.height()}, frame.camera, candidates);
     Detections det;
-    detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+    detect(candidates.lines, candidates.objects, candidates.boundary, frame.camera, frame.view(), params, det);
     const int missed_before = scores.robots_truth - scores.robots_found;
     scores.add(frame, det);
     if (std::getenv("DETDBG")) std::fprintf(stderr, "seed %u\n", seed);
@@ -145,7 +145,7 @@ TEST(DetectionEndToEnd, ARobotBehindAnotherIsARobotOfItsOwn) {
   preprocessing::PreprocessingOutput candidates;
   pre.run({frame.yuyv, frame.camera.width(), frame.camera.height()}, frame.camera, candidates);
   Detections det;
-  detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+  detect(candidates.lines, candidates.objects, candidates.boundary, frame.camera, frame.view(), params, det);
   if (std::getenv("DETDBG")) debug_image(frame, pre, candidates, det, params, "/tmp/det_e2e_behind.png");
   ASSERT_EQ(det.robot_count, 2u);
   for (const auto& robot : robots) {
@@ -181,7 +181,7 @@ TEST(DetectionEndToEnd, ARobotStandingOnALineHasItsFeetAboveIt) {
     preprocessing::PreprocessingOutput candidates;
     pre.run({frame.yuyv, frame.camera.width(), frame.camera.height()}, frame.camera, candidates);
     Detections det;
-    detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+    detect(candidates.lines, candidates.objects, candidates.boundary, frame.camera, frame.view(), params, det);
     double nearest = 1e9;
     for (std::uint32_t i = 0; i < det.robot_count; ++i) {
       nearest = std::min(nearest, (det.robots[i].position.vec() - c.truth).norm());
@@ -208,7 +208,7 @@ TEST(DetectionEndToEnd, AFarRobotsFeetAreFoundInItsPixelsNotItsCells) {
       preprocessing::PreprocessingOutput candidates;
       pre.run(frame.view(), frame.camera, candidates);
       Detections det;
-      detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+      detect(candidates.lines, candidates.objects, candidates.boundary, frame.camera, frame.view(), params, det);
       const auto truth = frame.to_robot(core::Point2<core::FieldFrame>(robots[0].pose.translation()));
       ASSERT_EQ(det.robot_count, 1u) << ahead << " mm ahead, facing " << facing;
       const double range = det.robots[0].position.vec().norm();
@@ -233,7 +233,7 @@ TEST(DetectionEndToEnd, ARobotBehindABallIsNotPlacedAtTheBallsBottom) {
   preprocessing::PreprocessingOutput candidates;
   pre.run(frame.view(), frame.camera, candidates);
   Detections det;
-  detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+  detect(candidates.lines, candidates.objects, candidates.boundary, frame.camera, frame.view(), params, det);
   const auto truth = frame.to_robot(core::Point2<core::FieldFrame>(robots[0].pose.translation()));
   ASSERT_EQ(det.robot_count, 1u);
   const double range = det.robots[0].position.vec().norm();
@@ -281,7 +281,7 @@ std::vector<RealView> real_upper_views(const std::filesystem::path& dir) {
     view.camera = camera;
     view.circle_distance_expected_mm = preprocessing::read_real_position(pose_dir / "optitrack.csv").vec().norm();
     pre.run({yuyv, bgr.cols, bgr.rows}, camera, view.candidates);
-    detect(view.candidates.lines, view.candidates.objects, camera, {yuyv, bgr.cols, bgr.rows}, params, view.detections);
+    detect(view.candidates.lines, view.candidates.objects, view.candidates.boundary, camera, {yuyv, bgr.cols, bgr.rows}, params, view.detections);
     views.push_back(std::move(view));
   }
   return views;
@@ -346,6 +346,59 @@ TEST(DetectionReal, ABallIsFoundInEachImageAndItIsOneOfTheBallsThere) {
   }
 }
 
+/// The goal posts of each real image: the column of each post's foot, read
+/// off the images by hand (px, upper camera). The README's table says
+/// which posts each camera sees; these are they.
+const std::array<std::vector<double>, 5> kRealPostColumns{{
+    {604},
+    {275, 410},
+    {18, 178},
+    {594},
+    {56, 218},
+}};
+
+TEST(DetectionReal, GoalPostsAtTheCarpetsEdgeAreFoundAndNothingElseIsAPost) {
+  // The hall's goals stand at the carpet's far edge, so no post cuts the
+  // field boundary and no candidate held one: none was found before the
+  // edge was searched. They stand in shade (Y 125-200) against curtains,
+  // shelves, a white wall and sunlit windows, which the narrowness of
+  // their white column tells apart; pose 2's white sign on the carpet's
+  // edge was a post while the column could be as wide as a post's run.
+  const auto dir = real_dir();
+  if (!dir) GTEST_SKIP() << "real NAO v6 images not found (set SLAT_REAL_DATA to nao-v6-field-poses)";
+  int found = 0, posts = 0, false_posts = 0;
+  for (const RealView& view : real_upper_views(*dir)) {
+    const auto& columns = kRealPostColumns[static_cast<std::size_t>(view.pose - 1)];
+    posts += static_cast<int>(columns.size());
+    std::vector<char> seen(columns.size(), 0);
+    for (std::uint32_t i = 0; i < view.detections.landmark_count; ++i) {
+      const DetectedLandmark& l = view.detections.landmarks[i];
+      if (l.kind != LandmarkKind::goal_post) continue;
+      const auto pixel = view.camera.ground_to_pixel(l.position);
+      ASSERT_TRUE(pixel.has_value());
+      std::size_t nearest = 0;
+      for (std::size_t k = 1; k < columns.size(); ++k) {
+        if (std::abs(columns[k] - pixel->x()) < std::abs(columns[nearest] - pixel->x())) nearest = k;
+      }
+      const double off = std::abs(columns[nearest] - pixel->x());
+      std::printf("[ real     ] pose%d upper: post at %.0f mm, column %.0f px, %.1f px from a post's foot\n", view.pose,
+                  l.position.norm(), pixel->x(), off);
+      // Measured: at most 4 px.
+      if (off > 8.0) {
+        ++false_posts;
+      } else {
+        seen[nearest] = 1;
+      }
+    }
+    found += static_cast<int>(std::count(seen.begin(), seen.end(), 1));
+  }
+  std::printf("[ real     ] %d of %d goal posts found, %d false\n", found, posts, false_posts);
+  // Measured 7 of 8: pose 3's left goal's near post, at the image's left
+  // edge and in shade, is not.
+  EXPECT_GE(found, 7);
+  EXPECT_EQ(false_posts, 0);
+}
+
 TEST(DetectionReal, NoBallIsTakenForAPenaltyMark) {
   // A far ball's white fills a mark's flat box: in image 1 one at 2.9 m
   // passed (its patches 2.3 % of the ring, the carpet's shadows counted as
@@ -383,7 +436,7 @@ TEST(DetectionEndToEnd, ABallBesideAPostAtTheCarpetsEdgeIsPlacedByItsBlackPatche
   preprocessing::PreprocessingOutput candidates;
   pre.run(frame.view(), frame.camera, candidates);
   Detections det;
-  detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+  detect(candidates.lines, candidates.objects, candidates.boundary, frame.camera, frame.view(), params, det);
   ASSERT_TRUE(det.ball.valid);
   const auto truth = frame.to_robot(ball);
   const double error = core::distance(core::Point2<core::RobotFrame>(det.ball.position.x, det.ball.position.y), truth);
@@ -417,7 +470,7 @@ TEST(DetectionEndToEnd, GoalPostsSeenFromTheFieldAreWhereThePostsAreAndNothingEl
     preprocessing::PreprocessingOutput candidates;
     pre.run(frame.view(), frame.camera, candidates);
     Detections det;
-    detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+    detect(candidates.lines, candidates.objects, candidates.boundary, frame.camera, frame.view(), params, det);
     std::vector<Eigen::Vector2d> posts;
     for (std::uint32_t i = 0; i < det.landmark_count; ++i) {
       if (det.landmarks[i].kind == LandmarkKind::goal_post) posts.push_back(det.landmarks[i].position.vec());
@@ -477,7 +530,7 @@ TEST(DetectionEndToEnd, PenaltyMarksInViewAreFoundAndLinePiecesAreNot) {
     preprocessing::PreprocessingOutput candidates;
     pre.run(frame.view(), frame.camera, candidates);
     Detections det;
-    detect(candidates.lines, candidates.objects, frame.camera, frame.view(), params, det);
+    detect(candidates.lines, candidates.objects, candidates.boundary, frame.camera, frame.view(), params, det);
     int hits = 0;
     for (std::uint32_t i = 0; i < det.landmark_count; ++i) {
       const auto& l = det.landmarks[i];

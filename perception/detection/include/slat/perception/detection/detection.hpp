@@ -41,8 +41,9 @@ void detect_field_features(const LineCandidates& candidates, const core::CameraM
 /// Goal posts (appended to out's landmarks), robots and the ball. A robot
 /// standing on a line or the centre circle already in out (from
 /// detect_field_features) has its feet above that marking.
-void detect_objects(const MovingObjectCandidates& candidates, const core::CameraModel& camera,
-                    const YuyvView& image, const DetectionParams& params, Detections& out);
+void detect_objects(const MovingObjectCandidates& candidates, const FieldBoundary& boundary,
+                    const core::CameraModel& camera, const YuyvView& image, const DetectionParams& params,
+                    Detections& out);
 
 /// Why detect_objects makes no robot of the candidate (before it checks
 /// for duplicates, balls and goal posts), or empty if it makes one;
@@ -53,7 +54,7 @@ std::string_view robot_rejection(const MovingObjectCandidate& candidate, const c
                                  const DetectionParams& params);
 
 /// Everything: out is cleared first.
-void detect(const LineCandidates& lines, const MovingObjectCandidates& objects,
+void detect(const LineCandidates& lines, const MovingObjectCandidates& objects, const FieldBoundary& boundary,
             const core::CameraModel& camera, const YuyvView& image, const DetectionParams& params,
             Detections& out);
 

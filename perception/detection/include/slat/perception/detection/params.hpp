@@ -85,12 +85,22 @@ struct GoalPostParams {
   double diameter_mm = 100.0;
   double min_width_ratio = 0.5;  // image width / expected width
   double max_width_ratio = 2.5;
+  double max_column_width_ratio = 1.6;  // of the white run around the post's column, over its rise
   double min_white_share = 0.3;   // of the candidate region (posts, bar and net)
   double max_range_mm = 6000.0;   // farther foot points are too imprecise
   double min_rise_mm = 680.0;     // the white column reaches this high (robots are 575 mm)
   double max_field_gap_mm = 100.0;  // field green this near in front of the foot (not a wall beyond the carpet)
   double goal_height_mm = 800.0;     // where a post ends (load() takes field.yaml's goal.height)
   int white_y_min = 175;          // posts in shade too
+  int edge_probe_px = 4;          // a post at the carpet's edge is white this far above the boundary
+  int edge_window_px = 30;        // and its runs are looked for this far above that
+  int edge_candidate_gap_px = 8;  // a candidate whose top is this near the boundary holds what rises above it
+  double edge_foot_px = 6.0;         // its foot is this near the boundary
+  double edge_min_rise_mm = 600.0;  // a hall's goal may be lower than the SPL's
+  /// Whether rises and ends_at_goal_height also ask the column to be
+  /// narrow; set by detection for posts at the carpet's edge, not read.
+  bool narrow_column = false;
+  int edge_white_y_min = 140;     // its white (shaded, against a hall; white_y_min: against the sim's walls)
 };
 
 struct RobotParams {
