@@ -290,8 +290,9 @@ std::vector<std::pair<int, int>> post_runs(const YuyvView& image, const core::Ca
   return runs;
 }
 
-/// Whether row v is white at column u in a run no wider than a post
-/// (expected_px wide) and, if post_wide, no narrower either: a post is a
+/// Whether row v is white at column u in a run at most
+/// max_column_width_ratio x expected_px (a post's width) wide and, if
+/// post_wide, at least min_width_ratio x expected_px: a post is a
 /// narrow white column, a wall or a sunlit window behind it is white far to
 /// the sides. (A post's shaded side may be too dark for white.)
 bool narrow_white_at(const YuyvView& image, int u, int v, double expected_px, bool post_wide,
@@ -321,9 +322,10 @@ double post_width_px(const core::CameraModel& camera, const RobotPoint& ground, 
   return camera.intrinsics().fx * params.goal_post.diameter_mm / camera_distance(camera, {ground.x, ground.y, 0.0});
 }
 
-/// A post rises as an unbroken narrow white column from its foot to above
-/// a robot's height (or out of the image); a robot's white parts are broken
-/// by its grey joints and its jersey.
+/// A post rises as an unbroken white column from its foot to above a
+/// robot's height (or out of the image); a robot's white parts are broken by
+/// its grey joints and its jersey. With narrow_column (posts at the carpet's
+/// edge) the column must also be narrow in its middle.
 bool rises(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v, const RobotPoint& ground,
            const DetectionParams& params) {
   const auto top = camera.project(core::Point3<core::RobotFrame>(ground.x, ground.y, params.goal_post.min_rise_mm));
@@ -338,12 +340,14 @@ bool rises(const YuyvView& image, const core::CameraModel& camera, int u, int fo
   for (int v = foot_v; v >= top_v; --v) {
     white += internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min) ? 1 : 0;
   }
+  const int span = foot_v - top_v;
+  if (white < static_cast<int>(0.85 * (span + 1))) return false;
+  if (!params.goal_post.narrow_column) return true;
   // Narrow in its middle: at the foot a goal's base frame and at the top
   // its crossbar join the post's white.
-  const int span = foot_v - top_v;
   const double narrow = narrow_white_share(image, u, top_v + span * 15 / 100, foot_v - span * 15 / 100,
                                            post_width_px(camera, ground, params), false, params);
-  return white >= static_cast<int>(0.85 * (span + 1)) && (!params.goal_post.narrow_column || narrow >= 0.85);
+  return narrow >= 0.85;
 }
 
 /// A post stands on the carpet: field green lies within
@@ -364,8 +368,9 @@ bool stands_on_field(const YuyvView& image, const core::CameraModel& camera, int
 }
 
 /// A post ends at the goal's height: the column from 100 to 300 mm above
-/// it is no narrow white column. A window frame runs on; behind a post
-/// against a white wall or a sunlit window the column is white but wide.
+/// it is not all white (with narrow_column: no white column of a post's
+/// width, since behind a post at the carpet's edge a white wall or a sunlit
+/// window is white but wide). A window frame runs on.
 bool ends_at_goal_height(const YuyvView& image, const core::CameraModel& camera, int u, int foot_v,
                          const RobotPoint& ground, const DetectionParams& params) {
   const double h = params.goal_post.goal_height_mm;

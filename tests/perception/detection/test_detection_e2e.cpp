@@ -384,7 +384,7 @@ TEST(DetectionReal, GoalPostsAtTheCarpetsEdgeAreFoundAndNothingElseIsAPost) {
       std::printf("[ real     ] pose%d upper: post at %.0f mm, column %.0f px, %.1f px from a post's foot\n", view.pose,
                   l.position.norm(), pixel->x(), off);
       // Measured: at most 4 px.
-      if (off > 8.0) {
+      if (off > 8.0 || seen[nearest]) {  // not at a post, or a post's second
         ++false_posts;
       } else {
         seen[nearest] = 1;

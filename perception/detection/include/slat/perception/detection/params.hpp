@@ -95,7 +95,7 @@ struct GoalPostParams {
   int edge_probe_px = 4;          // a post at the carpet's edge is white this far above the boundary
   int edge_window_px = 30;        // and its runs are looked for this far above that
   int edge_candidate_gap_px = 8;  // a candidate whose top is this near the boundary holds what rises above it
-  double edge_foot_px = 6.0;         // its foot is this near the boundary
+  double edge_foot_px = 12.0;        // its foot is this near the boundary
   double edge_min_rise_mm = 600.0;  // a hall's goal may be lower than the SPL's
   /// Whether rises and ends_at_goal_height also ask the column to be
   /// narrow; set by detection for posts at the carpet's edge, not read.
