@@ -513,9 +513,13 @@ class Simulation {
   void render_camera(StackRobot& s, core::CameraId id, shm::RingWriter<shm::CameraImage>& ring,
                      std::vector<render::RenderRobot>& robots) {
     const auto& robot = world_.robots()[s.index];
-    const core::TorsoState torso{robot.body.torso_height_mm, robot.body.torso_roll,
-                                 robot.body.torso_pitch};
-    const auto model = core::camera_model(cameras_, id, torso, robot.body.head_yaw, robot.body.head_pitch);
+    // The true camera: the body as reported, plus its orientation error
+    // (perception computes its camera from the report on the motion board).
+    const auto& error = robot.camera_error;
+    const core::TorsoState torso{robot.body.torso_height_mm, robot.body.torso_roll + error.torso_roll,
+                                 robot.body.torso_pitch + error.torso_pitch};
+    const auto model = core::camera_model(cameras_, id, torso, robot.body.head_yaw + error.head_yaw,
+                                          robot.body.head_pitch);
     for (std::size_t i = 0; i < robots.size(); ++i) robots[i].visible = i != s.index;
     // Blur follows how fast the camera turns: the body's turn plus the head's.
     const double head_rate = (robot.body.head_yaw - s.last_head_yaw) * scenario_.camera_rate_hz;

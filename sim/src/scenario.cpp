@@ -21,6 +21,11 @@ ErrorModel parse_error_model(const ConfigNode& n, ErrorModel e) {
   e.noise_translation = n.get<double>("noise_translation", e.noise_translation, core::in_closed(0.0, 1.0));
   e.noise_rotation = n.get<double>("noise_rotation", e.noise_rotation, core::in_closed(0.0, 1.0));
   e.slip_on_turn = n.get<double>("slip_on_turn", e.slip_on_turn, core::in_closed(0.0, 1.0));
+  const auto angle = core::in_closed(0.0, 0.2);
+  e.camera_tilt_sigma_rad = n.get<double>("camera_tilt_sigma_rad", e.camera_tilt_sigma_rad, angle);
+  e.camera_yaw_sigma_rad = n.get<double>("camera_yaw_sigma_rad", e.camera_yaw_sigma_rad, angle);
+  e.camera_error_correlation_s =
+      n.get<double>("camera_error_correlation_s", e.camera_error_correlation_s, core::in_closed(0.01, 60.0));
   return e;
 }
 

@@ -48,6 +48,15 @@ core::OdometryDelta World::true_motion(const motion::WalkVelocity& v, double dt_
   return {dx, dy, dtheta};
 }
 
+void World::drift_camera_error(CameraError& camera, double dt_s, const ErrorModel& e, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double keep = std::exp(-dt_s / e.camera_error_correlation_s);
+  const double fresh = std::sqrt(1.0 - keep * keep);
+  camera.torso_roll = keep * camera.torso_roll + fresh * e.camera_tilt_sigma_rad * normal(rng);
+  camera.torso_pitch = keep * camera.torso_pitch + fresh * e.camera_tilt_sigma_rad * normal(rng);
+  camera.head_yaw = keep * camera.head_yaw + fresh * e.camera_yaw_sigma_rad * normal(rng);
+}
+
 void World::keep_on_carpet(core::RobotPose& pose) const {
   const auto carpet = field_.carpet_area();
   const double margin = 150;  // a robot's half width
@@ -66,7 +75,8 @@ void World::step_stack_robot(SimRobot& r, const std::optional<motion::MotionStat
   r.action_contact_s = state->action_contact_s;
   const auto& s = state->sample;
   r.body = {s.head_yaw, s.head_pitch, s.torso_height_mm, s.torso_roll, s.torso_pitch, s.stamp_ns};
-  if (r.velocity.is_zero()) return;
+  if (r.velocity.is_zero()) return;  // standing: the camera's error stays as it is
+  drift_camera_error(r.camera_error, dt_s, r.config.error, r.rng);
   r.pose = r.pose * true_motion(r.velocity, dt_s, r.config.error, r.rng);
   keep_on_carpet(r.pose);
 }

@@ -2,8 +2,11 @@
 // follower and walk that the sim shares with behavior and motion.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
+#include <vector>
 
 #include "slat/behavior/script.hpp"
 #include "slat/core/angle.hpp"
@@ -55,7 +58,7 @@ TEST(Scenario, ReadsRobotsScriptsBallAndErrorModel) {
   const auto s = sim::load_scenario(write_scenario("ok.yaml", R"(name: ok
 duration_s: 12
 seed: 9
-error_model: {scale_forward: 0.1}
+error_model: {scale_forward: 0.1, camera_yaw_sigma_rad: 0.02}
 ball: {position: [100, 200], kicks: [{at_s: 1, velocity: [500, 0]}]}
 robots:
   - team: 1
@@ -78,6 +81,8 @@ robots:
   EXPECT_NEAR(r.start.theta(), core::kPi / 2, 1e-12);
   EXPECT_DOUBLE_EQ(r.error.scale_forward, 0.1);   // the scenario's
   EXPECT_DOUBLE_EQ(r.error.drift_rad_per_m, 0.2);  // its own on top
+  EXPECT_DOUBLE_EQ(r.error.camera_yaw_sigma_rad, 0.02);
+  EXPECT_DOUBLE_EQ(r.error.camera_tilt_sigma_rad, sim::ErrorModel{}.camera_tilt_sigma_rad);
   ASSERT_EQ(r.script.waypoints.size(), 3u);
   EXPECT_EQ(r.script.waypoints[0].kind, behavior::Waypoint::Kind::go_to);
   EXPECT_NEAR(*r.script.waypoints[0].heading, core::kPi / 4, 1e-12);
@@ -130,10 +135,47 @@ TEST(ErrorModel, OdometryAloneDriftsAwayFromTheTruth) {
   EXPECT_GT(drift, 150.0);
   EXPECT_LT(drift, 1500.0);
   // No error model: no drift.
-  sim::ErrorModel none{0, 0, 0, 0, 0, 0, 0};
+  sim::ErrorModel none{0, 0, 0, 0, 0, 0, 0, 0, 0, 1};
   core::OdometryDelta exact;
   for (int i = 0; i < 3000; ++i) exact = exact * sim::World::true_motion(walk, 0.01, none, rng);
   EXPECT_NEAR(core::distance(exact.position(), commanded.position()), 0.0, 1e-6);
+}
+
+TEST(ErrorModel, TheCamerasErrorIsASlowAngleOfItsSigma) {
+  // Each angle is a first-order Gauss-Markov process: its spread is the
+  // model's sigma, and one correlation time later it keeps exp(-1) of its
+  // value.
+  std::mt19937_64 rng(3);
+  sim::ErrorModel error;
+  error.camera_tilt_sigma_rad = 0.002;
+  error.camera_yaw_sigma_rad = 0.005;
+  error.camera_error_correlation_s = 0.3;
+  sim::CameraError camera;
+  constexpr double kDt = 0.01;
+  constexpr int kLag = 30;  // 0.3 s
+  std::vector<double> yaw, pitch;
+  for (int i = 0; i < 200000; ++i) {  // 2000 s
+    sim::World::drift_camera_error(camera, kDt, error, rng);
+    yaw.push_back(camera.head_yaw);
+    pitch.push_back(camera.torso_pitch);
+  }
+  const auto rms = [](const std::vector<double>& x) {
+    double sum = 0;
+    for (double v : x) sum += v * v;
+    return std::sqrt(sum / static_cast<double>(x.size()));
+  };
+  EXPECT_NEAR(rms(yaw), 0.005, 0.0005);
+  EXPECT_NEAR(rms(pitch), 0.002, 0.0002);
+  double lagged = 0, same = 0;
+  for (std::size_t i = kLag; i < yaw.size(); ++i) {
+    lagged += yaw[i] * yaw[i - kLag];
+    same += yaw[i] * yaw[i];
+  }
+  EXPECT_NEAR(lagged / same, std::exp(-1.0), 0.05);
+  // Without the camera terms the camera is the body's.
+  error.camera_tilt_sigma_rad = error.camera_yaw_sigma_rad = 0;
+  for (int i = 0; i < 1000; ++i) sim::World::drift_camera_error(camera, kDt, error, rng);
+  EXPECT_LT(std::abs(camera.head_yaw) + std::abs(camera.torso_roll) + std::abs(camera.torso_pitch), 1e-12);
 }
 
 TEST(World, ScriptedRobotReachesItsWaypointsAndTheBallRollsOut) {

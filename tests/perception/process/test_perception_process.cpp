@@ -6,7 +6,10 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -25,6 +28,20 @@ namespace {
 
 const std::string kSource = SLAT_SOURCE_DIR;
 
+/// A copy of a scenario (at `copy`) whose cameras err by nothing: the sim
+/// renders with the camera that the robot's body reports, which perception
+/// computes too.
+std::string without_camera_error(const std::string& scenario, const fs::path& copy) {
+  std::ifstream in(scenario);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string block = "\nerror_model:\n";
+  const auto at = text.find(block);
+  if (at == std::string::npos) throw std::runtime_error(scenario + " has no error_model block");
+  text.insert(at + block.size(), "  camera_tilt_sigma_rad: 0\n  camera_yaw_sigma_rad: 0\n");
+  fs::create_directories(copy.parent_path());
+  std::ofstream(copy) << text;
+  return copy.string();
+}
 
 }  // namespace
 
@@ -95,11 +112,15 @@ TEST(PerceptionProcess, CameraModelAtFrameTimeMatchesTheRenderingCamera) {
 
 // A scanning head turns up to 47 degrees a second: perception, reading the
 // motion board's history at a frame's stamp, must get the head the sim
-// rendered that frame with, not the next tick's.
+// rendered that frame with, not the next tick's. (The walking robots'
+// cameras err by what their bodies do not report, ErrorModel's camera
+// terms: off here, so that the cameras compare exactly.)
 TEST(PerceptionProcess, CameraModelFollowsAScanningHeadFrameByFrame) {
   test::ScopedNamespace ns;
   const auto out = fs::temp_directory_path() / ("slat-test-perception-scan-" + std::to_string(getpid()));
-  test::ChildProcess team({test::program("slat-team"), "--scenario", kSource + "/config/scenarios/three-robot-localization.yaml",
+  const auto scenario = without_camera_error(kSource + "/config/scenarios/three-robot-localization.yaml",
+                                             out.string() + "-scenario/three-robot.yaml");
+  test::ChildProcess team({test::program("slat-team"), "--scenario", scenario,
                            "--config-dir", kSource + "/config", "--ns", ns.name(), "--out", out.string(),
                            "--duration", "60", "--log-level", "warn"});
   std::optional<shm::BoardReader> board, camera;
@@ -129,6 +150,7 @@ TEST(PerceptionProcess, CameraModelFollowsAScanningHeadFrameByFrame) {
   team.kill(SIGTERM);
   EXPECT_EQ(team.wait(), 0) << team.err();
   fs::remove_all(out);
+  fs::remove_all(out.string() + "-scenario");
 }
 
 TEST(PerceptionProcess, ImageFolderWithoutImagesIsAClearError) {

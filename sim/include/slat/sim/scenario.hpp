@@ -27,6 +27,19 @@ struct ErrorModel {
   double noise_translation = 0.04;  // per-tick noise, fraction of the step
   double noise_rotation = 0.05;     // per-tick noise, fraction of the turn step
   double slip_on_turn = 0.08;       // random slip, fraction of the turn step
+  // The camera's true orientation differs from what the joints and the IMU
+  // report (the walk's sway, joint play): while the robot walks, roll and
+  // pitch of the torso and the head's yaw each err by a slowly changing
+  // (first-order Gauss-Markov) angle, about a pixel of tilt and 0.3 degrees
+  // of yaw; standing, the error stays as it was.
+  // Without them the sim's kinematics are exact and its detections too
+  // precise for a filter whose noise is set for a NAO: the estimates' NEES
+  // fell below its lower bound (default game, seed 7: within the two-sided
+  // bounds 76-90 % of the frames; 94-100 % with these, 90-97 % at twice
+  // them, where the filter is overconfident).
+  double camera_tilt_sigma_rad = 0.002;
+  double camera_yaw_sigma_rad = 0.005;
+  double camera_error_correlation_s = 0.3;
 };
 
 /// A referee carries the robot: at at_s it stands at pose (field frame),

@@ -30,11 +30,20 @@ struct BodyState {
   std::int64_t stamp_ns = 0;
 };
 
+/// How far the camera's true orientation is off what the body reports
+/// (rad; ErrorModel's camera terms).
+struct CameraError {
+  double torso_roll = 0;
+  double torso_pitch = 0;
+  double head_yaw = 0;
+};
+
 struct SimRobot {
   ScenarioRobot config;
   core::RobotPose pose;          // the truth
   motion::WalkVelocity velocity; // true velocity in its own frame
-  BodyState body;
+  BodyState body;                // as the joints and the IMU report it
+  CameraError camera_error;      // stack robots: the true camera is the body's plus this
   std::size_t next_teleport = 0;  // into config.teleports
   // Stack robots: the keyframe motion motion plays, and how far into it
   // (the previous tick's too, to see a kick's swing pass its contact time).
@@ -82,6 +91,10 @@ class World {
   /// commanded one. Public so tests can check the drift it causes.
   static core::OdometryDelta true_motion(const motion::WalkVelocity& executed, double dt_s,
                                          const ErrorModel& error, std::mt19937_64& rng);
+
+  /// One tick of the camera's orientation error: each angle a first-order
+  /// Gauss-Markov process with the error model's sigma and correlation time.
+  static void drift_camera_error(CameraError& camera, double dt_s, const ErrorModel& error, std::mt19937_64& rng);
 
  private:
   void step_stack_robot(SimRobot& r, const std::optional<motion::MotionState>& state, double dt_s);
