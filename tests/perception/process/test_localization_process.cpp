@@ -4,6 +4,8 @@
 // their messages; judged against the sim's truth by slat-eval.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -74,6 +76,13 @@ TEST(LocalizationProcess, ThreeRobotsLocalizeBetterThanOdometryAndSeeTheirTeamma
     // pose up to 0.2 m off with a small covariance; 20 s keep that below 10 %.)
     EXPECT_GT(r["nees"]["frames"].get<int>(), 550);
     EXPECT_GE(r["nees"]["within_99"].get<double>(), 0.9);
+    // And not conservative either: within the two-sided 99 % bounds on at
+    // least 90 % of the frames (the consistency target). Before the
+    // sim's cameras erred as a NAO's, the filter's covariance was about ten
+    // times the error's on the sim, and 72-92 % of this run's frames were.
+    std::printf("[ nees     ] %s: within the two-sided bounds %.1f %%, mean %.2f\n", r["robot"].get<std::string>().c_str(),
+                100.0 * r["nees"]["within_bounds"].get<double>(), r["nees"]["mean"].get<double>());
+    EXPECT_GE(r["nees"]["within_bounds"].get<double>(), 0.9);
   }
 }
 
