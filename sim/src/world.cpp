@@ -23,6 +23,7 @@ World::World(const Scenario& scenario, const core::FieldModel& field)
     r.config = config;
     r.pose = config.start;
     r.rng.seed(robot_seed(scenario.seed, config));
+    r.camera_rng.seed(robot_seed(scenario.seed, config) ^ 0x9e3779b97f4a7c15ull);
     if (!config.stack) {
       r.follower.emplace(config.script);
       r.body.head_yaw = config.script.head.yaw;
@@ -48,10 +49,12 @@ core::OdometryDelta World::true_motion(const motion::WalkVelocity& v, double dt_
   return {dx, dy, dtheta};
 }
 
-void World::drift_camera_error(CameraError& camera, double dt_s, const ErrorModel& e, std::mt19937_64& rng) {
+void World::drift_camera_error(CameraError& camera, double dt_s, bool walking, const ErrorModel& e,
+                               std::mt19937_64& rng) {
   std::normal_distribution<double> normal(0.0, 1.0);
   const double keep = std::exp(-dt_s / e.camera_error_correlation_s);
-  const double fresh = std::sqrt(1.0 - keep * keep);
+  // Standing, the sway settles: the error decays without new draws.
+  const double fresh = walking ? std::sqrt(1.0 - keep * keep) : 0.0;
   camera.torso_roll = keep * camera.torso_roll + fresh * e.camera_tilt_sigma_rad * normal(rng);
   camera.torso_pitch = keep * camera.torso_pitch + fresh * e.camera_tilt_sigma_rad * normal(rng);
   camera.head_yaw = keep * camera.head_yaw + fresh * e.camera_yaw_sigma_rad * normal(rng);
@@ -75,8 +78,8 @@ void World::step_stack_robot(SimRobot& r, const std::optional<motion::MotionStat
   r.action_contact_s = state->action_contact_s;
   const auto& s = state->sample;
   r.body = {s.head_yaw, s.head_pitch, s.torso_height_mm, s.torso_roll, s.torso_pitch, s.stamp_ns};
-  if (r.velocity.is_zero()) return;  // standing: the camera's error stays as it is
-  drift_camera_error(r.camera_error, dt_s, r.config.error, r.rng);
+  drift_camera_error(r.camera_error, dt_s, !r.velocity.is_zero(), r.config.error, r.camera_rng);
+  if (r.velocity.is_zero()) return;
   r.pose = r.pose * true_motion(r.velocity, dt_s, r.config.error, r.rng);
   keep_on_carpet(r.pose);
 }

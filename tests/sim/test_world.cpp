@@ -142,9 +142,9 @@ TEST(ErrorModel, OdometryAloneDriftsAwayFromTheTruth) {
 }
 
 TEST(ErrorModel, TheCamerasErrorIsASlowAngleOfItsSigma) {
-  // Each angle is a first-order Gauss-Markov process: its spread is the
-  // model's sigma, and one correlation time later it keeps exp(-1) of its
-  // value.
+  // Walking, each angle is a first-order Gauss-Markov process: its spread
+  // is the model's sigma, and one correlation time later it keeps exp(-1)
+  // of its value.
   std::mt19937_64 rng(3);
   sim::ErrorModel error;
   error.camera_tilt_sigma_rad = 0.002;
@@ -155,7 +155,7 @@ TEST(ErrorModel, TheCamerasErrorIsASlowAngleOfItsSigma) {
   constexpr int kLag = 30;  // 0.3 s
   std::vector<double> yaw, pitch;
   for (int i = 0; i < 200000; ++i) {  // 2000 s
-    sim::World::drift_camera_error(camera, kDt, error, rng);
+    sim::World::drift_camera_error(camera, kDt, true, error, rng);
     yaw.push_back(camera.head_yaw);
     pitch.push_back(camera.torso_pitch);
   }
@@ -172,9 +172,15 @@ TEST(ErrorModel, TheCamerasErrorIsASlowAngleOfItsSigma) {
     same += yaw[i] * yaw[i];
   }
   EXPECT_NEAR(lagged / same, std::exp(-1.0), 0.05);
+  // Standing, the sway settles: after ten correlation times almost none is left.
+  camera = {0.004, -0.004, 0.01};
+  for (int i = 0; i < 300; ++i) sim::World::drift_camera_error(camera, kDt, false, error, rng);
+  EXPECT_LT(std::abs(camera.head_yaw), 0.01 * std::exp(-9.0));
+  EXPECT_LT(std::abs(camera.torso_roll) + std::abs(camera.torso_pitch), 0.008 * std::exp(-9.0));
   // Without the camera terms the camera is the body's.
   error.camera_tilt_sigma_rad = error.camera_yaw_sigma_rad = 0;
-  for (int i = 0; i < 1000; ++i) sim::World::drift_camera_error(camera, kDt, error, rng);
+  camera = {};
+  for (int i = 0; i < 1000; ++i) sim::World::drift_camera_error(camera, kDt, true, error, rng);
   EXPECT_LT(std::abs(camera.head_yaw) + std::abs(camera.torso_roll) + std::abs(camera.torso_pitch), 1e-12);
 }
 

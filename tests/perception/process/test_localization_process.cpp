@@ -79,7 +79,7 @@ TEST(LocalizationProcess, ThreeRobotsLocalizeBetterThanOdometryAndSeeTheirTeamma
     // And not conservative either: within the two-sided 99 % bounds on at
     // least 90 % of the frames (the consistency target). Before the
     // sim's cameras erred as a NAO's, the filter's covariance was about ten
-    // times the error's on the sim, and 72-92 % of this run's frames were.
+    // times the error's on the sim, and 74-84 % of this run's frames were.
     std::printf("[ nees     ] %s: within the two-sided bounds %.1f %%, mean %.2f\n", r["robot"].get<std::string>().c_str(),
                 100.0 * r["nees"]["within_bounds"].get<double>(), r["nees"]["mean"].get<double>());
     EXPECT_GE(r["nees"]["within_bounds"].get<double>(), 0.9);

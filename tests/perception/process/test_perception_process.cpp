@@ -68,7 +68,8 @@ TEST(PerceptionProcess, CameraModelAtFrameTimeMatchesTheRenderingCamera) {
   EXPECT_LT(frame->value.keyframes, frame->value.processed);
 
   // The watcher stands still with a fixed head: the camera perception
-  // computes from the motion board is the one the sim rendered with.
+  // computes from the motion board is the one the sim rendered with (a
+  // standing robot's camera error stays at its start, none).
   const auto matrix = board->latest<perception::CameraMatrix>("camera_matrix").read();
   ASSERT_TRUE(matrix);
   auto camera = shm::BoardReader::open(ns.board("camera"), shm::camera_board_layout());

@@ -31,7 +31,8 @@ struct ErrorModel {
   // report (the walk's sway, joint play): while the robot walks, roll and
   // pitch of the torso and the head's yaw each err by a slowly changing
   // (first-order Gauss-Markov) angle, about a pixel of tilt and 0.3 degrees
-  // of yaw; standing, the error stays as it was.
+  // of yaw; standing, the sway settles (the error decays to none, so that a
+  // still robot's view is still and its estimate not pulled by one error).
   // Without them the sim's kinematics are exact and its detections too
   // precise for a filter whose noise is set for a NAO: the estimates' NEES
   // fell below its lower bound (default game, seed 7: within the two-sided

@@ -56,6 +56,9 @@ struct SimRobot {
   motion::WalkController walk;
   motion::MotionRequest last_request;
   std::mt19937_64 rng;
+  // The camera's error has a stream of its own, so that the walk's and the
+  // kicks' draws are the same with the camera terms or without them.
+  std::mt19937_64 camera_rng;
 };
 
 struct Ball {
@@ -92,9 +95,11 @@ class World {
   static core::OdometryDelta true_motion(const motion::WalkVelocity& executed, double dt_s,
                                          const ErrorModel& error, std::mt19937_64& rng);
 
-  /// One tick of the camera's orientation error: each angle a first-order
-  /// Gauss-Markov process with the error model's sigma and correlation time.
-  static void drift_camera_error(CameraError& camera, double dt_s, const ErrorModel& error, std::mt19937_64& rng);
+  /// One tick of the camera's orientation error: while walking, each angle
+  /// is a first-order Gauss-Markov process with the error model's sigma and
+  /// correlation time; standing, it decays with that time to none.
+  static void drift_camera_error(CameraError& camera, double dt_s, bool walking, const ErrorModel& error,
+                                 std::mt19937_64& rng);
 
  private:
   void step_stack_robot(SimRobot& r, const std::optional<motion::MotionState>& state, double dt_s);
