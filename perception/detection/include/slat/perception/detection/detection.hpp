@@ -40,7 +40,10 @@ void detect_field_features(const LineCandidates& candidates, const core::CameraM
 
 /// Goal posts (appended to out's landmarks), robots and the ball. A robot
 /// standing on a line or the centre circle already in out (from
-/// detect_field_features) has its feet above that marking.
+/// detect_field_features) has its feet above that marking. Posts are
+/// looked for in the candidates that cut the field boundary and, where a
+/// hall's carpet ends behind the goal so that no candidate holds them,
+/// along the boundary itself.
 void detect_objects(const MovingObjectCandidates& candidates, const FieldBoundary& boundary,
                     const core::CameraModel& camera, const YuyvView& image, const DetectionParams& params,
                     Detections& out);
