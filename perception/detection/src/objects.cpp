@@ -317,6 +317,13 @@ double narrow_white_share(const YuyvView& image, int u, int v0, int v1, double e
   return narrow / static_cast<double>(v1 - v0 + 1);
 }
 
+/// How many pixels of column u in rows v0..v1 are white (a post's white).
+int white_in_column(const YuyvView& image, int u, int v0, int v1, const DetectionParams& params) {
+  int white = 0;
+  for (int v = v0; v <= v1; ++v) white += internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min) ? 1 : 0;
+  return white;
+}
+
 /// A post's width in the image (px) at its foot's ground point.
 double post_width_px(const core::CameraModel& camera, const RobotPoint& ground, const DetectionParams& params) {
   return camera.intrinsics().fx * params.goal_post.diameter_mm / camera_distance(camera, {ground.x, ground.y, 0.0});
@@ -336,12 +343,8 @@ bool rises(const YuyvView& image, const core::CameraModel& camera, int u, int fo
   if (full_top_v < 0 && foot_v < 0.6 * (foot_v - full_top_v)) return false;
   const int top_v = std::max(0, full_top_v);
   if (foot_v - top_v < 4) return false;
-  int white = 0;
-  for (int v = foot_v; v >= top_v; --v) {
-    white += internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min) ? 1 : 0;
-  }
   const int span = foot_v - top_v;
-  if (white < static_cast<int>(0.85 * (span + 1))) return false;
+  if (white_in_column(image, u, top_v, foot_v, params) < static_cast<int>(0.85 * (span + 1))) return false;
   if (!params.goal_post.narrow_column) return true;
   // Narrow in its middle: at the foot a goal's base frame and at the top
   // its crossbar join the post's white.
@@ -380,11 +383,7 @@ bool ends_at_goal_height(const YuyvView& image, const core::CameraModel& camera,
   const int v0 = high ? std::max(0, static_cast<int>(std::lround(high->y()))) : 0;
   const int v1 = std::min(foot_v, static_cast<int>(std::lround(low->y())));
   if (v1 - v0 < 2) return true;  // above the image: nothing to check
-  if (!params.goal_post.narrow_column) {
-    int white = 0;
-    for (int v = v0; v <= v1; ++v) white += internal::is_white(image.at(u, v), params.color, params.goal_post.white_y_min) ? 1 : 0;
-    return white < static_cast<int>(0.85 * (v1 - v0 + 1));
-  }
+  if (!params.goal_post.narrow_column) return white_in_column(image, u, v0, v1, params) < static_cast<int>(0.85 * (v1 - v0 + 1));
   return narrow_white_share(image, u, v0, v1, post_width_px(camera, ground, params), true, params) < 0.85;
 }
 
