@@ -16,6 +16,7 @@ striker:
   kick_deg: 11             # and facing the kick direction within this
   go_around_mm: 400        # in front of the ball: walk around it this wide
   kick_timeout_s: 3.0
+  wait_inside_mm: 300      # a ball out of the field is waited for this far inside the lines
 
 walk:
   max_speed_mm_s: 220

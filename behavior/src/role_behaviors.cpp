@@ -47,6 +47,7 @@ const char* to_string(Striker::State state) {
     case Striker::State::go_to_ball: return "go_to_ball";
     case Striker::State::align: return "align";
     case Striker::State::kick: return "kick";
+    case Striker::State::wait_ball_out: return "wait_ball_out";
   }
   return "?";
 }
@@ -89,7 +90,17 @@ Intent Striker::step(const TeamView& view, motion::Action action, double time_s)
     state_ = State::search;
     return search(view);
   }
+  if (field_.ball_place(view.ball->position) != core::BallPlace::in_play) return wait_ball_out(view);
   return approach(view, *view.ball, time_s);
+}
+
+Intent Striker::wait_ball_out(const TeamView& view) {
+  // Behind the goal line or the sideline the robot would only stand in the
+  // way of the referee (and of its own localization, beside a goal's posts).
+  state_ = State::wait_ball_out;
+  const Eigen::Vector2d b = vec(view.ball->position);
+  return walk_intent(view, facing(on_field(b, field_, params_.wait_inside_mm), b), walk_, to_string(state_),
+                     view.obstacles());
 }
 
 Intent Striker::search(const TeamView& view) {

@@ -29,6 +29,16 @@ FieldDimensions::Problem less_than(std::string section, std::string key, double 
 
 // --- dimensions ---------------------------------------------------------------
 
+BallPlace FieldDimensions::ball_place(const P& ball) const {
+  // The lines belong to the field: out is beyond their outer edge by the
+  // ball's radius.
+  const double beyond = line_width / 2 + ball_diameter / 2;
+  const bool over_goal_line = std::abs(ball.x) > length / 2 + beyond;
+  if (!over_goal_line && std::abs(ball.y) <= width / 2 + beyond) return BallPlace::in_play;
+  const bool between_posts = std::abs(ball.y) < goal_inner_width / 2;
+  return over_goal_line && between_posts ? BallPlace::goal : BallPlace::out;
+}
+
 std::optional<FieldDimensions::Problem> FieldDimensions::problem() const {
   const std::tuple<const char*, const char*, double> all[] = {
       {"field", "length", length},

@@ -27,6 +27,8 @@ GameScript parse_game_script(const core::ConfigNode& node) {
   GameScript g;
   g.kicking_team = node.get<int>("kicking_team", g.kicking_team, core::in_closed(1, 2));
   g.half_duration_s = node.get<double>("half_duration_s", g.half_duration_s, core::in_closed(1.0, 3600.0));
+  g.ball_out_replaced_after_s =
+      node.get<double>("ball_out_replaced_after_s", g.ball_out_replaced_after_s, core::in_closed(0.0, 600.0));
   for (const auto& s : node.sequence("states")) {
     GameStateChange change{s.require<double>("at_s", core::at_least(0.0)), parse_state(s)};
     if (!g.states.empty() && change.at_s < g.states.back().at_s) s.fail("at_s", "states must be in time order");

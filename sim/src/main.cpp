@@ -653,6 +653,10 @@ class Simulation {
                         {"final_pose_mm", {r.pose.x(), r.pose.y(), r.pose.theta()}}});
       if (const auto sent = team_messages_sent(r.config.team, r.config.player)) robots.back()["team_sent"] = *sent;
     }
+    nlohmann::json placements = nlohmann::json::array();
+    for (const auto& p : world_.ball_placements()) {
+      placements.push_back({{"t", std::round(p.t_s * 1000) / 1000}, {"from", {p.from.x, p.from.y}}, {"to", {p.to.x, p.to.y}}});
+    }
     const nlohmann::json summary{
         {"scenario", scenario_.name},
         {"lockstep", ctx_.lockstep()},
@@ -662,6 +666,7 @@ class Simulation {
         {"frames_rendered", rendered_},
         {"render_ms_mean", rendered_ ? core::to_seconds(render_ns_) * 1e3 / static_cast<double>(rendered_) : 0.0},
         {"events", events_.events().size()},
+        {"ball_placements", placements},
         {"stack_robots", robots}};
     std::ofstream(options_.out / "sim-summary.json") << summary.dump(2) << '\n';
     spdlog::info("done: {:.1f} s simulated in {:.1f} s ({:.2f}x), {} frames at {:.2f} ms",

@@ -166,6 +166,28 @@ void World::step_ball(double dt_s) {
   bounce(x, ball_.velocity_mm_s.x(), carpet.x_min + r, carpet.x_max - r);
   bounce(y, ball_.velocity_mm_s.y(), carpet.y_min + r, carpet.y_max - r);
   ball_.position = {x, y};
+  replace_ball_if_out_long(dt_s);
+}
+
+void World::replace_ball_if_out_long(double dt_s) {
+  const auto& game = scenario_.game;
+  const bool out = field_.dimensions().ball_place(ball_.position) != core::BallPlace::in_play;
+  ball_out_for_s_ = out ? ball_out_for_s_ + dt_s : 0.0;
+  if (!game.enabled() || ball_out_for_s_ < game.ball_out_replaced_after_s) return;
+  const auto to = replaced_ball(ball_.position, field_.dimensions());
+  ball_placements_.push_back({time_s_, ball_.position, to});
+  ball_ = {to, Eigen::Vector2d::Zero()};
+  ball_out_for_s_ = 0;
+}
+
+core::Point2<core::FieldFrame> World::replaced_ball(const core::Point2<core::FieldFrame>& ball,
+                                                    const core::FieldDimensions& field) {
+  const auto place = field.ball_place(ball);
+  if (place == core::BallPlace::in_play) return ball;
+  if (place == core::BallPlace::goal) return {0.0, 0.0};
+  const double inside = 500;
+  return {std::clamp(ball.x, -field.length / 2 + inside, field.length / 2 - inside),
+          std::clamp(ball.y, -field.width / 2 + inside, field.width / 2 - inside)};
 }
 
 }  // namespace slat::sim

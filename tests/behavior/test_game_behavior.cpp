@@ -164,6 +164,24 @@ TEST(Striker, GoesAroundABallItStandsInFrontOfAndSearchesWithoutOne) {
   EXPECT_EQ(search.request.head_mode, motion::HeadMode::scan);
 }
 
+TEST(Striker, WaitsOnTheFieldForABallOutBesideTheGoalAndGoesForItWhenItIsBack) {
+  StrikerParams sp;
+  Striker striker(field(), sp, {});
+  const FieldPoint out{4700, -1000};  // over the goal line, beside the goal
+  const auto wait = striker.step(view_of(2, {3500, -900, 0}, {}, out), motion::Action::walk, 0);
+  EXPECT_EQ(striker.state(), Striker::State::wait_ball_out);
+  EXPECT_STREQ(wait.state, "wait_ball_out");
+  EXPECT_NEAR(wait.target.x(), 4500 - sp.wait_inside_mm, 1e-9);
+  EXPECT_NEAR(wait.target.y(), -1000, 1e-9);
+  EXPECT_NEAR(wait.target.theta(), 0.0, 1e-9);  // facing it
+  const FieldPoint in_goal{4700, 200};
+  striker.step(view_of(2, {3500, -900, 0}, {}, in_goal), motion::Action::walk, 1);
+  EXPECT_EQ(striker.state(), Striker::State::wait_ball_out);
+  // The referee put it back: after it.
+  striker.step(view_of(2, {4200, -1000, 0}, {}, FieldPoint{4000, -1000}), motion::Action::walk, 2);
+  EXPECT_NE(striker.state(), Striker::State::wait_ball_out);
+}
+
 TEST(Striker, GivesUpAKickThatMotionNeverStarts) {
   StrikerParams sp;
   Striker striker(field(), sp, {});

@@ -180,6 +180,20 @@ TEST(Field, DistanceToNearestLine) {
   EXPECT_NEAR(field.distance_to_nearest_line({5000.0, 3500.0}), std::hypot(500.0, 500.0), 1e-9);
 }
 
+TEST(Field, ABallIsOutWhollyBeyondALineAndInAGoalBetweenThePosts) {
+  const core::FieldDimensions f;  // 9 x 6 m, lines 50 mm, ball 100 mm, mouth 1500 mm
+  using core::BallPlace;
+  const auto at = [&](double x, double y) { return f.ball_place({x, y}); };
+  EXPECT_EQ(at(0, 0), BallPlace::in_play);
+  EXPECT_EQ(at(4570, 0), BallPlace::in_play);  // touching the goal line's outer edge
+  EXPECT_EQ(at(4580, 0), BallPlace::goal);
+  EXPECT_EQ(at(-4580, -700), BallPlace::goal);
+  EXPECT_EQ(at(4580, 760), BallPlace::out);    // beside the post's inner face
+  EXPECT_EQ(at(1000, 3070), BallPlace::in_play);
+  EXPECT_EQ(at(1000, -3080), BallPlace::out);
+  EXPECT_EQ(at(4580, 3080), BallPlace::out);   // over both, at the corner
+}
+
 TEST(Field, InconsistentDimensionsAreRejected) {
   FieldDimensions d;
   d.goal_area_width = 4500.0;

@@ -234,6 +234,38 @@ TEST(World, BallBouncesOffTheCarpetEdge) {
   EXPECT_LE(world.ball().position.x, field().carpet_area().x_max);
 }
 
+TEST(World, InAGameTheRefereePutsAnOutBallBackAndWithoutOneItStaysOut) {
+  // Rolling out over the sideline and stopping 300 mm beyond it.
+  const std::string robot_and_ball =
+      "robots:\n  - {team: 1, player: 1, control: game, pose: [0, 0, 0]}\n"
+      "ball: {position: [1000, 2700], velocity: [0, 600], friction_mm_s2: 300}\n";
+  const std::string game = "game:\n  states: [{at_s: 0, state: playing}]\n  ball_out_replaced_after_s: 2\n";
+  const auto run = [](const sim::Scenario& s, double seconds) {
+    sim::World world(s, field());
+    for (int i = 0; i < std::lround(seconds / 0.01); ++i) {
+      world.step(0.01, [](const sim::SimRobot&) { return std::nullopt; });
+    }
+    return world.ball();
+  };
+  const auto refereed = sim::load_scenario(write_scenario("out.yaml", robot_and_ball + game), field());
+  EXPECT_NEAR(run(refereed, 2.5).position.y, 3300, 10);  // out since 0.8 s, not yet back
+  const auto back = run(refereed, 4.0);
+  EXPECT_NEAR(back.position.x, 1000, 1e-9);
+  EXPECT_NEAR(back.position.y, 2500, 1e-9);
+  EXPECT_EQ(back.velocity_mm_s.norm(), 0.0);
+  const auto unrefereed = sim::load_scenario(write_scenario("free.yaml", robot_and_ball), field());
+  EXPECT_NEAR(run(unrefereed, 4.0).position.y, 3300, 10);
+}
+
+TEST(World, TheRefereePutsABallFromAGoalOnTheCentreMarkAndAnOutOneInsideTheLines) {
+  const auto& f = field().dimensions();
+  using P = core::Point2<core::FieldFrame>;
+  EXPECT_TRUE(sim::World::replaced_ball(P{4700, 300}, f).is_approx(P{0, 0}, 1e-9));
+  EXPECT_TRUE(sim::World::replaced_ball(P{4700, -1000}, f).is_approx(P{4000, -1000}, 1e-9));
+  EXPECT_TRUE(sim::World::replaced_ball(P{-4800, 3300}, f).is_approx(P{-4000, 2500}, 1e-9));
+  EXPECT_TRUE(sim::World::replaced_ball(P{4400, 2900}, f).is_approx(P{4400, 2900}, 1e-9));  // in play
+}
+
 namespace {
 
 /// When config/motions/kick_*.yaml's foot meets the ball.

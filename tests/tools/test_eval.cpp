@@ -224,3 +224,42 @@ TEST_F(EvalProgram, RunTellsOpponentsTracksApartAndCountsTheTeamBytes) {
   ASSERT_EQ(alone.status, 0) << alone.err;
   EXPECT_TRUE(nlohmann::json::parse(alone.out)["robots"][0]["team_bytes_per_minute"].is_null());
 }
+
+// The referee puts the ball back at 1.0 s, 2 m away; the robot last saw it
+// at 0.95 s and sees it again at 1.5 s, each time 10 mm off. Until then it
+// cannot know where the ball is, so those frames are not its error.
+TEST_F(EvalProgram, RunLeavesTheBallOutUntilItIsSeenAfterTheRefereeMovedIt) {
+  const fs::path run = dir / "placed";
+  std::string own, ball, world;
+  for (int i = 0; i < 40; ++i) {
+    const double t = std::round(0.05 * i * 1e4) / 1e4;
+    const bool placed = t >= 1.0 - 1e-9, seen_again = t >= 1.5 - 1e-9;
+    own += tum_line(t, 0, 0, 0);
+    ball += tum_line(t, placed ? 2.0 : 0.0, 0, 0);
+    const double seen_at = seen_again ? t : std::min(t, 0.95);
+    world += nlohmann::json{{"t", t},
+                            {"ball", {{"age_s", t - seen_at}, {"position", {(seen_again ? 2000.0 : 0.0) + 10.0, 0.0}}}}}
+                 .dump() +
+             "\n";
+  }
+  write(run / "truth" / "robot_1_1.tum", own);
+  write(run / "truth" / "ball.tum", ball);
+  write(run / "estimate" / "robot_1_1.tum", own);
+  write(run / "odometry" / "robot_1_1.tum", own);
+  write(run / "keyframes" / "robot_1_1.jsonl", "");
+  write(run / "estimate" / "world_1_1.jsonl", world);
+  const auto ball_error = [&] {
+    const auto result = test::run_program({program(), "run", run.string(), "--json"});
+    EXPECT_EQ(result.status, 0) << result.err;
+    return nlohmann::json::parse(result.out)["robots"][0]["ball_mm"];
+  };
+  write(run / "sim-summary.json",
+        R"({"ball_placements": [{"t": 1.0, "from": [4700, 0], "to": [0, 0]}], "stack_robots": [{"team": 1, "player": 1}]})");
+  const auto left_out = ball_error();
+  EXPECT_EQ(left_out["count"], 40 - 10);  // 1.0-1.45 s
+  EXPECT_NEAR(left_out["rmse"].get<double>(), 10, 1e-6);
+  write(run / "sim-summary.json", R"({"stack_robots": [{"team": 1, "player": 1}]})");
+  const auto counted = ball_error();  // without the placement, 10 frames 1990 mm off
+  EXPECT_EQ(counted["count"], 40);
+  EXPECT_GT(counted["rmse"].get<double>(), 900);
+}

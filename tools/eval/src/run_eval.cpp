@@ -52,17 +52,20 @@ std::map<std::string, Trajectory> truth_robots(const fs::path& run) {
   return out;
 }
 
-/// What the robot's slat-net sent over the run ({messages, bytes}), from
-/// sim-summary.json; none in runs without slat-net or without the file.
-std::optional<nlohmann::json> team_sent(const fs::path& run, const std::string& robot) {
+/// sim-summary.json, or an empty object in runs without the file.
+nlohmann::json sim_summary(const fs::path& run) {
   std::ifstream in(run / "sim-summary.json");
-  if (!in) return std::nullopt;
-  nlohmann::json summary;
+  if (!in) return nlohmann::json::object();
   try {
-    summary = nlohmann::json::parse(in);
+    return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error((run / "sim-summary.json").string() + ": " + e.what());
   }
+}
+
+/// What the robot's slat-net sent over the run ({messages, bytes}); none in
+/// runs without slat-net.
+std::optional<nlohmann::json> team_sent(const nlohmann::json& summary, const std::string& robot) {
   for (const auto& s : summary.value("stack_robots", nlohmann::json::array())) {
     const auto id = std::to_string(s.value("team", 0)) + "_" + std::to_string(s.value("player", 0));
     if (id == robot && s.contains("team_sent")) return s["team_sent"];
@@ -71,6 +74,23 @@ std::optional<nlohmann::json> team_sent(const fs::path& run, const std::string& 
 }
 
 double distance(const StampedPose& p, double x, double y) { return std::hypot(p.x_mm - x, p.y_mm - y); }
+
+/// When the sim's referee put the ball back (sim-summary.json), in time order.
+std::vector<double> ball_placement_times(const nlohmann::json& summary) {
+  std::vector<double> times;
+  for (const auto& p : summary.value("ball_placements", nlohmann::json::array())) times.push_back(p.at("t").get<double>());
+  std::sort(times.begin(), times.end());
+  return times;
+}
+
+/// Whether the referee moved the ball in (since, until]: an estimate last
+/// seen before that cannot know where it lies now. The run folder's stamps
+/// are rounded to the millisecond.
+bool placed_between(const std::vector<double>& placements, double since, double until) {
+  constexpr double kRoundingS = 0.0005;
+  const auto after = std::upper_bound(placements.begin(), placements.end(), since + kRoundingS);
+  return after != placements.end() && *after <= until + kRoundingS;
+}
 
 }  // namespace
 
@@ -127,13 +147,15 @@ RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignmen
     r.keyframes_per_minute = 60.0 * static_cast<double>(r.keyframes) / duration_s;
   }
   r.keyframe_share = r.frames ? static_cast<double>(r.keyframes) / static_cast<double>(r.frames) : 0;
-  if (const auto sent = team_sent(run, robot); sent && duration_s > 0) {
+  const auto summary = sim_summary(run);
+  if (const auto sent = team_sent(summary, robot); sent && duration_s > 0) {
     r.team_messages_per_minute = 60.0 * sent->at("messages").get<double>() / duration_s;
     r.team_bytes_per_minute = 60.0 * sent->at("bytes").get<double>() / duration_s;
   }
 
   const auto team = robot.substr(0, robot.find('_'));
   const Trajectory ball_truth = read_tum(run / "truth" / "ball.tum");
+  const auto placements = ball_placement_times(summary);
   std::vector<double> mates, tracks, opponent_tracks, balls, nees;
   double hypotheses = 0;
   std::size_t records = 0;
@@ -177,7 +199,8 @@ RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignmen
         ++r.tracks_unmatched;
       }
     }
-    if (w.contains("ball") && w["ball"].value("age_s", kBallRecentS + 1.0) <= kBallRecentS) {
+    const double ball_age = w.contains("ball") ? w["ball"].value("age_s", kBallRecentS + 1.0) : kBallRecentS + 1.0;
+    if (ball_age <= kBallRecentS && !placed_between(placements, t - ball_age, t)) {
       if (const auto q = pose_at(ball_truth, t)) {
         balls.push_back(distance(*q, w["ball"]["position"][0].get<double>(), w["ball"]["position"][1].get<double>()));
       }

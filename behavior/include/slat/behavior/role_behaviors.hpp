@@ -1,7 +1,9 @@
 #pragma once
 // What each role does (thesis §3.1: role state machines), from the team view:
 //   striker:   search the ball -> go to the ball -> align -> kick (towards
-//              the opponent goal's centre)
+//              the opponent goal's centre); a ball out of the field (or in
+//              a goal) is waited for on the field, at the nearest point,
+//              until the referee puts it back
 //   keeper:    keep goal: on the goal's mouth, between the ball and the goal
 //   defender:  position between the ball and the own goal, in the own half
 //   supporter: position behind the ball, to one side, for the rebound
@@ -36,12 +38,13 @@ struct StrikerParams {
   double go_around_mm = 400;       // a robot in front of the ball first walks to its side, this far
   double search_omega_rad_s = 0.6; // turning on the spot while the ball is unknown
   double kick_timeout_s = 3.0;     // a kick that motion has not started by then is given up
+  double wait_inside_mm = 300;     // an out ball is waited for this far inside the lines
 };
 
 /// The striker's state machine; one per robot, stepped every cycle.
 class Striker {
  public:
-  enum class State { search, go_to_ball, align, kick };
+  enum class State { search, go_to_ball, align, kick, wait_ball_out };
 
   Striker(core::FieldDimensions field, StrikerParams params, WalkToParams walk)
       : field_(field), params_(params), walk_(walk) {}
@@ -56,6 +59,7 @@ class Striker {
  private:
   Intent search(const TeamView& view);
   Intent approach(const TeamView& view, const BallOnField& ball, double time_s);
+  Intent wait_ball_out(const TeamView& view);
 
   core::FieldDimensions field_;
   StrikerParams params_;

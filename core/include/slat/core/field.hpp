@@ -19,6 +19,11 @@
 
 namespace slat::core {
 
+/// Where a ball lies by the rules: in play, out (wholly over the outer
+/// edge of a sideline or goal line), or in a goal (wholly over a goal line,
+/// between the posts).
+enum class BallPlace { in_play, out, goal };
+
 /// The field's measures in mm; the defaults are the SPL field.
 struct FieldDimensions {
   double length = 9000.0;  ///< goal line to goal line
@@ -46,6 +51,8 @@ struct FieldDimensions {
   };
   /// The first problem found, or nullopt if the dimensions are consistent.
   std::optional<Problem> problem() const;
+
+  BallPlace ball_place(const Point2<FieldFrame>& ball) const;
 
   /// Reads the sections field, centre_circle, penalty_area, goal_area,
   /// penalty_mark, goal and ball of a config (the layout of field.yaml) and

@@ -11,6 +11,7 @@
 //       - {at_s: 1, state: ready}   # initial ready set playing finished standby
 //     penalties:
 //       - {at_s: 30, duration_s: 15, team: 1, player: 3}
+//     ball_out_replaced_after_s: 2  # the referee puts an out ball back (World)
 #include <cstdint>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct GameScript {
   int kicking_team = 1;
   int players_per_team = 7;
   double half_duration_s = 600;
+  // A ball out of the field (or in a goal) this long is put back by the
+  // referee; a game without a GameController leaves it where it lies.
+  double ball_out_replaced_after_s = 2;
   bool enabled() const { return !states.empty(); }
 };
 

@@ -66,6 +66,13 @@ struct Ball {
   Eigen::Vector2d velocity_mm_s = Eigen::Vector2d::Zero();
 };
 
+/// The referee put the ball back at t_s (a robot cannot know it before it
+/// sees the ball again; slat-eval leaves those frames out of the ball's error).
+struct BallPlacement {
+  double t_s = 0;
+  core::Point2<core::FieldFrame> from, to;
+};
+
 class World {
  public:
   World(const Scenario& scenario, const core::FieldModel& field);
@@ -89,6 +96,7 @@ class World {
   double time_s() const { return time_s_; }
   const std::vector<SimRobot>& robots() const { return robots_; }
   const Ball& ball() const { return ball_; }
+  const std::vector<BallPlacement>& ball_placements() const { return ball_placements_; }
 
   /// One tick of the error model: the true displacement (robot frame) for a
   /// commanded one. Public so tests can check the drift it causes.
@@ -101,6 +109,14 @@ class World {
   static void drift_camera_error(CameraError& camera, double dt_s, bool walking, const ErrorModel& error,
                                  std::mt19937_64& rng);
 
+  /// Where the sim's referee puts a ball that is out (FieldDimensions::
+  /// ball_place): from a goal, on the centre mark; else 500 mm inside the
+  /// lines it crossed, where it is nearest. (A simplification of the rules'
+  /// kick-ins and goal kicks: the sim does not track who played it last, and
+  /// its GameController stays in PLAYING after a goal.)
+  static core::Point2<core::FieldFrame> replaced_ball(const core::Point2<core::FieldFrame>& ball,
+                                                      const core::FieldDimensions& field);
+
  private:
   void step_stack_robot(SimRobot& r, const std::optional<motion::MotionState>& state, double dt_s);
   void step_scripted_robot(SimRobot& r, double dt_s);
@@ -109,12 +125,15 @@ class World {
   void push_ball(const SimRobot& r);
   void carry_if_due(SimRobot& r) const;
   void keep_on_carpet(core::RobotPose& pose) const;
+  void replace_ball_if_out_long(double dt_s);
 
   const Scenario& scenario_;
   const core::FieldModel& field_;
   std::vector<SimRobot> robots_;
   Ball ball_;
   std::size_t next_kick_ = 0;
+  double ball_out_for_s_ = 0;
+  std::vector<BallPlacement> ball_placements_;
   double time_s_ = 0;
 };
 

@@ -28,7 +28,7 @@ struct RobotEval {
   ErrorStats tracks_mm;      // each track against the nearest other robot (within 1 m)
   ErrorStats opponent_tracks_mm;  // those of them whose nearest robot is of the other team
   std::size_t tracks_unmatched = 0;  // track samples with no robot within 1 m
-  ErrorStats ball_mm;        // the ball when seen within the last second
+  ErrorStats ball_mm;        // the ball when seen within the last second (and not put back by the referee since)
   double hypotheses_mean = 0;
   /// Normalised estimation error squared of the own pose (3 dof) per frame
   /// against the truth: its mean (3 if consistent) and the share of frames
