@@ -46,6 +46,8 @@ tracks:                       # log-odds track management
     post_radius_mm: 400
     behind_goal_line_mm: 0    # inside a goal
     beyond_field_mm: 400
+  occluder_half_width_mm: 200 # a robot hides a track behind it within both half widths of its bearing
+  occlusion_min_depth_mm: 200 # and this much farther: not a duplicate of the one in front
   view_half_angle_rad: 0.5    # the camera's view when the caller gives none
   view_max_range_mm: 4500
 

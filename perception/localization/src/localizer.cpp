@@ -495,6 +495,8 @@ bool Localizer::stale_duplicate(const Hypothesis& h, const std::vector<MovingEst
     // detection beside a robot that is hidden for a moment does not replace it.
     const Track& fresh = h.tracks[k];
     if (k == j || fresh.since_hit_s >= tp.duplicate_after_s || fresh.log_odds <= tp.log_odds_initial) continue;
+    // Hidden behind the fresh one from here: not seen, but not the same robot.
+    if (hidden_behind(estimates[j].state.head<2>(), estimates[k].state.head<2>(), h.ekf.robot_pose(0))) continue;
     const Eigen::Vector2d d = estimates[j].state.head<2>() - estimates[k].state.head<2>();
     const Eigen::Matrix2d S = estimates[j].covariance.topLeftCorner<2, 2>() + estimates[k].covariance.topLeftCorner<2, 2>();
     if (d.dot(S.ldlt().solve(d)) <= params_.association.gate) return true;
@@ -1036,8 +1038,11 @@ void Localizer::miss_unseen_tracks(Hypothesis& h, int observer, const ViewCone& 
   for (std::size_t j = 0; j < h.tracks.size(); ++j) {
     Track& t = h.tracks[j];
     if (t.seen) continue;
-    // Occlusion is not modelled: a track behind another one also counts as
-    // should-have-been-seen (it recovers when it reappears).
+    // Occlusion is not modelled here: a track behind another one also counts
+    // as should-have-been-seen. (Leaving out the hidden ones, also from the
+    // own view only, kept false tracks behind real ones alive until they were
+    // forgotten: the default game's opponents, seed 2, 95 -> 168 mm.) The
+    // duplicate test does model it (stale_duplicate).
     const Eigen::Vector2d p = track_estimate(h, j).state.head<2>();
     const auto local = pose.inverse() * core::Point2<core::FieldFrame>(p);
     if (local.norm() <= view.max_range_mm &&
@@ -1045,6 +1050,17 @@ void Localizer::miss_unseen_tracks(Hypothesis& h, int observer, const ViewCone& 
       t.log_odds -= params_.tracks.log_odds_miss;
     }
   }
+}
+
+bool Localizer::hidden_behind(const Eigen::Vector2d& behind, const Eigen::Vector2d& front,
+                              const core::RobotPose& observer) const {
+  const auto& tp = params_.tracks;
+  const auto b = observer.inverse() * core::Point2<core::FieldFrame>(behind);
+  const auto f = observer.inverse() * core::Point2<core::FieldFrame>(front);
+  const double rb = b.norm(), rf = f.norm();
+  if (rf < 1.0 || rb < rf + tp.occlusion_min_depth_mm) return false;
+  const double overlap = std::atan2(tp.occluder_half_width_mm, rf) + std::atan2(tp.occluder_half_width_mm, rb);
+  return std::abs(core::angle_difference(b.angle(), f.angle())) <= overlap;
 }
 
 void Localizer::manage_hypotheses() {

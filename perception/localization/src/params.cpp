@@ -80,6 +80,8 @@ void read_tracks(const ConfigNode& n, TrackParams& p) {
   positive(n, "max_tracks", p.max_tracks);
   non_negative(n, "new_track_min_distance_mm", p.new_track_min_distance_mm);
   if (const auto c = n.optional_child("clutter")) read_clutter(*c, p.clutter);
+  positive(n, "occluder_half_width_mm", p.occluder_half_width_mm);
+  non_negative(n, "occlusion_min_depth_mm", p.occlusion_min_depth_mm);
   p.view_half_angle_rad = n.get<double>("view_half_angle_rad", p.view_half_angle_rad,
                                         core::in_open(0.0, core::kPi));
   positive(n, "view_max_range_mm", p.view_max_range_mm);

@@ -599,6 +599,34 @@ TEST(Tracks, ARobotNoOneSeesAnyMoreIsForgotten) {
   EXPECT_NEAR(gone_after_s, forget_s, 0.5);
 }
 
+TEST(Tracks, ARobotHiddenBehindANearerOneIsNotTakenForItsDuplicate) {
+  // Two stand in view, the far one 0.45 m straight behind the near one:
+  // seen for 2 s (as if beside it), then for 3 s only the near one is. The
+  // far one's track is then unseen and, its range uncertain, within the
+  // gate of one seen since (what the duplicate test removes); but it is
+  // hidden behind it. The view ends between them for those 3 s, so that no
+  // miss lowers its log-odds either.
+  const core::Point2<core::FieldFrame> near(2000.0, 0.0), far(2450.0, 20.0);
+  const auto tracks_after_3s_hidden = [&](const LocalizationParams& params) {
+    Walk run(7, core::RobotPose(0.0, 0.0, 0.0), params);
+    run.localizer.reset({{run.truth, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
+    const auto see = [&](const std::vector<SeenRobot>& robots, double max_range_mm) {
+      ViewCone view = run.localizer.default_view();
+      view.max_range_mm = max_range_mm;
+      if (run.move({}, 2)) run.localizer.update_keyframe(run.stamp, run.world.see(run.truth, view, robots), view);
+    };
+    for (std::size_t i = 0; i < 60; ++i) see({{near, kOpponentJersey}, {far, kOpponentJersey}}, 4500.0);
+    EXPECT_EQ(run.localizer.world_model().track_count, 2u);
+    for (std::size_t i = 0; i < 90; ++i) see({{near, kOpponentJersey}}, 2300.0);
+    return run.localizer.world_model().track_count;
+  };
+  EXPECT_EQ(tracks_after_3s_hidden({}), 2u);
+  // Without the occlusion test, it is a duplicate and goes.
+  LocalizationParams blind;
+  blind.tracks.occlusion_min_depth_mm = 1e6;
+  EXPECT_EQ(tracks_after_3s_hidden(blind), 1u);
+}
+
 TEST(Tracks, AFalseDetectionSeenOnceIsRemoved) {
   Walk run(4, core::RobotPose(0.0, 0.0, 0.0));
   run.head_scans = false;

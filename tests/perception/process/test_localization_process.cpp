@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -137,4 +139,81 @@ TEST(LocalizationProcess, AnOpponentWalkingAcrossTheViewIsTrackedWithin250mm) {
   const auto& r = result["robots"][0];
   EXPECT_GT(r["opponent_tracks_mm"]["count"].get<int>(), 400);  // most of the 18 s it is in view (30 per s)
   EXPECT_LT(r["opponent_tracks_mm"]["rmse"].get<double>(), 250.0);
+}
+
+namespace {
+
+/// The id of the track within 500 mm of `at` nearest to it, or -1.
+long track_near(const nlohmann::json& world, const eval::StampedPose& at) {
+  long id = -1;
+  double nearest = 500.0;
+  for (const auto& k : world.value("tracks", nlohmann::json::array())) {
+    const double d = std::hypot(k.at("position")[0].get<double>() - at.x_mm, k.at("position")[1].get<double>() - at.y_mm);
+    if (d < nearest) {
+      nearest = d;
+      id = k.at("id").get<long>();
+    }
+  }
+  return id;
+}
+
+}  // namespace
+
+// Two opponents walk to and fro across a still watcher's view, 0.6 m apart
+// in depth (config/scenarios/crossing-opponents.yaml); at each crossing the
+// nearer hides the farther for about a second. The issue asks that both
+// keep their identities in at least 90 % of the crossings: the track
+// nearest each opponent 1.5 s before a crossing is the one nearest it 1.5 s
+// after. (Without the occlusion test of the duplicate rule the hidden
+// one was taken for a duplicate of the one in front, and 4 of 9 crossings
+// gave it a new track.)
+TEST(LocalizationProcess, TwoOpponentsCrossingInFrontOfAWatcherKeepTheirTracks) {
+  test::ScopedNamespace ns;
+  const auto out = fs::temp_directory_path() / ("slat-test-localization-crossing-" + std::to_string(getpid()));
+  fs::remove_all(out);
+  const auto team = test::run_program({test::program("slat-team"), "--scenario",
+                                       kSource + "/config/scenarios/crossing-opponents.yaml", "--config-dir",
+                                       kSource + "/config", "--ns", ns.name(), "--out", out.string(), "--lockstep",
+                                       "--log-level", "warn"});
+  ASSERT_EQ(team.status, 0) << team.err;
+  const auto watcher = eval::read_tum(out / "truth" / "robot_1_1.tum");
+  const auto near = eval::read_tum(out / "truth" / "robot_2_1.tum");
+  const auto far = eval::read_tum(out / "truth" / "robot_2_2.tum");
+  std::vector<nlohmann::json> world;
+  std::ifstream in(out / "estimate" / "world_1_1.jsonl");
+  for (std::string line; std::getline(in, line);) world.push_back(nlohmann::json::parse(line));
+  ASSERT_GT(world.size(), 2500u);
+  const auto world_at = [&](double t) {
+    const auto it = std::lower_bound(world.begin(), world.end(), t,
+                                     [](const nlohmann::json& w, double s) { return w.at("t").get<double>() < s; });
+    return it == world.end() ? world.back() : *it;
+  };
+  const auto bearing_gap = [&](double t) {
+    const auto w = eval::pose_at(watcher, t), a = eval::pose_at(near, t), b = eval::pose_at(far, t);
+    if (!w || !a || !b) throw std::runtime_error("no truth at " + std::to_string(t) + " s");
+    return std::remainder(std::atan2(a->y_mm - w->y_mm, a->x_mm - w->x_mm) - std::atan2(b->y_mm - w->y_mm, b->x_mm - w->x_mm),
+                          2 * M_PI);
+  };
+  int crossings = 0, kept = 0;
+  double previous = bearing_gap(0.1);
+  for (double t = 0.2; t < 98.0; t += 0.1) {
+    const double gap = bearing_gap(t);
+    if ((gap > 0) == (previous > 0)) continue;
+    previous = gap;
+    if (t < 1.5) continue;
+    ++crossings;
+    const auto ids = [&](double s) {
+      const auto a = eval::pose_at(near, s), b = eval::pose_at(far, s);
+      if (!a || !b) throw std::runtime_error("no truth at " + std::to_string(s) + " s");
+      return std::pair{track_near(world_at(s), *a), track_near(world_at(s), *b)};
+    };
+    const auto before = ids(t - 1.5), after = ids(t + 1.5);
+    const bool ok = before.first >= 0 && before.second >= 0 && before.first != before.second && before == after;
+    std::printf("[ crossing ] %.1f s: tracks %ld %ld before, %ld %ld after%s\n", t, before.first, before.second,
+                after.first, after.second, ok ? "" : " (lost)");
+    kept += ok ? 1 : 0;
+  }
+  EXPECT_GE(crossings, 8);
+  EXPECT_GE(kept, 0.9 * crossings) << kept << " of " << crossings << " crossings kept both identities";
+  fs::remove_all(out);
 }

@@ -226,6 +226,9 @@ class Localizer {
   /// Tracks in the view of robot `observer` (0: this one) that this update
   /// did not hit lose log-odds.
   void miss_unseen_tracks(Hypothesis& h, int observer, const ViewCone& view);
+  /// Whether `behind` lies hidden behind `front`, seen from `observer`
+  /// (TrackParams::occluder_half_width_mm, occlusion_min_depth_mm).
+  bool hidden_behind(const Eigen::Vector2d& behind, const Eigen::Vector2d& front, const core::RobotPose& observer) const;
   void manage_hypotheses();
   void take_snapshot_if_due(const EventKey& next);
   void forget_old_history();

@@ -132,6 +132,12 @@ struct TrackParams {
   /// Robot detections there are the goal or the world beyond the field:
   /// they neither update a track nor start one.
   GoalClutterZone clutter{400.0, 0.0, 400.0};
+  /// A robot hides a track behind it from the own robot: the track's
+  /// bearing is within both robots' half widths of it and it is this much
+  /// farther. A hidden track is not taken for a duplicate of the robot in
+  /// front (two opponents crossing a robot's view).
+  double occluder_half_width_mm = 200.0;
+  double occlusion_min_depth_mm = 200.0;
   double view_half_angle_rad = 0.5;   ///< default view cone (a NAO camera is ~61 deg wide)
   double view_max_range_mm = 4500.0;  ///< farther a robot need not be seen
 };
