@@ -52,7 +52,8 @@ GameParams load_game_params(const std::filesystem::path& config_dir, const core:
     s.kick_rad = core::deg_to_rad(n.get<double>("kick_deg", core::rad_to_deg(s.kick_rad), positive));
     s.go_around_mm = n.get<double>("go_around_mm", s.go_around_mm, positive);
     s.kick_timeout_s = n.get<double>("kick_timeout_s", s.kick_timeout_s, positive);
-    s.wait_inside_mm = n.get<double>("wait_inside_mm", s.wait_inside_mm, core::at_least(0.0));
+    s.wait_inside_mm = n.get<double>("wait_inside_mm", s.wait_inside_mm,
+                                     core::in_closed(0.0, std::min(field.length, field.width) / 2 - 100));
   });
   root.read_section("walk", p.walk, [&](const core::ConfigNode& n, WalkToParams& w) {
     w.max_speed_mm_s = n.get<double>("max_speed_mm_s", w.max_speed_mm_s, positive);

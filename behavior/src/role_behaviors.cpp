@@ -33,10 +33,8 @@ const char* positioning(const TeamView& view, const core::RobotPose& target, con
 }
 
 /// Inside the field lines by margin_mm.
-Eigen::Vector2d on_field(Eigen::Vector2d p, const core::FieldDimensions& f, double margin_mm) {
-  p.x() = std::clamp(p.x(), -f.length / 2 + margin_mm, f.length / 2 - margin_mm);
-  p.y() = std::clamp(p.y(), -f.width / 2 + margin_mm, f.width / 2 - margin_mm);
-  return p;
+Eigen::Vector2d on_field(const Eigen::Vector2d& p, const core::FieldDimensions& f, double margin_mm) {
+  return vec(f.inside_lines(point(p), margin_mm));
 }
 
 }  // namespace
@@ -90,7 +88,11 @@ Intent Striker::step(const TeamView& view, motion::Action action, double time_s)
     state_ = State::search;
     return search(view);
   }
-  if (field_.ball_place(view.ball->position) != core::BallPlace::in_play) return wait_ball_out(view);
+  // Back in play only once it is inside by a margin: a ball resting at the
+  // line, estimated a little in and out, does not toggle the approach.
+  constexpr double kBackInPlayMm = 50;
+  const double margin = state_ == State::wait_ball_out ? -kBackInPlayMm : 0.0;
+  if (field_.ball_place(view.ball->position, margin) != core::BallPlace::in_play) return wait_ball_out(view);
   return approach(view, *view.ball, time_s);
 }
 

@@ -29,14 +29,19 @@ FieldDimensions::Problem less_than(std::string section, std::string key, double 
 
 // --- dimensions ---------------------------------------------------------------
 
-BallPlace FieldDimensions::ball_place(const P& ball) const {
+BallPlace FieldDimensions::ball_place(const P& ball, double margin_mm) const {
   // The lines belong to the field: out is beyond their outer edge by the
   // ball's radius.
-  const double beyond = line_width / 2 + ball_diameter / 2;
+  const double beyond = line_width / 2 + ball_diameter / 2 + margin_mm;
   const bool over_goal_line = std::abs(ball.x) > length / 2 + beyond;
   if (!over_goal_line && std::abs(ball.y) <= width / 2 + beyond) return BallPlace::in_play;
   const bool between_posts = std::abs(ball.y) < goal_inner_width / 2;
   return over_goal_line && between_posts ? BallPlace::goal : BallPlace::out;
+}
+
+P FieldDimensions::inside_lines(const P& p, double margin_mm) const {
+  return {std::clamp(p.x, -length / 2 + margin_mm, length / 2 - margin_mm),
+          std::clamp(p.y, -width / 2 + margin_mm, width / 2 - margin_mm)};
 }
 
 std::optional<FieldDimensions::Problem> FieldDimensions::problem() const {

@@ -171,9 +171,13 @@ void World::step_ball(double dt_s) {
 
 void World::replace_ball_if_out_long(double dt_s) {
   const auto& game = scenario_.game;
+  if (!game.enabled()) return;
+  // The referee puts the ball back in PLAYING only (in READY and SET the
+  // GameController's own placement would).
+  const bool playing = game_at(game, time_s_, 0).state == static_cast<std::uint8_t>(GameStateCode::playing);
   const bool out = field_.dimensions().ball_place(ball_.position) != core::BallPlace::in_play;
-  ball_out_for_s_ = out ? ball_out_for_s_ + dt_s : 0.0;
-  if (!game.enabled() || ball_out_for_s_ < game.ball_out_replaced_after_s) return;
+  ball_out_for_s_ = playing && out ? ball_out_for_s_ + dt_s : 0.0;
+  if (ball_out_for_s_ + 1e-9 < game.ball_out_replaced_after_s) return;
   const auto to = replaced_ball(ball_.position, field_.dimensions());
   ball_placements_.push_back({time_s_, ball_.position, to});
   ball_ = {to, Eigen::Vector2d::Zero()};
@@ -182,12 +186,11 @@ void World::replace_ball_if_out_long(double dt_s) {
 
 core::Point2<core::FieldFrame> World::replaced_ball(const core::Point2<core::FieldFrame>& ball,
                                                     const core::FieldDimensions& field) {
+  constexpr double kPlacedInsideMm = 500;
   const auto place = field.ball_place(ball);
   if (place == core::BallPlace::in_play) return ball;
   if (place == core::BallPlace::goal) return {0.0, 0.0};
-  const double inside = 500;
-  return {std::clamp(ball.x, -field.length / 2 + inside, field.length / 2 - inside),
-          std::clamp(ball.y, -field.width / 2 + inside, field.width / 2 - inside)};
+  return field.inside_lines(ball, kPlacedInsideMm);
 }
 
 }  // namespace slat::sim

@@ -177,6 +177,10 @@ TEST(Striker, WaitsOnTheFieldForABallOutBesideTheGoalAndGoesForItWhenItIsBack) {
   const FieldPoint in_goal{4700, 200};
   striker.step(view_of(2, {3500, -900, 0}, {}, in_goal), motion::Action::walk, 1);
   EXPECT_EQ(striker.state(), Striker::State::wait_ball_out);
+  // Just in play, 15 mm inside the line's outer edge by the ball's radius:
+  // not yet back for a striker that waits for it.
+  striker.step(view_of(2, {4200, -1000, 0}, {}, FieldPoint{4560, -1000}), motion::Action::walk, 1.5);
+  EXPECT_EQ(striker.state(), Striker::State::wait_ball_out);
   // The referee put it back: after it.
   striker.step(view_of(2, {4200, -1000, 0}, {}, FieldPoint{4000, -1000}), motion::Action::walk, 2);
   EXPECT_NE(striker.state(), Striker::State::wait_ball_out);

@@ -192,6 +192,10 @@ TEST(Field, ABallIsOutWhollyBeyondALineAndInAGoalBetweenThePosts) {
   EXPECT_EQ(at(1000, 3070), BallPlace::in_play);
   EXPECT_EQ(at(1000, -3080), BallPlace::out);
   EXPECT_EQ(at(4580, 3080), BallPlace::out);   // over both, at the corner
+  EXPECT_EQ(f.ball_place({4560, 0}, -50), BallPlace::goal);  // a margin moves the boundary
+  EXPECT_EQ(f.ball_place({4600, 0}, 50), BallPlace::in_play);
+  EXPECT_TRUE(f.inside_lines({5000, -3500}, 300).is_approx({4200, -2700}));
+  EXPECT_TRUE(f.inside_lines({100, 200}, 300).is_approx({100, 200}));
 }
 
 TEST(Field, InconsistentDimensionsAreRejected) {

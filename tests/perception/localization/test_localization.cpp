@@ -605,7 +605,10 @@ TEST(Tracks, ARobotHiddenBehindANearerOneIsNotTakenForItsDuplicate) {
   // far one's track is then unseen and, its range uncertain, within the
   // gate of one seen since (what the duplicate test removes); but it is
   // hidden behind it. The view ends between them for those 3 s, so that no
-  // miss lowers its log-odds either.
+  // miss lowers its log-odds either: this checks the duplicate rule alone.
+  // (In a real crossing the hidden one lies in view and is missed, as
+  // occlusion is not modelled in the misses; the process test
+  // TwoOpponentsCrossingInFrontOfAWatcherKeepTheirTracks covers that.)
   const core::Point2<core::FieldFrame> near(2000.0, 0.0), far(2450.0, 20.0);
   const auto tracks_after_3s_hidden = [&](const LocalizationParams& params) {
     Walk run(7, core::RobotPose(0.0, 0.0, 0.0), params);

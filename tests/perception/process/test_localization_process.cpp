@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -17,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "slat/eval/run_eval.hpp"
 #include "slat/eval/trajectory.hpp"
 #include "slat/testing/child_process.hpp"
 #include "slat/testing/unique_ns.hpp"
@@ -179,9 +179,7 @@ TEST(LocalizationProcess, TwoOpponentsCrossingInFrontOfAWatcherKeepTheirTracks) 
   const auto watcher = eval::read_tum(out / "truth" / "robot_1_1.tum");
   const auto near = eval::read_tum(out / "truth" / "robot_2_1.tum");
   const auto far = eval::read_tum(out / "truth" / "robot_2_2.tum");
-  std::vector<nlohmann::json> world;
-  std::ifstream in(out / "estimate" / "world_1_1.jsonl");
-  for (std::string line; std::getline(in, line);) world.push_back(nlohmann::json::parse(line));
+  const auto world = eval::read_jsonl(out / "estimate" / "world_1_1.jsonl");
   ASSERT_GT(world.size(), 2500u);
   const auto world_at = [&](double t) {
     const auto it = std::lower_bound(world.begin(), world.end(), t,

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "slat/eval/run_eval.hpp"
 #include "slat/perception/board.hpp"
 #include "slat/shm/camera_image.hpp"
 #include "slat/testing/child_process.hpp"
@@ -173,16 +174,7 @@ TEST(PerceptionProcess, MissingV4l2DeviceIsAClearError) {
   EXPECT_NE(result.err.find("camera /dev/video-none: cannot open"), std::string::npos) << result.err;
 }
 
-namespace {
-
-std::vector<nlohmann::json> read_jsonl(const std::filesystem::path& file) {
-  std::vector<nlohmann::json> lines;
-  std::ifstream in(file);
-  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
-  return lines;
-}
-
-}  // namespace
+using eval::read_jsonl;
 
 // Thesis Figure 5.1(a): a still robot watches; another walks into its view.
 // The gate passes the first frame, then hardly any while nothing changes,

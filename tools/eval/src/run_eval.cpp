@@ -22,6 +22,77 @@ namespace {
 constexpr double kTrackMatchMm = 1000;
 constexpr double kBallRecentS = 1.0;
 
+
+/// Truth trajectories of every robot of the run, by "T_P".
+std::map<std::string, Trajectory> truth_robots(const fs::path& run) {
+  std::map<std::string, Trajectory> out;
+  for (const auto& entry : fs::directory_iterator(run / "truth")) {
+    const auto name = entry.path().stem().string();
+    if (entry.path().extension() == ".tum" && name.rfind("robot_", 0) == 0) {
+      out.emplace(name.substr(6), read_tum(entry.path()));
+    }
+  }
+  return out;
+}
+
+/// sim-summary.json, or an empty object in runs without the file.
+nlohmann::json sim_summary(const fs::path& run) {
+  const auto file = run / "sim-summary.json";
+  std::ifstream in(file);
+  if (!in) return nlohmann::json::object();
+  nlohmann::json summary;
+  try {
+    summary = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+  if (!summary.is_object()) throw std::runtime_error(file.string() + ": not a JSON object");
+  for (const char* list : {"stack_robots", "ball_placements"}) {
+    if (summary.contains(list) && !summary[list].is_array()) {
+      throw std::runtime_error(file.string() + ": " + list + " is not a list");
+    }
+  }
+  return summary;
+}
+
+/// What the robot's slat-net sent over the run ({messages, bytes}); none in
+/// runs without slat-net.
+std::optional<nlohmann::json> team_sent(const nlohmann::json& summary, const std::string& robot) {
+  for (const auto& s : summary.value("stack_robots", nlohmann::json::array())) {
+    if (!s.is_object()) continue;
+    const auto id = std::to_string(s.value("team", 0)) + "_" + std::to_string(s.value("player", 0));
+    if (id == robot && s.contains("team_sent")) return s["team_sent"];
+  }
+  return std::nullopt;
+}
+
+double distance(const StampedPose& p, double x, double y) { return std::hypot(p.x_mm - x, p.y_mm - y); }
+
+/// When the sim's referee put the ball back (sim-summary.json), in time order.
+std::vector<double> ball_placement_times(const fs::path& run, const nlohmann::json& summary) {
+  std::vector<double> times;
+  for (const auto& p : summary.value("ball_placements", nlohmann::json::array())) {
+    if (!p.is_object() || !p.contains("t") || !p["t"].is_number()) {
+      throw std::runtime_error((run / "sim-summary.json").string() + ": a ball placement without a time t");
+    }
+    times.push_back(p["t"].get<double>());
+  }
+  std::sort(times.begin(), times.end());
+  return times;
+}
+
+/// Whether the referee moved the ball in (since, until]: an estimate last
+/// seen before that cannot know where it lies now. The run folder's stamps
+/// (a frame's t, the ball's age, the placement's t) are each rounded to the
+/// millisecond.
+bool placed_between(const std::vector<double>& placements, double since, double until) {
+  constexpr double kRoundingS = 0.0015;
+  const auto after = std::upper_bound(placements.begin(), placements.end(), since + kRoundingS);
+  return after != placements.end() && *after <= until + kRoundingS;
+}
+
+}  // namespace
+
 std::vector<nlohmann::json> read_jsonl(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw std::runtime_error(file.string() + ": cannot read");
@@ -39,60 +110,6 @@ std::vector<nlohmann::json> read_jsonl(const fs::path& file) {
   }
   return out;
 }
-
-/// Truth trajectories of every robot of the run, by "T_P".
-std::map<std::string, Trajectory> truth_robots(const fs::path& run) {
-  std::map<std::string, Trajectory> out;
-  for (const auto& entry : fs::directory_iterator(run / "truth")) {
-    const auto name = entry.path().stem().string();
-    if (entry.path().extension() == ".tum" && name.rfind("robot_", 0) == 0) {
-      out.emplace(name.substr(6), read_tum(entry.path()));
-    }
-  }
-  return out;
-}
-
-/// sim-summary.json, or an empty object in runs without the file.
-nlohmann::json sim_summary(const fs::path& run) {
-  std::ifstream in(run / "sim-summary.json");
-  if (!in) return nlohmann::json::object();
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error((run / "sim-summary.json").string() + ": " + e.what());
-  }
-}
-
-/// What the robot's slat-net sent over the run ({messages, bytes}); none in
-/// runs without slat-net.
-std::optional<nlohmann::json> team_sent(const nlohmann::json& summary, const std::string& robot) {
-  for (const auto& s : summary.value("stack_robots", nlohmann::json::array())) {
-    const auto id = std::to_string(s.value("team", 0)) + "_" + std::to_string(s.value("player", 0));
-    if (id == robot && s.contains("team_sent")) return s["team_sent"];
-  }
-  return std::nullopt;
-}
-
-double distance(const StampedPose& p, double x, double y) { return std::hypot(p.x_mm - x, p.y_mm - y); }
-
-/// When the sim's referee put the ball back (sim-summary.json), in time order.
-std::vector<double> ball_placement_times(const nlohmann::json& summary) {
-  std::vector<double> times;
-  for (const auto& p : summary.value("ball_placements", nlohmann::json::array())) times.push_back(p.at("t").get<double>());
-  std::sort(times.begin(), times.end());
-  return times;
-}
-
-/// Whether the referee moved the ball in (since, until]: an estimate last
-/// seen before that cannot know where it lies now. The run folder's stamps
-/// are rounded to the millisecond.
-bool placed_between(const std::vector<double>& placements, double since, double until) {
-  constexpr double kRoundingS = 0.0005;
-  const auto after = std::upper_bound(placements.begin(), placements.end(), since + kRoundingS);
-  return after != placements.end() && *after <= until + kRoundingS;
-}
-
-}  // namespace
 
 std::vector<GateSample> read_gate_timeline(const fs::path& run, const std::string& robot) {
   std::vector<GateSample> out;
@@ -155,7 +172,7 @@ RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignmen
 
   const auto team = robot.substr(0, robot.find('_'));
   const Trajectory ball_truth = read_tum(run / "truth" / "ball.tum");
-  const auto placements = ball_placement_times(summary);
+  const auto placements = ball_placement_times(run, summary);
   std::vector<double> mates, tracks, opponent_tracks, balls, nees;
   double hypotheses = 0;
   std::size_t records = 0;

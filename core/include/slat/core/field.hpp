@@ -52,7 +52,12 @@ struct FieldDimensions {
   /// The first problem found, or nullopt if the dimensions are consistent.
   std::optional<Problem> problem() const;
 
-  BallPlace ball_place(const Point2<FieldFrame>& ball) const;
+  /// margin_mm > 0 counts a ball that far beyond the lines still in play
+  /// (< 0: it must be that far inside them to count).
+  BallPlace ball_place(const Point2<FieldFrame>& ball, double margin_mm = 0.0) const;
+  /// The nearest point at least margin_mm inside the outer lines (to their
+  /// centres); margin_mm must be below half the field's width.
+  Point2<FieldFrame> inside_lines(const Point2<FieldFrame>& p, double margin_mm) const;
 
   /// Reads the sections field, centre_circle, penalty_area, goal_area,
   /// penalty_mark, goal and ball of a config (the layout of field.yaml) and

@@ -110,10 +110,12 @@ class World {
                                  std::mt19937_64& rng);
 
   /// Where the sim's referee puts a ball that is out (FieldDimensions::
-  /// ball_place): from a goal, on the centre mark; else 500 mm inside the
-  /// lines it crossed, where it is nearest. (A simplification of the rules'
-  /// kick-ins and goal kicks: the sim does not track who played it last, and
-  /// its GameController stays in PLAYING after a goal.)
+  /// ball_place: where it lies, not where it crossed): from a goal, on the
+  /// centre mark; else at the nearest point 500 mm inside all the lines. (A
+  /// simplification of the rules' kick-ins and goal kicks: the sim does not
+  /// track who played it last, and its GameController stays in PLAYING
+  /// after a goal.) It does so in PLAYING, after the ball has been out for
+  /// the game's ball_out_replaced_after_s.
   static core::Point2<core::FieldFrame> replaced_ball(const core::Point2<core::FieldFrame>& ball,
                                                       const core::FieldDimensions& field);
 

@@ -53,6 +53,9 @@ struct GateSample {
 };
 std::vector<GateSample> read_gate_timeline(const std::filesystem::path& run, const std::string& robot);
 
+/// The records of a JSON-lines file (blank lines skipped); errors name file:line.
+std::vector<nlohmann::json> read_jsonl(const std::filesystem::path& file);
+
 /// The robots of a run: every estimate/robot_*.tum.
 std::vector<std::string> run_robots(const std::filesystem::path& run);
 /// Throws std::runtime_error naming the file when something is missing or bad.
