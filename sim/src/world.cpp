@@ -172,11 +172,15 @@ void World::step_ball(double dt_s) {
 void World::replace_ball_if_out_long(double dt_s) {
   const auto& game = scenario_.game;
   if (!game.enabled()) return;
-  // The referee puts the ball back in PLAYING only (in READY and SET the
-  // GameController's own placement would).
+  // The referee puts the ball back in PLAYING only: outside it the robots
+  // do not play it.
   const bool playing = game_at(game, time_s_, 0).state == static_cast<std::uint8_t>(GameStateCode::playing);
   const bool out = field_.dimensions().ball_place(ball_.position) != core::BallPlace::in_play;
-  ball_out_for_s_ = playing && out ? ball_out_for_s_ + dt_s : 0.0;
+  if (!playing || !out) {
+    ball_out_for_s_ = 0;
+    return;
+  }
+  ball_out_for_s_ += dt_s;
   if (ball_out_for_s_ + 1e-9 < game.ball_out_replaced_after_s) return;
   const auto to = replaced_ball(ball_.position, field_.dimensions());
   ball_placements_.push_back({time_s_, ball_.position, to});

@@ -255,6 +255,15 @@ TEST(World, InAGameTheRefereePutsAnOutBallBackAndWithoutOneItStaysOut) {
   EXPECT_EQ(back.velocity_mm_s.norm(), 0.0);
   const auto unrefereed = sim::load_scenario(write_scenario("free.yaml", robot_and_ball), field());
   EXPECT_NEAR(run(unrefereed, 4.0).position.y, 3300, 10);
+  // A ball in play is not touched, even by a referee who puts an out one back at once.
+  const auto at_once = sim::load_scenario(
+      write_scenario("now.yaml", "robots:\n  - {team: 1, player: 1, control: game, pose: [0, 0, 0]}\n"
+                                 "ball: {position: [0, 1000], velocity: [600, 0], friction_mm_s2: 300}\n"
+                                 "game:\n  states: [{at_s: 0, state: playing}]\n  ball_out_replaced_after_s: 0\n"),
+      field());
+  const auto rolling = run(at_once, 1.0);
+  EXPECT_NEAR(rolling.position.x, 450, 10);  // 600 t - 150 t^2
+  EXPECT_NEAR(rolling.velocity_mm_s.x(), 300, 10);
 }
 
 TEST(World, TheRefereePutsABallFromAGoalOnTheCentreMarkAndAnOutOneInsideTheLines) {
