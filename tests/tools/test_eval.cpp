@@ -178,6 +178,15 @@ TEST_F(EvalProgram, BadInputAndUsageExitWithStatus2AndSayWhere) {
                 .status,
             2);
   EXPECT_EQ(test::run_program({program(), "run", (dir / "no-such-run").string()}).status, 2);
+  // The report's settings: Table 5.2's, or a fixed rate "fixed-N".
+  const auto page = (dir / "page.md").string();
+  for (const std::string setting : {"fixed-", "fixed-x", "tau0.65"}) {
+    const auto unknown = test::run_program({program(), "report", "--run", setting + "/4=" + dir.string(), "--out", page});
+    EXPECT_EQ(unknown.status, 2) << setting;
+    EXPECT_NE(unknown.err.find("unknown setting " + setting), std::string::npos) << unknown.err;
+  }
+  const auto fixed = test::run_program({program(), "report", "--run", "fixed-7/4=" + dir.string(), "--out", page});
+  EXPECT_EQ(fixed.err.find("unknown setting"), std::string::npos) << fixed.err;
 }
 
 // slat-eval run on a run folder written here: one robot, a teammate and an

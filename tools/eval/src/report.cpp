@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <stdexcept>
 
 #include "eval_plots.hpp"
@@ -33,6 +34,16 @@ const std::vector<std::pair<std::string, std::string>> kSettings{
     {"fixed", "fixed rate at the share of tau = 0.6"},
     {"alone", "tau = 0.6, self-localization alone (no slat-net)"}};
 constexpr double kShareTarget = 0.25;
+
+/// The gate's settings that the suite pairs with a fixed rate at their share.
+const std::vector<std::string> kGateSettings{"tau0.6", "adaptive", "tau0.7", "tau0.8", "tau0.8cap", "tau0.7walk"};
+/// A fixed-rate baseline at another gate setting's share: "fixed-N", every N-th frame.
+constexpr std::string_view kFixedEveryPrefix = "fixed-";
+bool is_fixed_every(const std::string& setting) {
+  if (setting.rfind(kFixedEveryPrefix, 0) != 0 || setting.size() == kFixedEveryPrefix.size()) return false;
+  return std::all_of(setting.begin() + static_cast<std::ptrdiff_t>(kFixedEveryPrefix.size()), setting.end(),
+                     [](char c) { return c >= '0' && c <= '9'; });
+}
 
 struct Spread {
   double mean = 0, min = 0, max = 0;
@@ -117,8 +128,8 @@ void thesis_claims(std::ostream& md, Table& table, const std::set<std::string>& 
       fixed_hi = std::max(fixed_hi, ratio);
       fixed_share += mean("fixed", r, share_of) / static_cast<double>(robots.size());
     }
-    md << "- *The gate beats a fixed rate at the same share* (issue 9's target): **" << (beats ? "yes" : "no")
-       << "** (table below).";
+    md << "- *The gate beats a fixed rate at the same share* (issue 9's target), at tau 0.6's share: **"
+       << (beats ? "yes" : "no") << "** (for every robot; the table below has the other settings too).";
     // Why the 1.2x target is hard for any choice of frames: a filter whose
     // error comes from averaging white measurement noise loses about
     // sqrt(1 / share) when it updates on that share of the frames.
@@ -162,6 +173,46 @@ void keyframe_section(std::ostream& md, const fs::path& results) {
   md << "\n";
 }
 
+/// Each gate setting against the fixed-rate run ("fixed", "fixed-N") whose
+/// share is nearest its own, robot by robot, mean over seeds.
+void gate_against_fixed_rates(std::ostream& md, Table& table, const std::set<std::string>& robots) {
+  const auto mean = [&](const std::string& setting, const std::string& robot, double (*of)(const RobotEval&)) {
+    return spread(values(table[setting][robot], of)).mean;
+  };
+  const auto mean_share = [&](const std::string& setting) {
+    double s = 0;
+    for (const auto& r : robots) s += mean(setting, r, share_of) / static_cast<double>(robots.size());
+    return s;
+  };
+  std::vector<std::string> fixed_rates;
+  for (const auto& [setting, runs] : table) {
+    if (setting == "fixed" || is_fixed_every(setting)) fixed_rates.push_back(setting);
+  }
+  if (fixed_rates.empty() || robots.empty()) return;
+  md << "\n## The gate against a fixed rate at the same share\n\nEach setting of the gate against the fixed-rate "
+        "run whose share is nearest its own (every N-th frame, N = 1 / the gate's mean share, rounded), ATE RMSE "
+        "in mm, mean over seeds:\n\n| setting | robot | gate ATE | fixed-rate ATE | gate share | fixed share |\n"
+        "|---|---|---|---|---|---|\n";
+  std::string verdicts;
+  for (const auto& gate : kGateSettings) {
+    if (!table.count(gate)) continue;
+    const double share = mean_share(gate);
+    const auto fixed = *std::min_element(fixed_rates.begin(), fixed_rates.end(), [&](const auto& a, const auto& b) {
+      return std::abs(mean_share(a) - share) < std::abs(mean_share(b) - share);
+    });
+    int better = 0;
+    for (const auto& r : robots) {
+      const double g = mean(gate, r, ate_of), f = mean(fixed, r, ate_of);
+      better += g < f ? 1 : 0;
+      md << "| " << gate << " | " << r << " | " << fmt(g) << " | " << fmt(f) << " | "
+         << fmt(100 * mean(gate, r, share_of), 1) << " % | " << fmt(100 * mean(fixed, r, share_of), 1) << " % |\n";
+    }
+    verdicts += (verdicts.empty() ? "" : "; ") + gate + " (" + fmt(100 * share, 1) + " %): better for " +
+                std::to_string(better) + " of " + std::to_string(robots.size()) + " robots";
+  }
+  md << "\nThe gate's ATE below the fixed rate's: " << verdicts << ".\n";
+}
+
 }  // namespace
 
 ReportRun parse_report_run(const std::string& text) {
@@ -171,7 +222,8 @@ ReportRun parse_report_run(const std::string& text) {
     throw std::invalid_argument("--run " + text + ": expected SETTING/SEED=FOLDER");
   }
   ReportRun r{text.substr(0, slash), text.substr(slash + 1, eq - slash - 1), text.substr(eq + 1)};
-  if (std::none_of(kSettings.begin(), kSettings.end(), [&](const auto& s) { return s.first == r.setting; })) {
+  if (!is_fixed_every(r.setting) &&
+      std::none_of(kSettings.begin(), kSettings.end(), [&](const auto& s) { return s.first == r.setting; })) {
     throw std::invalid_argument("--run " + text + ": unknown setting " + r.setting);
   }
   return r;
@@ -283,16 +335,7 @@ void write_report(const std::vector<ReportRun>& runs, const fs::path& page, cons
   trade_off_plot(points, figures / "ate_vs_keyframe_share.png", best);
   if (best) thesis_claims(md, table, robots, best->series);
 
-  if (table.count("fixed") && table.count("tau0.6") && table.count("all") && !robots.empty()) {
-    md << "\n## The gate against a fixed rate at the same share\n\n| robot | gate ATE | fixed-rate ATE | gate share | "
-          "fixed share |\n|---|---|---|---|---|\n";
-    for (const auto& r : robots) {
-      md << "| " << r << " | " << fmt(spread(values(table["tau0.6"][r], ate_of)).mean) << " | "
-         << fmt(spread(values(table["fixed"][r], ate_of)).mean) << " | "
-         << fmt(100 * spread(values(table["tau0.6"][r], share_of)).mean, 1) << " % | "
-         << fmt(100 * spread(values(table["fixed"][r], share_of)).mean, 1) << " % |\n";
-    }
-  }
+  gate_against_fixed_rates(md, table, robots);
 
   md << "\n## What the gate saves\n\nPerception's CPU time per second of sim time (all stages, on this host, in the build that ran "
         "the suite, lockstep), team messages per robot and minute (one per keyframe) and the bytes of their payload on "

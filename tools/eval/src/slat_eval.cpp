@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
   std::string report_out, keyframe_results;
   auto* report_cmd = app.add_subcommand("report", "the results page of make experiments");
   report_cmd->add_option("--run", report_runs, "SETTING/SEED=FOLDER (SETTING: all, tau0.6, adaptive, tau0.7, "
-                                               "tau0.8, tau0.8cap, fixed, alone)")->required();
+                                               "tau0.8, tau0.8cap, tau0.7walk, fixed, fixed-N, alone)")->required();
   report_cmd->add_option("--out", report_out, "the Markdown page (figures go to a folder of its name)")->required();
   report_cmd->add_option("--keyframe-results", keyframe_results, "slat-keyframe experiments' results.json");
   try {
