@@ -194,9 +194,6 @@ class Pipeline {
     const auto gate_start = std::chrono::steady_clock::now();
     const auto score = gate(image, *body);
     timing.gate_ms = ms_since(gate_start);
-    info.keyframe = score.keyframe ? 1 : 0;
-    if (score.keyframe) ++keyframes_;
-    info.keyframes = keyframes_;
     if (score.keyframe) {  // only keyframes go on to object detection and the team
       const auto detection_start = std::chrono::steady_clock::now();
       perception::detection::detect(preprocessed_.lines, preprocessed_.objects, preprocessed_.boundary, model,
@@ -205,8 +202,15 @@ class Pipeline {
     }
     if (!frame.still_valid()) {
       ++unusable_;  // the ring slot was reused while we worked on it: drop the results
+      // A keyframe dropped so is the gate's reference all the same: the next
+      // frame is a keyframe instead, or a still view would pass none for long
+      // and nothing would be detected (seen on a loaded host: no detections).
+      if (score.keyframe) restart_gate_ = true;
       return;
     }
+    info.keyframe = score.keyframe ? 1 : 0;
+    if (score.keyframe) ++keyframes_;
+    info.keyframes = keyframes_;
     const auto view = view_of(*body, intrinsics);
     if (score.keyframe) {
       const auto update_start = std::chrono::steady_clock::now();
