@@ -28,23 +28,38 @@ namespace {
 
 const std::string kSource = SLAT_SOURCE_DIR;
 
-/// Runs a scenario of config/scenarios for `seconds` in lockstep and returns
-/// slat-eval run --json.
+/// A run of slat-team in lockstep on a scenario of config/scenarios, in its
+/// own namespace and run folder (removed when the run goes out of scope).
+struct TeamRun {
+  test::ScopedNamespace ns;
+  fs::path out;
+  test::RunResult team;
+
+  /// seconds 0: the scenario's own duration.
+  TeamRun(const std::string& scenario, const std::string& name, double seconds = 0,
+          const std::vector<std::string>& extra = {})
+      : out(fs::temp_directory_path() / ("slat-test-localization-" + name + "-" + std::to_string(getpid()))) {
+    fs::remove_all(out);
+    std::vector<std::string> argv{test::program("slat-team"), "--scenario",
+                                  kSource + "/config/scenarios/" + scenario + ".yaml", "--config-dir",
+                                  kSource + "/config", "--ns", ns.name(), "--out", out.string(), "--lockstep",
+                                  "--log-level", "warn"};
+    if (seconds > 0) argv.insert(argv.end(), {"--duration", std::to_string(seconds)});
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    team = test::run_program(argv);
+  }
+  ~TeamRun() { fs::remove_all(out); }
+  TeamRun(const TeamRun&) = delete;
+  TeamRun& operator=(const TeamRun&) = delete;
+};
+
+/// Runs a scenario for `seconds` and returns slat-eval run --json.
 nlohmann::json run_scenario_and_evaluate(const std::string& scenario, const std::string& name, double seconds,
                                          std::vector<std::string> extra = {}) {
-  test::ScopedNamespace ns;
-  const auto out = fs::temp_directory_path() / ("slat-test-localization-" + name + "-" + std::to_string(getpid()));
-  fs::remove_all(out);
-  std::vector<std::string> argv{test::program("slat-team"), "--scenario",
-                                kSource + "/config/scenarios/" + scenario + ".yaml", "--config-dir",
-                                kSource + "/config", "--ns", ns.name(), "--out", out.string(), "--lockstep",
-                                "--duration", std::to_string(seconds), "--log-level", "warn"};
-  argv.insert(argv.end(), extra.begin(), extra.end());
-  const auto team = test::run_program(argv);
-  EXPECT_EQ(team.status, 0) << team.err;
-  const auto eval = test::run_program({test::program("slat-eval"), "run", out.string(), "--json"});
+  const TeamRun run(scenario, name, seconds, extra);
+  EXPECT_EQ(run.team.status, 0) << run.team.err;
+  const auto eval = test::run_program({test::program("slat-eval"), "run", run.out.string(), "--json"});
   EXPECT_EQ(eval.status, 0) << eval.err;
-  fs::remove_all(out);
   return eval.status == 0 ? nlohmann::json::parse(eval.out) : nlohmann::json{};
 }
 
@@ -104,14 +119,9 @@ TEST(LocalizationProcess, WithoutTeamCommunicationEachRobotLocalizesAlone) {
 // scenario); its odometry does not know. What it sees stops associating, it
 // relocalizes and is back on its true pose within seconds.
 TEST(LocalizationProcess, ARobotCarriedByTheRefereeRelocalizes) {
-  test::ScopedNamespace ns;
-  const auto out = fs::temp_directory_path() / ("slat-test-localization-carried-" + std::to_string(getpid()));
-  fs::remove_all(out);
-  const auto team = test::run_program({test::program("slat-team"), "--scenario",
-                                       kSource + "/config/scenarios/referee-moves-a-robot.yaml", "--config-dir",
-                                       kSource + "/config", "--ns", ns.name(), "--out", out.string(), "--lockstep",
-                                       "--duration", "22", "--log-level", "warn"});
-  ASSERT_EQ(team.status, 0) << team.err;
+  const TeamRun run("referee-moves-a-robot", "carried", 22);
+  ASSERT_EQ(run.team.status, 0) << run.team.err;
+  const auto& out = run.out;
   const auto truth = eval::read_tum(out / "truth" / "robot_1_1.tum");
   const auto estimate = eval::read_tum(out / "estimate" / "robot_1_1.tum");
   const auto error_at = [&](double t) {
@@ -125,7 +135,6 @@ TEST(LocalizationProcess, ARobotCarriedByTheRefereeRelocalizes) {
   double worst_after = 0.0;
   for (double t = 16.0; t <= 21.5; t += 0.5) worst_after = std::max(worst_after, error_at(t));
   EXPECT_LT(worst_after, 150.0);
-  fs::remove_all(out);
 }
 
 // Figure 5.1(b): the watcher walks towards an opponent that stands, then
@@ -168,14 +177,9 @@ long track_near(const nlohmann::json& world, const eval::StampedPose& at) {
 // one was taken for a duplicate of the one in front, and 4 of 9 crossings
 // gave it a new track.)
 TEST(LocalizationProcess, TwoOpponentsCrossingInFrontOfAWatcherKeepTheirTracks) {
-  test::ScopedNamespace ns;
-  const auto out = fs::temp_directory_path() / ("slat-test-localization-crossing-" + std::to_string(getpid()));
-  fs::remove_all(out);
-  const auto team = test::run_program({test::program("slat-team"), "--scenario",
-                                       kSource + "/config/scenarios/crossing-opponents.yaml", "--config-dir",
-                                       kSource + "/config", "--ns", ns.name(), "--out", out.string(), "--lockstep",
-                                       "--log-level", "warn"});
-  ASSERT_EQ(team.status, 0) << team.err;
+  const TeamRun run("crossing-opponents", "crossing");
+  ASSERT_EQ(run.team.status, 0) << run.team.err;
+  const auto& out = run.out;
   const auto watcher = eval::read_tum(out / "truth" / "robot_1_1.tum");
   const auto near = eval::read_tum(out / "truth" / "robot_2_1.tum");
   const auto far = eval::read_tum(out / "truth" / "robot_2_2.tum");
@@ -213,5 +217,4 @@ TEST(LocalizationProcess, TwoOpponentsCrossingInFrontOfAWatcherKeepTheirTracks) 
   }
   EXPECT_GE(crossings, 8);
   EXPECT_GE(kept, 0.9 * crossings) << kept << " of " << crossings << " crossings kept both identities";
-  fs::remove_all(out);
 }
