@@ -24,3 +24,8 @@ add_test(NAME Deploy.DryRunBuildsACompleteSelfContainedBundle
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_deploy.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(Deploy.DryRunBuildsACompleteSelfContainedBundle PROPERTIES LABELS process TIMEOUT 300)
 # ctest does not build: the programs the bundle takes must exist when it runs.
+
+# The keyframe experiments' event scores (a library of the tool's).
+slat_test(test_event_scores
+  SOURCES test_event_scores.cpp
+  DEPS slat_keyframe_runs)

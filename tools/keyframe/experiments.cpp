@@ -1,6 +1,7 @@
 #include "experiments.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -47,6 +48,21 @@ double recall_at_ratio(std::vector<std::pair<double, double>> ratio_recall, doub
     if (ratio <= r1) return r1 == r0 ? std::max(v0, v1) : v0 + (v1 - v0) * (ratio - r0) / (r1 - r0);
   }
   return ratio_recall.back().second;
+}
+
+/// The fixed rate nearest a share (one frame in round(1 / share)), averaged
+/// over its phases, with the thesis's window and with 0.5 s.
+json fixed_rate_at_share(const std::vector<RecordedFrame>& frames, const std::vector<Event>& events, double share) {
+  const int every = std::max(1, static_cast<int>(std::lround(1.0 / std::max(share, 1e-6))));
+  const auto thesis = fixed_rate_over_phases(frames, events, every, kEventWindowFrames, kEventLeadFrames);
+  const auto prompt = fixed_rate_over_phases(frames, events, every, kPromptWindowFrames, kEventLeadFrames);
+  return {{"every", every},
+          {"phases", every},
+          {"keyframe_ratio", thesis.keyframe_ratio},
+          {"recall", thesis.recall},
+          {"precision", thesis.precision},
+          {"mean_delay_frames", thesis.mean_delay_frames},
+          {"recall_within_0.5s", prompt.recall}};
 }
 
 struct Setting {
@@ -216,10 +232,15 @@ json method_comparison(const ExperimentRun& run, const std::vector<RecordedFrame
     p.method = GateMethod::entropy;
     p.entropy.threshold.adaptive = adaptive;
     p.entropy.threshold.tau = 0.6;
-    const auto s = score_events(frames, decisions(replay(frames, p, {})), events, kEventWindowFrames, kEventLeadFrames);
-    json matched{{"gate", to_json(s)}};
+    const auto k = decisions(replay(frames, p, {}));
+    const auto s = score_events(frames, k, events, kEventWindowFrames, kEventLeadFrames);
+    json matched{{"gate", to_json(s)},
+                 {"gate_within_0.5s", to_json(score_events(frames, k, events, kPromptWindowFrames, kEventLeadFrames))},
+                 {"fixed_rate_at_same_share", fixed_rate_at_share(frames, events, s.keyframe_ratio)}};
     for (const auto& [method, curve] : curves) {
-      if (method != "entropy") matched[method + "_recall_at_same_ratio"] = recall_at_ratio(curve, s.keyframe_ratio);
+      if (method != "entropy" && method != "fixed_rate") {
+        matched[method + "_recall_at_same_ratio"] = recall_at_ratio(curve, s.keyframe_ratio);
+      }
     }
     result[adaptive ? "adaptive" : "tau_0.6"] = matched;
     if (!adaptive) chart.vline(s.keyframe_ratio, {60, 60, 220}, 1);

@@ -148,4 +148,34 @@ EventScore score_events(const std::vector<RecordedFrame>& frames, const std::vec
   return s;
 }
 
+PhaseMeanScore fixed_rate_over_phases(const std::vector<RecordedFrame>& frames, const std::vector<Event>& events,
+                                      int every, int window_frames, int lead_frames) {
+  if (every < 1) throw std::invalid_argument("fixed rate: every must be at least 1, not " + std::to_string(every));
+  perception::keyframe::GateParams params;
+  params.method = perception::keyframe::GateMethod::fixed_rate;
+  params.fixed_rate.every = every;
+  PhaseMeanScore m;
+  m.every = every;
+  int phases_with_delay = 0;
+  for (int phase = 0; phase < every; ++phase) {
+    // The gate ignores the frame's content: frames before the phase are not
+    // shown to it, so its first keyframe is frame `phase`.
+    auto gate = perception::keyframe::make_gate(params);
+    std::vector<bool> keyframe(frames.size(), false);
+    for (std::size_t i = static_cast<std::size_t>(phase); i < frames.size(); ++i) {
+      keyframe[i] = gate->decide(perception::keyframe::GateFrame{}).keyframe;
+    }
+    const auto s = score_events(frames, keyframe, events, window_frames, lead_frames);
+    m.keyframe_ratio += s.keyframe_ratio / every;
+    m.recall += s.recall / every;
+    m.precision += s.precision / every;
+    if (s.detected > 0) {
+      m.mean_delay_frames += s.mean_delay_frames;
+      ++phases_with_delay;
+    }
+  }
+  if (phases_with_delay > 0) m.mean_delay_frames /= phases_with_delay;
+  return m;
+}
+
 }  // namespace slat::tools::keyframe

@@ -57,6 +57,10 @@ std::vector<perception::keyframe::GateScore> replay(const std::vector<RecordedFr
 /// The thesis's windows (§5.2) at 30 fps: 2 s after an event, 10 frames before.
 inline constexpr int kEventWindowFrames = 60;
 inline constexpr int kEventLeadFrames = 10;
+/// Our stricter window: an event counts only when a keyframe follows it
+/// within 0.5 s. With the thesis's 2 s, any fixed rate of one frame in 60 or
+/// more often cannot miss an event (issue 9 compares the gate against one).
+inline constexpr int kPromptWindowFrames = 15;
 /// The events of the moving-object (Figure 5.1) and the stationary-object
 /// experiments, as slat-sim names them in events.json.
 inline const std::vector<std::string> kMovingObjectEvents{"robot_enters", "robot_leaves", "robot_count_rises"};
@@ -74,5 +78,19 @@ struct EventScore {
 };
 EventScore score_events(const std::vector<RecordedFrame>& frames, const std::vector<bool>& keyframe,
                         const std::vector<Event>& events, int window_frames, int lead_frames);
+
+/// A fixed rate's event scores averaged over its phases: FixedRateGate (one
+/// frame in `every`) started at each of the first `every` frames in turn.
+/// Where one phase's frames fall against the events is luck; the mean is
+/// what the fixed rate does.
+struct PhaseMeanScore {
+  int every = 1;
+  double keyframe_ratio = 0;
+  double recall = 0;
+  double precision = 0;
+  double mean_delay_frames = 0;  // the mean of the phases' means, over those that detected an event
+};
+PhaseMeanScore fixed_rate_over_phases(const std::vector<RecordedFrame>& frames, const std::vector<Event>& events,
+                                      int every, int window_frames, int lead_frames);
 
 }  // namespace slat::tools::keyframe

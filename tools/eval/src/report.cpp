@@ -128,8 +128,9 @@ void thesis_claims(std::ostream& md, Table& table, const std::set<std::string>& 
       fixed_hi = std::max(fixed_hi, ratio);
       fixed_share += mean("fixed", r, share_of) / static_cast<double>(robots.size());
     }
-    md << "- *The gate beats a fixed rate at the same share* (issue 9's target), at tau 0.6's share: **"
-       << (beats ? "yes" : "no") << "** (for every robot; the table below has the other settings too).";
+    md << "- *The gate beats a fixed rate at the same share* (issue 9's target), in ATE at tau 0.6's share: **"
+       << (beats ? "yes" : "no") << "** (for every robot; the table below has the other settings too; on events, "
+       << "see the keyframe event experiments).";
     // Why the 1.2x target is hard for any choice of frames: a filter whose
     // error comes from averaging white measurement noise loses about
     // sqrt(1 / share) when it updates on that share of the frames.
@@ -146,6 +147,49 @@ void thesis_claims(std::ostream& md, Table& table, const std::set<std::string>& 
          << "so any sparse choice of frames does about as well.\n";
     }
   }
+}
+
+/// Event recall of the gate and of a fixed rate at its share (slat-keyframe
+/// experiments: one frame in round(1 / share), the mean over its phases),
+/// with the thesis's 2 s window and with 0.5 s.
+void gate_against_fixed_rate_on_events(std::ostream& md, const nlohmann::json& results) {
+  md << "The gate against a fixed rate at the same share (one frame in N, N = 1 / the gate's share rounded, the "
+        "mean over the N phases of the fixed rate), event recall with the thesis's window (a keyframe up to 2 s "
+        "after the event) and with 0.5 s, the mean delay from the event to its first keyframe (negative: "
+        "before the truth's event, as the object comes into view) and precision:\n\n"
+     << "| scenario | gate | share | N | recall, 2 s: gate / fixed | within 0.5 s: gate / fixed | delay (frames): "
+        "gate / fixed | precision: gate / fixed |\n|---|---|---|---|---|---|---|---|\n";
+  const auto pct = [](const nlohmann::json& j, const char* key) { return fmt(100 * j.value(key, 0.0), 0) + " %"; };
+  int prompt_better = 0, prompt_worse = 0, rows = 0;
+  for (const auto& [scenario, s] : results.items()) {
+    if (!s.contains("methods")) continue;
+    for (const auto* setting : {"tau_0.6", "adaptive"}) {
+      if (!s["methods"].contains(setting)) continue;
+      const auto& m = s["methods"][setting];
+      if (!m.contains("fixed_rate_at_same_share") || !m.contains("gate_within_0.5s")) continue;
+      const auto& gate = m["gate"];
+      const auto& prompt = m["gate_within_0.5s"];
+      const auto& fixed = m["fixed_rate_at_same_share"];
+      const double gate_prompt = prompt.value("recall", 0.0), fixed_prompt = fixed.value("recall_within_0.5s", 0.0);
+      ++rows;
+      prompt_better += gate_prompt > fixed_prompt + 0.005;
+      prompt_worse += gate_prompt + 0.005 < fixed_prompt;
+      md << "| " << scenario << " | " << (std::string(setting) == "adaptive" ? "adaptive tau_a" : "tau 0.6") << " | "
+         << fmt(100 * gate.value("keyframe_ratio", 0.0), 1) << " % | " << fixed.value("every", 0) << " | "
+         << pct(gate, "recall") << " / " << pct(fixed, "recall") << " | " << pct(prompt, "recall") << " / "
+         << pct(fixed, "recall_within_0.5s") << " | " << fmt(gate.value("mean_delay_frames", 0.0), 1) << " / "
+         << fmt(fixed.value("mean_delay_frames", 0.0), 1) << " | " << pct(gate, "precision") << " / "
+         << pct(fixed, "precision") << " |\n";
+    }
+  }
+  if (rows == 0) {
+    md << "\n(results.json has no fixed rate at the gate's share: rerun scripts/keyframe-experiments.)\n\n";
+    return;
+  }
+  md << "\nWithin 0.5 s the gate detects more events than the fixed rate in " << prompt_better << " of " << rows
+     << " cases and fewer in " << prompt_worse
+     << ". With the thesis's 2 s window a fixed rate of one frame in 60 or more often cannot miss an event, so "
+        "that recall does not separate the two; the shorter window and the delay do.\n\n";
 }
 
 void keyframe_section(std::ostream& md, const fs::path& results) {
@@ -171,6 +215,7 @@ void keyframe_section(std::ostream& md, const fs::path& results) {
     }
   }
   md << "\n";
+  gate_against_fixed_rate_on_events(md, r);
 }
 
 /// Each gate setting against the fixed-rate run ("fixed", "fixed-N") whose
