@@ -63,9 +63,12 @@ class EntropyGate final : public FrameGate {
     if (reference_) {
       score = entropy_score(*reference_, frame, params_);
       score.frames_since_keyframe = ++frames_since_;
+      if (frames_since_ < params_.min_frames_between) score.keyframe = false;
       const int cap = params_.max_frames_between;
       if (cap > 0 && frames_since_ >= cap) score.keyframe = true;
-      if (walked_far(score.odometry_since_keyframe)) score.keyframe = true;
+      if (frames_since_ >= params_.min_frames_between && walked_far(score.odometry_since_keyframe)) {
+        score.keyframe = true;
+      }
     } else {
       score.keyframe = true;  // the first frame
       score.threshold = threshold_for(params_.threshold, !frame.moving.empty());

@@ -38,6 +38,11 @@ void read_entropy(const ConfigNode& n, EntropyGateParams& p) {
   p.stationary.symmetric_error = n.get<bool>("symmetric_error", p.stationary.symmetric_error);
   p.stationary.max_range_mm = n.get<double>("max_line_range_mm", p.stationary.max_range_mm, core::at_least(0.0));
   p.max_frames_between = n.get<int>("max_frames_between", p.max_frames_between, core::at_least(0));
+  p.min_frames_between = n.get<int>("min_frames_between", p.min_frames_between, core::at_least(0));
+  if (p.max_frames_between > 0 && p.min_frames_between > p.max_frames_between) {
+    n.fail("min_frames_between", "is " + std::to_string(p.min_frames_between) + ", above max_frames_between (" +
+                                     std::to_string(p.max_frames_between) + ")");
+  }
   p.max_walk_between_mm = n.get<double>("max_walk_between_mm", p.max_walk_between_mm, core::at_least(0.0));
   p.max_turn_between_rad = n.get<double>("max_turn_between_rad", p.max_turn_between_rad, core::at_least(0.0));
   p.stationary_term_alone = n.get<bool>("stationary_term_alone", p.stationary_term_alone);

@@ -157,6 +157,41 @@ TEST(Gate, AtMostMaxFramesBetweenKeyframesWhenAsked) {
   }
 }
 
+TEST(Gate, NoKeyframeSoonerThanMinFramesBetweenWhenAsked) {
+  // Lines in view every other frame (a walking robot, so lambda = 1): the
+  // thesis's gate passes every frame, each unlike the one before.
+  const std::vector<std::vector<RobotPoint>> views{a_line(2000), {}};
+  for (const int min_gap : {0, 3}) {
+    GateParams params;
+    params.entropy.min_frames_between = min_gap;
+    auto gate = make_gate(params);
+    std::vector<int> keyframes;
+    for (int i = 0; i < 10; ++i) {
+      const auto s = gate->decide(frame_of({}, views[static_cast<std::size_t>(i % 2)], OdometryPose{i * 10.0, 0, 0}));
+      if (s.keyframe) keyframes.push_back(i);
+      if (i == 1) {  // changed; with the gap held back
+        EXPECT_GT(s.utility, s.threshold);
+        EXPECT_EQ(s.keyframe, min_gap == 0);
+      }
+    }
+    if (min_gap == 0) {
+      EXPECT_EQ(keyframes.size(), 10u);
+    } else {
+      EXPECT_EQ(keyframes, (std::vector<int>{0, 3, 6, 9}));
+    }
+  }
+  // The walk rule waits for it too.
+  GateParams params;
+  params.entropy.min_frames_between = 3;
+  params.entropy.max_walk_between_mm = 5;
+  auto gate = make_gate(params);
+  const auto lines = a_line(2000);
+  EXPECT_TRUE(gate->decide(frame_of({}, lines)).keyframe);
+  EXPECT_FALSE(gate->decide(frame_of({}, lines, OdometryPose{10, 0, 0})).keyframe);
+  EXPECT_FALSE(gate->decide(frame_of({}, lines, OdometryPose{20, 0, 0})).keyframe);
+  EXPECT_TRUE(gate->decide(frame_of({}, lines, OdometryPose{30, 0, 0})).keyframe);
+}
+
 TEST(Gate, AKeyframeOnceTheRobotWalkedMaxWalkBetweenWhenAsked) {
   // Walking towards a line, each frame registered against the keyframe:
   // the thesis's gate passes nothing, while odometry drifts with the way.
@@ -228,6 +263,12 @@ TEST(GateParams, ReadsAdaptiveAndRefusesBadValues) {
   EXPECT_EQ(parse_gate_params(core::ConfigNode::parse("entropy:\n  max_frames_between: 15\n", "k.yaml"))
                 .entropy.max_frames_between,
             15);
+  EXPECT_NE(error_of("entropy:\n  min_frames_between: -1\n").find("k.yaml:2: entropy.min_frames_between"),
+            std::string::npos);
+  EXPECT_NE(error_of("entropy:\n  max_frames_between: 5\n  min_frames_between: 6\n")
+                .find("k.yaml:3: entropy.min_frames_between: is 6, above max_frames_between (5)"),
+            std::string::npos)
+      << error_of("entropy:\n  max_frames_between: 5\n  min_frames_between: 6\n");
   EXPECT_NE(error_of("entropy:\n  max_walk_between_mm: -1\n").find("k.yaml:2: entropy.max_walk_between_mm"),
             std::string::npos);
   EXPECT_EQ(parse_gate_params(core::ConfigNode::parse("entropy:\n  max_turn_between_rad: 0.2\n", "k.yaml"))

@@ -37,6 +37,13 @@ struct EntropyGateParams {
   /// frames after the last one (ORB-SLAM's rule), so that localization does
   /// not predict from odometry alone for seconds while the view stays alike.
   int max_frames_between = 0;
+  /// Our addition, 0 (off) by default: no keyframe sooner than this many
+  /// frames after the last one. The gate compares against the last keyframe,
+  /// so a candidate that flickers in and out, or a frame whose detections
+  /// err, passes and becomes the reference, and the next frame, back to
+  /// normal, differs from it again: keyframes come in bursts of near copies
+  /// (of the same camera error) with long gaps between them.
+  int min_frames_between = 0;
   /// Our addition, 0 (off) by default: a keyframe at the latest once the
   /// robot has walked this far (mm) or turned this much (rad) since the last
   /// one: odometry drifts with the way walked, not with the frames, and
