@@ -223,6 +223,7 @@ TEST_F(EvalProgram, RunTellsOpponentsTracksApartAndCountsTheTeamBytes) {
   ASSERT_EQ(result.status, 0) << result.err;
   const auto robot = nlohmann::json::parse(result.out)["robots"][0];
   EXPECT_EQ(robot["tracks_mm"]["count"], 80);
+  EXPECT_EQ(robot["keyframes_after_keyframe"], 0);
   EXPECT_EQ(robot["opponent_tracks_mm"]["count"], 40);
   EXPECT_NEAR(robot["opponent_tracks_mm"]["rmse"].get<double>(), 30, 1e-9);
   EXPECT_NEAR(robot["team_messages_per_minute"].get<double>(), 60.0 * 10 / 1.95, 1e-6);  // over the 1.95 s recorded
@@ -232,6 +233,45 @@ TEST_F(EvalProgram, RunTellsOpponentsTracksApartAndCountsTheTeamBytes) {
   const auto alone = test::run_program({program(), "run", run.string(), "--json"});
   ASSERT_EQ(alone.status, 0) << alone.err;
   EXPECT_TRUE(nlohmann::json::parse(alone.out)["robots"][0]["team_bytes_per_minute"].is_null());
+}
+
+// The robot stands for 1 s, then walks at 0.5 m/s; its estimate is 10 mm
+// off at rest and 20 mm while it walks, and its keyframes all come while it
+// walks, every other frame and one burst of three. slat-eval run splits the
+// frames, keyframes and errors so, and counts the burst.
+TEST_F(EvalProgram, RunSplitsFramesAndErrorsIntoAtRestAndMoving) {
+  const fs::path run = dir / "stop-and-go";
+  std::string own, estimate, keyframes;
+  for (int i = 0; i < 40; ++i) {
+    const double t = std::round(0.05 * i * 1e4) / 1e4;
+    const bool walking = i >= 20;
+    const double x = walking ? 0.5 * (t - 1.0) : 0.0;
+    own += tum_line(t, x, 0, 0);
+    estimate += tum_line(t, x, walking ? 0.020 : 0.010, 0);
+    keyframes += nlohmann::json{{"t", t}, {"keyframe", walking && (i % 2 == 0 || i == 21)}}.dump() + "\n";
+  }
+  write(run / "truth" / "robot_1_1.tum", own);
+  write(run / "truth" / "ball.tum", "");
+  write(run / "estimate" / "robot_1_1.tum", estimate);
+  write(run / "odometry" / "robot_1_1.tum", own);
+  write(run / "keyframes" / "robot_1_1.jsonl", keyframes);
+  write(run / "estimate" / "world_1_1.jsonl", "");
+  write(run / "sim-summary.json", R"({"stack_robots": [{"team": 1, "player": 1}]})");
+  const auto result = test::run_program({program(), "run", run.string(), "--json"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  const auto robot = nlohmann::json::parse(result.out)["robots"][0];
+  // The frame at 0.95 s looks 0.05 s ahead, where the robot has not moved yet.
+  EXPECT_EQ(robot["at_rest"]["frames"], 20);
+  EXPECT_EQ(robot["at_rest"]["keyframes"], 0);
+  EXPECT_NEAR(robot["at_rest"]["position_mm"]["rmse"].get<double>(), 10, 1e-6);
+  EXPECT_EQ(robot["moving"]["frames"], 20);
+  EXPECT_EQ(robot["moving"]["keyframes"], 11);
+  EXPECT_EQ(robot["keyframes_after_keyframe"], 2);  // every other frame, and a burst of 20, 21, 22
+  EXPECT_NEAR(robot["moving"]["position_mm"]["rmse"].get<double>(), 20, 1e-6);
+  const auto text = test::run_program({program(), "run", run.string()});
+  EXPECT_NE(text.out.find("at rest                20 frames, 0 keyframes (0.0 %), own pose rmse 10.0 mm"),
+            std::string::npos)
+      << text.out;
 }
 
 // The referee puts the ball back at 1.0 s, 2 m away; the robot last saw it

@@ -31,6 +31,7 @@ const std::vector<std::pair<std::string, std::string>> kSettings{
     {"tau0.8", "entropy gate, tau = 0.8"},
     {"tau0.8cap", "entropy gate, tau = 0.8, at most 15 frames (0.5 s) apart (our addition)"},
     {"tau0.7walk", "entropy gate, tau = 0.7, at the latest after 60 mm or 0.1 rad of odometry (our addition)"},
+    {"tau0.6gap", "entropy gate, tau = 0.6, at least 6 frames (0.2 s) apart (our addition)"},
     {"fixed", "fixed rate at the share of tau = 0.6"},
     {"alone", "tau = 0.6, self-localization alone (no slat-net)"}};
 constexpr double kShareTarget = 0.25;
@@ -220,7 +221,8 @@ void keyframe_section(std::ostream& md, const fs::path& results) {
 
 /// Each gate setting against the fixed-rate run ("fixed", "fixed-N") whose
 /// share is nearest its own, robot by robot, mean over seeds.
-void gate_against_fixed_rates(std::ostream& md, Table& table, const std::set<std::string>& robots) {
+void gate_against_fixed_rates(std::ostream& md, Table& table, const std::set<std::string>& robots,
+                              const std::vector<std::string>& gates, const std::string& heading) {
   const auto mean = [&](const std::string& setting, const std::string& robot, double (*of)(const RobotEval&)) {
     return spread(values(table[setting][robot], of)).mean;
   };
@@ -234,12 +236,12 @@ void gate_against_fixed_rates(std::ostream& md, Table& table, const std::set<std
     if (setting == "fixed" || is_fixed_every(setting)) fixed_rates.push_back(setting);
   }
   if (fixed_rates.empty() || robots.empty()) return;
-  md << "\n## The gate against a fixed rate at the same share\n\nEach setting of the gate against the fixed-rate "
+  md << "\n" << heading << "\n\nEach setting of the gate against the fixed-rate "
         "run whose share is nearest its own (every N-th frame, N = 1 / the gate's mean share, rounded), ATE RMSE "
         "in mm, mean over seeds:\n\n| setting | robot | gate ATE | fixed-rate ATE | gate share | fixed share |\n"
         "|---|---|---|---|---|---|\n";
   std::string verdicts;
-  for (const auto& gate : kGateSettings) {
+  for (const auto& gate : gates) {
     if (!table.count(gate)) continue;
     const double share = mean_share(gate);
     const auto fixed = *std::min_element(fixed_rates.begin(), fixed_rates.end(), [&](const auto& a, const auto& b) {
@@ -258,6 +260,101 @@ void gate_against_fixed_rates(std::ostream& md, Table& table, const std::set<std
   md << "\nThe gate's ATE below the fixed rate's: " << verdicts << ".\n";
 }
 
+/// evaluations[setting][robot] over seeds, and the robots, of a set of runs.
+Table evaluate_runs(const std::vector<ReportRun>& runs, std::set<std::string>& robots) {
+  Table table;
+  for (const auto& run : runs) {
+    std::cerr << "evaluating " << run.setting << " seed " << run.seed << " (" << run.folder.string() << ")\n";
+    for (const auto& robot : slat::eval::run_robots(run.folder)) {
+      table[run.setting][robot].push_back(slat::eval::evaluate_robot(run.folder, robot));
+      robots.insert(robot);
+    }
+  }
+  return table;
+}
+
+double phase_share(const slat::eval::MotionPhaseEval& p) {
+  return p.frames ? static_cast<double>(p.keyframes) / static_cast<double>(p.frames) : 0.0;
+}
+double rest_share_of(const RobotEval& r) { return phase_share(r.at_rest); }
+double rest_ate_of(const RobotEval& r) { return r.at_rest.position_mm.rmse; }
+double moving_share_of(const RobotEval& r) { return phase_share(r.moving); }
+double moving_ate_of(const RobotEval& r) { return r.moving.position_mm.rmse; }
+
+/// A table's settings in the page's order: Table 5.2's, then "fixed-N" by N.
+std::vector<std::string> in_page_order(const Table& table) {
+  std::vector<std::string> order;
+  for (const auto& [setting, label] : kSettings) {
+    if (table.count(setting)) order.push_back(setting);
+  }
+  std::vector<std::string> fixed;
+  for (const auto& [setting, runs] : table) {
+    if (is_fixed_every(setting)) fixed.push_back(setting);
+  }
+  const auto every = [](const std::string& s) { return std::stoi(s.substr(kFixedEveryPrefix.size())); };
+  std::sort(fixed.begin(), fixed.end(), [&](const auto& a, const auto& b) { return every(a) < every(b); });
+  order.insert(order.end(), fixed.begin(), fixed.end());
+  return order;
+}
+
+/// The stand-and-go runs (config/scenarios/stand-and-go.yaml): the gate and
+/// fixed rates where the robots stand still between short walks.
+void uneven_section(std::ostream& md, const std::vector<ReportRun>& runs) {
+  if (runs.empty()) return;
+  std::set<std::string> robots;
+  auto table = evaluate_runs(runs, robots);
+  md << "\n## Uneven information: robots that stop and go\n\nLockstep runs of `config/scenarios/stand-and-go.yaml`: "
+        "the three robots walk short legs and stand still between them, 5-7 s each time, heads scanning; they steer "
+        "by dead reckoning, so every setting walks the same paths. A fixed rate spends most of its frames on the "
+        "stands. At rest and moving are the frames in which the robot's truth stood still or not (slat-eval run); "
+        "ATE RMSE in mm and keyframe share, mean over seeds:\n\n"
+     << "| setting | robot | ATE | share | at rest: ATE | share | moving: ATE | share | keyframes right after "
+        "another | own-pose NEES mean |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  const auto mean = [&](const std::string& setting, const std::string& robot, double (*of)(const RobotEval&)) {
+    return spread(values(table[setting][robot], of)).mean;
+  };
+  const auto nees_of = [](const RobotEval& r) { return r.nees_mean; };
+  const auto burst_of = [](const RobotEval& r) {
+    return r.keyframes ? static_cast<double>(r.keyframes_after_keyframe) / static_cast<double>(r.keyframes) : 0.0;
+  };
+  for (const auto& setting : in_page_order(table)) {
+    for (const auto& r : robots) {
+      md << "| " << setting << " | " << r << " | " << fmt(mean(setting, r, ate_of)) << " | "
+         << fmt(100 * mean(setting, r, share_of), 1) << " % | " << fmt(mean(setting, r, rest_ate_of)) << " | "
+         << fmt(100 * mean(setting, r, rest_share_of), 1) << " % | " << fmt(mean(setting, r, moving_ate_of)) << " | "
+         << fmt(100 * mean(setting, r, moving_share_of), 1) << " % | " << fmt(100 * mean(setting, r, burst_of), 0)
+         << " % | " << fmt(mean(setting, r, nees_of), 2) << " |\n";
+    }
+  }
+  gate_against_fixed_rates(md, table, robots, {"tau0.6", "tau0.6gap"},
+                           "### Stop and go: the gate against a fixed rate at the same share");
+  // Where the difference comes from: the stands, which the gate skips.
+  if (!table.count("tau0.6")) return;
+  double gate_rest = 0, gate_rest_share = 0, fixed_rest = 0, fixed_rest_share = 0;
+  std::size_t fixed_runs = 0;
+  for (const auto& r : robots) {
+    gate_rest = std::max(gate_rest, mean("tau0.6", r, rest_ate_of));
+    gate_rest_share = std::max(gate_rest_share, mean("tau0.6", r, rest_share_of));
+  }
+  for (const auto& setting : in_page_order(table)) {
+    if (!is_fixed_every(setting)) continue;
+    ++fixed_runs;
+    for (const auto& r : robots) {
+      fixed_rest = std::max(fixed_rest, mean(setting, r, rest_ate_of));
+      fixed_rest_share = std::max(fixed_rest_share, mean(setting, r, rest_share_of));
+    }
+  }
+  if (fixed_runs == 0) return;
+  md << "\nAt rest the gate at tau 0.6 takes at most " << fmt(100 * gate_rest_share, 1)
+     << " % of the frames (only what moves in view makes a keyframe there), and its error there is up to "
+     << fmt(gate_rest) << " mm; the fixed rates take their share there too, and their error at rest is at most "
+     << fmt(fixed_rest) << " mm. A standing robot's camera does not sway, so the frames at rest are the best "
+        "measured of the run, and the fixed rate corrects there what the walk left. The gate's keyframes also come "
+        "in bursts of consecutive frames, which share the walk's camera error (correlated over 0.3 s) while the "
+        "filter takes them as independent: its NEES is higher than the fixed rate's. Keeping them at least 6 frames "
+        "apart (tau0.6gap) lowers both the bursts and the NEES, but not to the fixed rate's ATE.\n";
+}
+
 }  // namespace
 
 ReportRun parse_report_run(const std::string& text) {
@@ -274,31 +371,30 @@ ReportRun parse_report_run(const std::string& text) {
   return r;
 }
 
-void write_report(const std::vector<ReportRun>& runs, const fs::path& page, const fs::path& keyframe_results,
-                  const fs::path& config_dir) {
-  Table table;
+void write_report(const std::vector<ReportRun>& runs, const std::vector<ReportRun>& uneven_runs, const fs::path& page,
+                  const fs::path& keyframe_results, const fs::path& config_dir) {
   std::set<std::string> robots;
+  auto table = evaluate_runs(runs, robots);
   std::vector<TradeOffPoint> points;
+  for (const auto& [setting, by_robot] : table) {
+    for (const auto& [robot, evals] : by_robot) {
+      for (const auto& e : evals) points.push_back({setting, e.keyframe_share, e.estimate.position_mm.rmse});
+    }
+  }
   const auto figures = page.parent_path() / page.stem();
   fs::create_directories(figures);
   const auto field = core::FieldModel::load(config_dir);
-  std::set<std::string> plotted;
   std::vector<std::pair<std::string, std::string>> figure_files;  // caption, file
-  for (const auto& run : runs) {
-    std::cerr << "evaluating " << run.setting << " seed " << run.seed << " (" << run.folder.string() << ")\n";
-    for (const auto& robot : slat::eval::run_robots(run.folder)) {
-      const auto e = slat::eval::evaluate_robot(run.folder, robot);
-      table[run.setting][robot].push_back(e);
-      robots.insert(robot);
-      points.push_back({run.setting, e.keyframe_share, e.estimate.position_mm.rmse});
-      // One trajectory figure per setting: its first seed.
-      if (plotted.insert(run.setting + "/" + robot).second && (run.setting == "all" || run.setting == "tau0.6")) {
-        const auto caption = run.setting + ", seed " + run.seed + ", robot " + robot;
-        figure_files.emplace_back(caption + ": trajectories", trajectory_plot(run.folder, robot, field, figures, e));
-        if (run.setting == "tau0.6") {
-          figure_files.emplace_back(caption + ": entropy", entropy_plot(run.folder, robot, figures));
-        }
-      }
+  // One trajectory figure per robot for all frames and tau 0.6: their first seed.
+  for (const std::string setting : {"all", "tau0.6"}) {
+    const auto first = std::find_if(runs.begin(), runs.end(), [&](const ReportRun& r) { return r.setting == setting; });
+    if (first == runs.end()) continue;
+    for (const auto& robot : robots) {
+      if (table[setting][robot].empty()) continue;
+      const auto caption = setting + ", seed " + first->seed + ", robot " + robot;
+      figure_files.emplace_back(caption + ": trajectories",
+                                trajectory_plot(first->folder, robot, field, figures, table[setting][robot].front()));
+      if (setting == "tau0.6") figure_files.emplace_back(caption + ": entropy", entropy_plot(first->folder, robot, figures));
     }
   }
 
@@ -380,7 +476,8 @@ void write_report(const std::vector<ReportRun>& runs, const fs::path& page, cons
   trade_off_plot(points, figures / "ate_vs_keyframe_share.png", best);
   if (best) thesis_claims(md, table, robots, best->series);
 
-  gate_against_fixed_rates(md, table, robots);
+  gate_against_fixed_rates(md, table, robots, kGateSettings, "## The gate against a fixed rate at the same share");
+  uneven_section(md, uneven_runs);
 
   md << "\n## What the gate saves\n\nPerception's CPU time per second of sim time (all stages, on this host, in the build that ran "
         "the suite, lockstep), team messages per robot and minute (one per keyframe) and the bytes of their payload on "

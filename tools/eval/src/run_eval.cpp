@@ -140,6 +140,41 @@ std::vector<std::string> run_robots(const fs::path& run) {
   return out;
 }
 
+bool at_rest(const Trajectory& truth, double t_s) {
+  constexpr double half_window_s = 0.05, max_speed_mm_s = 20, max_turn_rad_s = 0.05;
+  const auto now = pose_at(truth, t_s);
+  auto before = pose_at(truth, t_s - half_window_s), after = pose_at(truth, t_s + half_window_s);
+  if (!before) before = now;  // at the ends of the truth, the half window there is
+  if (!after) after = now;
+  if (!before || !after || after->t_s <= before->t_s) return false;
+  const double span_s = after->t_s - before->t_s;
+  const double moved = std::hypot(after->x_mm - before->x_mm, after->y_mm - before->y_mm);
+  const double turned = std::abs(std::remainder(after->theta_rad - before->theta_rad, 2.0 * M_PI));
+  return moved < max_speed_mm_s * span_s && turned < max_turn_rad_s * span_s;
+}
+
+namespace {
+
+/// Frames, keyframes and own-position errors split by whether the robot stood still.
+void split_by_motion(const Trajectory& truth, const Trajectory& estimate, const std::vector<GateSample>& gate,
+                     RobotEval& r) {
+  for (const auto& g : gate) {
+    auto& phase = at_rest(truth, g.t_s) ? r.at_rest : r.moving;
+    ++phase.frames;
+    phase.keyframes += g.keyframe ? 1 : 0;
+  }
+  std::vector<double> resting, moving;
+  for (const auto& e : estimate) {
+    if (const auto q = pose_at(truth, e.t_s)) {
+      (at_rest(truth, e.t_s) ? resting : moving).push_back(std::hypot(e.x_mm - q->x_mm, e.y_mm - q->y_mm));
+    }
+  }
+  r.at_rest.position_mm = error_stats(std::move(resting));
+  r.moving.position_mm = error_stats(std::move(moving));
+}
+
+}  // namespace
+
 RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignment alignment) {
   RobotEval r;
   r.robot = robot;
@@ -147,15 +182,19 @@ RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignmen
   const auto own_truth = truths.find(robot);
   if (own_truth == truths.end()) throw std::runtime_error(run.string() + ": no truth/robot_" + robot + ".tum");
   const auto& truth = own_truth->second;
-  r.estimate = ate(truth, read_tum(run / "estimate" / ("robot_" + robot + ".tum")), alignment);
+  const auto estimate = read_tum(run / "estimate" / ("robot_" + robot + ".tum"));
+  r.estimate = ate(truth, estimate, alignment);
   r.odometry = ate(truth, read_tum(run / "odometry" / ("robot_" + robot + ".tum")), alignment);
   r.odometry_over_estimate = r.estimate.position_mm.rmse > 0 ? r.odometry.position_mm.rmse / r.estimate.position_mm.rmse : 0;
 
   const auto gate = read_gate_timeline(run, robot);
   double perception_ms = 0;
+  bool last_was_keyframe = false;
   for (const auto& g : gate) {
     ++r.frames;
     if (g.keyframe) ++r.keyframes;
+    if (g.keyframe && last_was_keyframe) ++r.keyframes_after_keyframe;
+    last_was_keyframe = g.keyframe;
     perception_ms += g.perception_ms;
   }
   const double duration_s = gate.size() >= 2 ? gate.back().t_s - gate.front().t_s : 0.0;
@@ -164,6 +203,7 @@ RobotEval evaluate_robot(const fs::path& run, const std::string& robot, Alignmen
     r.keyframes_per_minute = 60.0 * static_cast<double>(r.keyframes) / duration_s;
   }
   r.keyframe_share = r.frames ? static_cast<double>(r.keyframes) / static_cast<double>(r.frames) : 0;
+  split_by_motion(truth, estimate, gate, r);
   const auto summary = sim_summary(run);
   if (const auto sent = team_sent(summary, robot); sent && duration_s > 0) {
     r.team_messages_per_minute = 60.0 * sent->at("messages").get<double>() / duration_s;
@@ -253,6 +293,7 @@ nlohmann::json to_json(const RobotEval& r) {
   return {{"robot", r.robot},
           {"frames", r.frames},
           {"keyframes", r.keyframes},
+          {"keyframes_after_keyframe", r.keyframes_after_keyframe},
           {"keyframe_share", r.keyframe_share},
           {"estimate", to_json(r.estimate)},
           {"odometry", to_json(r.odometry)},
@@ -267,7 +308,13 @@ nlohmann::json to_json(const RobotEval& r) {
           {"perception_ms_per_s", r.perception_ms_per_s},
           {"team_messages_per_minute", r.team_messages_per_minute ? nlohmann::json(*r.team_messages_per_minute) : nlohmann::json(nullptr)},
           {"team_bytes_per_minute", r.team_bytes_per_minute ? nlohmann::json(*r.team_bytes_per_minute) : nlohmann::json(nullptr)},
-          {"keyframes_per_minute", r.keyframes_per_minute}};
+          {"keyframes_per_minute", r.keyframes_per_minute},
+          {"at_rest", to_json(r.at_rest)},
+          {"moving", to_json(r.moving)}};
+}
+
+nlohmann::json to_json(const MotionPhaseEval& p) {
+  return {{"frames", p.frames}, {"keyframes", p.keyframes}, {"position_mm", to_json(p.position_mm)}};
 }
 
 }  // namespace slat::eval

@@ -6,7 +6,7 @@
 //   slat-eval keyframes RUN            keyframe ratio, event recall and precision, entropy timeline
 //   slat-eval plot RUN... --out DIR    trajectories on the field, entropy over time, ATE against
 //                                      keyframe ratio (PNG)
-//   slat-eval report --run SETTING/SEED=RUN ... --out PAGE.md
+//   slat-eval report --run SETTING/SEED=RUN ... [--stand-and-go-run SETTING/SEED=RUN ...] --out PAGE.md
 //                                      the results page of make experiments (Table 5.2 and more)
 // Text on the terminal, JSON with --json. Exit status 2 for bad input or usage.
 #include <CLI/CLI.hpp>
@@ -73,16 +73,25 @@ int rpe_command(const std::string& truth, const std::string& estimate, double de
   return 0;
 }
 
+double share(std::size_t part, std::size_t whole) {
+  return whole ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0;
+}
+
 int run_command(const std::string& run, const Common& c) {
   json robots = json::array();
   for (const auto& robot : eval::run_robots(run)) {
     const auto r = eval::evaluate_robot(run, robot, eval::parse_alignment(c.align));
     robots.push_back(eval::to_json(r));
     if (c.json) continue;
-    std::printf("robot %s: %zu frames, %zu keyframes (%.1f %%)\n", robot.c_str(), r.frames, r.keyframes,
-                100 * r.keyframe_share);
+    std::printf("robot %s: %zu frames, %zu keyframes (%.1f %%), %zu of them right after another\n", robot.c_str(),
+                r.frames, r.keyframes, 100 * r.keyframe_share, r.keyframes_after_keyframe);
     print_stats("own pose (estimate)", r.estimate.position_mm);
     print_stats("own pose (odometry)", r.odometry.position_mm);
+    for (const auto& [name, phase] : {std::pair{"at rest", &r.at_rest}, std::pair{"moving", &r.moving}}) {
+      std::printf("  %-22s %zu frames, %zu keyframes (%.1f %%), own pose rmse %.1f mm\n", name, phase->frames,
+                  phase->keyframes, share(phase->keyframes, phase->frames),
+                  phase->position_mm.rmse);
+    }
     std::printf("  %-22s estimate %.2f deg, odometry %.2f deg\n", "heading rmse",
                 r.estimate.heading_rad.rmse * 180 / M_PI, r.odometry.heading_rad.rmse * 180 / M_PI);
     std::printf("  %-22s %.2fx better than odometry\n", "localization", r.odometry_over_estimate);
@@ -186,11 +195,13 @@ int main(int argc, char** argv) {
   auto* plot_cmd = app.add_subcommand("plot", "PNG figures of runs");
   plot_cmd->add_option("runs", plot_runs, "run folders")->required()->check(CLI::ExistingDirectory);
   plot_cmd->add_option("--out", plot_out, "folder for the PNG files")->required();
-  std::vector<std::string> report_runs;
+  std::vector<std::string> report_runs, uneven_runs;
   std::string report_out, keyframe_results;
   auto* report_cmd = app.add_subcommand("report", "the results page of make experiments");
   report_cmd->add_option("--run", report_runs, "SETTING/SEED=FOLDER (SETTING: all, tau0.6, adaptive, tau0.7, "
-                                               "tau0.8, tau0.8cap, tau0.7walk, fixed, fixed-N, alone)")->required();
+                                               "tau0.8, tau0.8cap, tau0.7walk, tau0.6gap, fixed, fixed-N, alone)")
+      ->required();
+  report_cmd->add_option("--stand-and-go-run", uneven_runs, "SETTING/SEED=FOLDER of the stand-and-go scenario");
   report_cmd->add_option("--out", report_out, "the Markdown page (figures go to a folder of its name)")->required();
   report_cmd->add_option("--keyframe-results", keyframe_results, "slat-keyframe experiments' results.json");
   try {
@@ -205,9 +216,10 @@ int main(int argc, char** argv) {
     if (run_cmd->parsed()) return run_command(run, c);
     if (keyframes_cmd->parsed()) return keyframes_command(run, c.json);
     if (report_cmd->parsed()) {
-      std::vector<tools::eval::ReportRun> runs;
+      std::vector<tools::eval::ReportRun> runs, stand_and_go;
       for (const auto& r : report_runs) runs.push_back(tools::eval::parse_report_run(r));
-      tools::eval::write_report(runs, report_out, keyframe_results, config_dir);
+      for (const auto& r : uneven_runs) stand_and_go.push_back(tools::eval::parse_report_run(r));
+      tools::eval::write_report(runs, stand_and_go, report_out, keyframe_results, config_dir);
       std::cout << "wrote " << report_out << "\n";
       return 0;
     }

@@ -16,10 +16,25 @@
 
 namespace slat::eval {
 
+/// The frames of a run in which the robot stood still by its truth, or
+/// moved: how many, how many of them were keyframes, and the own position's
+/// error in them.
+struct MotionPhaseEval {
+  std::size_t frames = 0;
+  std::size_t keyframes = 0;
+  ErrorStats position_mm;
+};
+
+/// Whether the truth says the robot stood still at t: over the 0.1 s around
+/// it (what of it the truth covers), slower than 20 mm/s and turning slower
+/// than 0.05 rad/s.
+bool at_rest(const Trajectory& truth, double t_s);
+
 struct RobotEval {
   std::string robot;  // "T_P"
   std::size_t frames = 0;
   std::size_t keyframes = 0;
+  std::size_t keyframes_after_keyframe = 0;  // whose frame just before was a keyframe too
   double keyframe_share = 0;
   AteResult estimate;  // own pose against the truth
   AteResult odometry;
@@ -39,6 +54,7 @@ struct RobotEval {
   std::size_t nees_frames = 0;
   double perception_ms_per_s = 0;  // perception's CPU time per second of sim time
   double keyframes_per_minute = 0; // = team messages per minute (one per keyframe)
+  MotionPhaseEval at_rest, moving;
   // What its slat-net sent, from sim-summary.json (none without slat-net).
   std::optional<double> team_messages_per_minute;
   std::optional<double> team_bytes_per_minute;
@@ -64,6 +80,7 @@ RobotEval evaluate_robot(const std::filesystem::path& run, const std::string& ro
 
 nlohmann::json to_json(const ErrorStats& s);
 nlohmann::json to_json(const AteResult& a);
+nlohmann::json to_json(const MotionPhaseEval& p);
 nlohmann::json to_json(const RobotEval& r);
 
 }  // namespace slat::eval
