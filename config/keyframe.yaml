@@ -16,7 +16,7 @@ entropy:
   symmetric_error: true    # our addition: E over both directions (keyframe's points against the current's too); false: the thesis's one-way E
   stationary_term_alone: false  # our addition: with moving candidates in view, H_SO above tau alone makes a keyframe too (false: eq. 3.1's mean only; see params.hpp for what it measured)
   max_frames_between: 0    # our addition: a keyframe at the latest after this many frames (0: off, the thesis's gate)
-  min_frames_between: 0    # our addition: no keyframe sooner than this many frames after the last (0: off, the thesis's gate)
+  min_frames_between: 0    # our addition: no keyframe sooner than this many frames after the last (0 or 1: off, the thesis's gate)
   max_walk_between_mm: 0   # our addition: ... once walked this far since the last one (0: off)
   max_turn_between_rad: 0  # our addition: ... or turned this much (0: off)
   icp:

@@ -1,9 +1,10 @@
 # Uneven information (issue 9): the three robots of the trajectory run walk
 # short legs and stand still between them, 5 to 7 s each time, heads
-# scanning. A fixed rate spends most of its frames on the stands, where the
-# view does not change; the thesis's gate takes few there. The walkers steer
-# by dead reckoning, so every keyframe setting walks the same paths (open
-# loop) and only the estimate differs.
+# scanning: a quarter to a half of the frames are at rest. A fixed rate
+# spends as large a part of its frames there, where the view hardly changes;
+# the thesis's gate takes few. The walkers steer by dead reckoning, so every
+# keyframe setting walks the same paths (open loop) and only the estimate
+# differs.
 name: stand-and-go
 duration_s: 60
 seed: 4

@@ -50,5 +50,23 @@ TEST(EventScores, TheShortWindowMissesAKeyframeThatTheThesisWindowTakes) {
   EXPECT_DOUBLE_EQ(caught.mean_delay_frames, 5.0);
 }
 
+TEST(EventScores, AnEventCutShortByTheNextCanBeMissedEvenByOneFrameInThirty) {
+  // Events at frames 50 and 55: the first one's window is frames 40-54
+  // (10 before it, until the next), which one frame in 30 starting at 0
+  // (keyframes 0, 30, 60, ...) misses; the second one's, 51-114, it hits.
+  const auto f = frames(200);
+  const std::vector<Event> events{{50 / 30.0, 50, "robot_enters"}, {55 / 30.0, 55, "robot_leaves"}};
+  std::vector<bool> keyframe(f.size(), false);
+  for (std::size_t i = 0; i < f.size(); i += 30) keyframe[i] = true;
+  const auto s = score_events(f, keyframe, events, kEventWindowFrames, kEventLeadFrames);
+  EXPECT_EQ(s.detected, 1);
+  EXPECT_DOUBLE_EQ(s.recall, 0.5);
+  EXPECT_DOUBLE_EQ(s.mean_delay_frames, 5.0);  // frame 60, 5 after the second event
+  // Over all 30 phases, the first event's 15 frames are hit in 15 phases.
+  EXPECT_NEAR(fixed_rate_over_phases(f, events, 30, kEventWindowFrames, kEventLeadFrames).recall, (15.0 / 30 + 1) / 2,
+              1e-12);
+  EXPECT_THROW(fixed_rate_over_phases({}, events, 3, 5, 0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace slat::tools::keyframe

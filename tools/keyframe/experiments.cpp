@@ -50,18 +50,19 @@ double recall_at_ratio(std::vector<std::pair<double, double>> ratio_recall, doub
   return ratio_recall.back().second;
 }
 
-/// The fixed rate nearest a share (one frame in round(1 / share)), averaged
-/// over its phases, with the thesis's window and with 0.5 s.
+/// The fixed rate nearest a share (one frame in round(1 / share), at most
+/// one in all the frames), averaged over its phases, with the thesis's
+/// window and with 0.5 s.
 json fixed_rate_at_share(const std::vector<RecordedFrame>& frames, const std::vector<Event>& events, double share) {
-  const int every = std::max(1, static_cast<int>(std::lround(1.0 / std::max(share, 1e-6))));
+  const double most = static_cast<double>(frames.size());
+  const int every = static_cast<int>(std::clamp(std::round(1.0 / std::max(share, 1.0 / most)), 1.0, most));
   const auto thesis = fixed_rate_over_phases(frames, events, every, kEventWindowFrames, kEventLeadFrames);
   const auto prompt = fixed_rate_over_phases(frames, events, every, kPromptWindowFrames, kEventLeadFrames);
   return {{"every", every},
-          {"phases", every},
           {"keyframe_ratio", thesis.keyframe_ratio},
           {"recall", thesis.recall},
           {"precision", thesis.precision},
-          {"mean_delay_frames", thesis.mean_delay_frames},
+          {"mean_delay_frames", thesis.detected_in_a_phase ? json(thesis.mean_delay_frames) : json(nullptr)},
           {"recall_within_0.5s", prompt.recall}};
 }
 

@@ -151,12 +151,14 @@ EventScore score_events(const std::vector<RecordedFrame>& frames, const std::vec
 PhaseMeanScore fixed_rate_over_phases(const std::vector<RecordedFrame>& frames, const std::vector<Event>& events,
                                       int every, int window_frames, int lead_frames) {
   if (every < 1) throw std::invalid_argument("fixed rate: every must be at least 1, not " + std::to_string(every));
+  if (frames.empty()) throw std::invalid_argument("fixed rate: no frames to score");
   perception::keyframe::GateParams params;
   params.method = perception::keyframe::GateMethod::fixed_rate;
   params.fixed_rate.every = every;
   PhaseMeanScore m;
   m.every = every;
   int phases_with_delay = 0;
+  double ratio_sum = 0, recall_sum = 0, precision_sum = 0;
   for (int phase = 0; phase < every; ++phase) {
     // The gate ignores the frame's content: frames before the phase are not
     // shown to it, so its first keyframe is frame `phase`.
@@ -166,14 +168,18 @@ PhaseMeanScore fixed_rate_over_phases(const std::vector<RecordedFrame>& frames, 
       keyframe[i] = gate->decide(perception::keyframe::GateFrame{}).keyframe;
     }
     const auto s = score_events(frames, keyframe, events, window_frames, lead_frames);
-    m.keyframe_ratio += s.keyframe_ratio / every;
-    m.recall += s.recall / every;
-    m.precision += s.precision / every;
+    ratio_sum += s.keyframe_ratio;
+    recall_sum += s.recall;
+    precision_sum += s.precision;
     if (s.detected > 0) {
       m.mean_delay_frames += s.mean_delay_frames;
       ++phases_with_delay;
     }
   }
+  m.keyframe_ratio = ratio_sum / every;
+  m.recall = recall_sum / every;
+  m.precision = precision_sum / every;
+  m.detected_in_a_phase = phases_with_delay > 0;
   if (phases_with_delay > 0) m.mean_delay_frames /= phases_with_delay;
   return m;
 }

@@ -57,9 +57,10 @@ std::vector<perception::keyframe::GateScore> replay(const std::vector<RecordedFr
 /// The thesis's windows (§5.2) at 30 fps: 2 s after an event, 10 frames before.
 inline constexpr int kEventWindowFrames = 60;
 inline constexpr int kEventLeadFrames = 10;
-/// Our stricter window: an event counts only when a keyframe follows it
-/// within 0.5 s. With the thesis's 2 s, any fixed rate of one frame in 60 or
-/// more often cannot miss an event (issue 9 compares the gate against one).
+/// Our stricter window: an event counts only when a keyframe comes within
+/// 0.5 s after it (or in the lead frames before it). With the thesis's 2 s,
+/// a fixed rate of one frame in 60 or more often cannot miss an event that
+/// is 2 s from the next (issue 9 compares the gate against one).
 inline constexpr int kPromptWindowFrames = 15;
 /// The events of the moving-object (Figure 5.1) and the stationary-object
 /// experiments, as slat-sim names them in events.json.
@@ -80,7 +81,9 @@ EventScore score_events(const std::vector<RecordedFrame>& frames, const std::vec
                         const std::vector<Event>& events, int window_frames, int lead_frames);
 
 /// A fixed rate's event scores averaged over its phases: FixedRateGate (one
-/// frame in `every`) started at each of the first `every` frames in turn.
+/// frame in `every`) started at each of the first `every` frames in turn
+/// (every >= 1 and frames not empty, else std::invalid_argument; callers
+/// keep every within the frames, where each phase has a keyframe).
 /// Where one phase's frames fall against the events is luck; the mean is
 /// what the fixed rate does.
 struct PhaseMeanScore {
@@ -89,6 +92,7 @@ struct PhaseMeanScore {
   double recall = 0;
   double precision = 0;
   double mean_delay_frames = 0;  // the mean of the phases' means, over those that detected an event
+  bool detected_in_a_phase = false;
 };
 PhaseMeanScore fixed_rate_over_phases(const std::vector<RecordedFrame>& frames, const std::vector<Event>& events,
                                       int every, int window_frames, int lead_frames);

@@ -180,16 +180,38 @@ TEST(Gate, NoKeyframeSoonerThanMinFramesBetweenWhenAsked) {
       EXPECT_EQ(keyframes, (std::vector<int>{0, 3, 6, 9}));
     }
   }
-  // The walk rule waits for it too.
+  // The walk rule waits for it too (e_t never passes tau 0.99 here).
+  for (const int min_gap : {0, 3}) {
+    GateParams params;
+    params.entropy.threshold.tau = 0.99;
+    params.entropy.min_frames_between = min_gap;
+    params.entropy.max_walk_between_mm = 5;
+    auto gate = make_gate(params);
+    const auto lines = a_line(2000);
+    std::vector<int> keyframes;
+    for (int i = 0; i < 7; ++i) {
+      if (gate->decide(frame_of({}, lines, OdometryPose{i * 10.0, 0, 0})).keyframe) keyframes.push_back(i);
+    }
+    const std::vector<int> expected = min_gap == 0 ? std::vector<int>{0, 1, 2, 3, 4, 5, 6} : std::vector<int>{0, 3, 6};
+    EXPECT_EQ(keyframes, expected);
+  }
+}
+
+TEST(Gate, MinAndMaxFramesBetweenTogetherAndARestartWithinTheGap) {
   GateParams params;
   params.entropy.min_frames_between = 3;
-  params.entropy.max_walk_between_mm = 5;
+  params.entropy.max_frames_between = 5;
   auto gate = make_gate(params);
   const auto lines = a_line(2000);
+  std::vector<int> keyframes;
+  for (int i = 0; i < 11; ++i) {
+    if (gate->decide(frame_of({}, lines)).keyframe) keyframes.push_back(i);  // a still view: the cap alone
+  }
+  EXPECT_EQ(keyframes, (std::vector<int>{0, 5, 10}));
+  // A referee's placement: the next frame is a keyframe, however soon.
+  EXPECT_FALSE(gate->decide(frame_of({}, lines)).keyframe);
+  gate->restart();
   EXPECT_TRUE(gate->decide(frame_of({}, lines)).keyframe);
-  EXPECT_FALSE(gate->decide(frame_of({}, lines, OdometryPose{10, 0, 0})).keyframe);
-  EXPECT_FALSE(gate->decide(frame_of({}, lines, OdometryPose{20, 0, 0})).keyframe);
-  EXPECT_TRUE(gate->decide(frame_of({}, lines, OdometryPose{30, 0, 0})).keyframe);
 }
 
 TEST(Gate, AKeyframeOnceTheRobotWalkedMaxWalkBetweenWhenAsked) {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string_view>
@@ -153,34 +154,51 @@ void thesis_claims(std::ostream& md, Table& table, const std::set<std::string>& 
 /// Event recall of the gate and of a fixed rate at its share (slat-keyframe
 /// experiments: one frame in round(1 / share), the mean over its phases),
 /// with the thesis's 2 s window and with 0.5 s.
-void gate_against_fixed_rate_on_events(std::ostream& md, const nlohmann::json& results) {
+void gate_against_fixed_rate_on_events(std::ostream& md, const nlohmann::json& results, const fs::path& file) {
   md << "The gate against a fixed rate at the same share (one frame in N, N = 1 / the gate's share rounded, the "
         "mean over the N phases of the fixed rate), event recall with the thesis's window (a keyframe up to 2 s "
-        "after the event) and with 0.5 s, the mean delay from the event to its first keyframe (negative: "
-        "before the truth's event, as the object comes into view) and precision:\n\n"
+        "after the event) and with 0.5 s (both also count the 10 frames before it), the mean delay from the event "
+        "to its first keyframe (negative: before the truth's event, as the object comes into view) and "
+        "precision:\n\n"
      << "| scenario | gate | share | N | recall, 2 s: gate / fixed | within 0.5 s: gate / fixed | delay (frames): "
         "gate / fixed | precision: gate / fixed |\n|---|---|---|---|---|---|---|---|\n";
-  const auto pct = [](const nlohmann::json& j, const char* key) { return fmt(100 * j.value(key, 0.0), 0) + " %"; };
   int prompt_better = 0, prompt_worse = 0, rows = 0;
   for (const auto& [scenario, s] : results.items()) {
     if (!s.contains("methods")) continue;
-    for (const auto* setting : {"tau_0.6", "adaptive"}) {
+    for (const std::string setting : {"tau_0.6", "adaptive"}) {
       if (!s["methods"].contains(setting)) continue;
       const auto& m = s["methods"][setting];
-      if (!m.contains("fixed_rate_at_same_share") || !m.contains("gate_within_0.5s")) continue;
-      const auto& gate = m["gate"];
-      const auto& prompt = m["gate_within_0.5s"];
-      const auto& fixed = m["fixed_rate_at_same_share"];
-      const double gate_prompt = prompt.value("recall", 0.0), fixed_prompt = fixed.value("recall_within_0.5s", 0.0);
+      if (!m.contains("gate") || !m.contains("fixed_rate_at_same_share") || !m.contains("gate_within_0.5s")) continue;
+      // A number of the record, none where it is missing or null; anything else is an error naming it.
+      const auto number = [&](const char* part, const char* key) -> std::optional<double> {
+        const auto& j = m[part];
+        if (!j.contains(key) || j[key].is_null()) return std::nullopt;
+        if (!j[key].is_number()) {
+          throw std::runtime_error(file.string() + ": " + scenario + ".methods." + setting + "." + part + "." + key +
+                                   ": not a number");
+        }
+        return j[key].get<double>();
+      };
+      const auto shown = [](std::optional<double> v, double scale, int digits, const char* unit) {
+        return v ? fmt(scale * *v, digits) + unit : std::string("–");
+      };
+      const auto pct = [&](const char* part, const char* key) { return shown(number(part, key), 100, 0, " %"); };
+      const auto gate_delay = number("gate", "detected").value_or(0) > 0 ? number("gate", "mean_delay_frames")
+                                                                           : std::nullopt;
+      const auto gate_prompt = number("gate_within_0.5s", "recall");
+      const auto fixed_prompt = number("fixed_rate_at_same_share", "recall_within_0.5s");
       ++rows;
-      prompt_better += gate_prompt > fixed_prompt + 0.005;
-      prompt_worse += gate_prompt + 0.005 < fixed_prompt;
-      md << "| " << scenario << " | " << (std::string(setting) == "adaptive" ? "adaptive tau_a" : "tau 0.6") << " | "
-         << fmt(100 * gate.value("keyframe_ratio", 0.0), 1) << " % | " << fixed.value("every", 0) << " | "
-         << pct(gate, "recall") << " / " << pct(fixed, "recall") << " | " << pct(prompt, "recall") << " / "
-         << pct(fixed, "recall_within_0.5s") << " | " << fmt(gate.value("mean_delay_frames", 0.0), 1) << " / "
-         << fmt(fixed.value("mean_delay_frames", 0.0), 1) << " | " << pct(gate, "precision") << " / "
-         << pct(fixed, "precision") << " |\n";
+      if (gate_prompt && fixed_prompt) {
+        prompt_better += *gate_prompt > *fixed_prompt + 0.005;
+        prompt_worse += *gate_prompt + 0.005 < *fixed_prompt;
+      }
+      md << "| " << scenario << " | " << (setting == "adaptive" ? "adaptive tau_a" : "tau 0.6") << " | "
+         << shown(number("gate", "keyframe_ratio"), 100, 1, " %") << " | "
+         << shown(number("fixed_rate_at_same_share", "every"), 1, 0, "") << " | " << pct("gate", "recall") << " / "
+         << pct("fixed_rate_at_same_share", "recall") << " | " << pct("gate_within_0.5s", "recall") << " / "
+         << pct("fixed_rate_at_same_share", "recall_within_0.5s") << " | " << shown(gate_delay, 1, 1, "") << " / "
+         << shown(number("fixed_rate_at_same_share", "mean_delay_frames"), 1, 1, "") << " | "
+         << pct("gate", "precision") << " / " << pct("fixed_rate_at_same_share", "precision") << " |\n";
     }
   }
   if (rows == 0) {
@@ -189,8 +207,8 @@ void gate_against_fixed_rate_on_events(std::ostream& md, const nlohmann::json& r
   }
   md << "\nWithin 0.5 s the gate detects more events than the fixed rate in " << prompt_better << " of " << rows
      << " cases and fewer in " << prompt_worse
-     << ". With the thesis's 2 s window a fixed rate of one frame in 60 or more often cannot miss an event, so "
-        "that recall does not separate the two; the shorter window and the delay do.\n\n";
+     << ". With the thesis's 2 s window a fixed rate of one frame in 60 or more often cannot miss an event that "
+        "is 2 s from the next, so that recall hardly separates the two; the shorter window and the delay do.\n\n";
 }
 
 void keyframe_section(std::ostream& md, const fs::path& results) {
@@ -216,7 +234,33 @@ void keyframe_section(std::ostream& md, const fs::path& results) {
     }
   }
   md << "\n";
-  gate_against_fixed_rate_on_events(md, r);
+  gate_against_fixed_rate_on_events(md, r, results);
+}
+
+double mean_of(Table& table, const std::string& setting, const std::string& robot, double (*of)(const RobotEval&)) {
+  return spread(values(table[setting][robot], of)).mean;
+}
+
+/// The keyframe share of a setting, mean over robots and seeds.
+double mean_share(Table& table, const std::set<std::string>& robots, const std::string& setting) {
+  double s = 0;
+  for (const auto& r : robots) s += mean_of(table, setting, r, share_of) / static_cast<double>(robots.size());
+  return s;
+}
+
+/// The fixed-rate setting ("fixed", "fixed-N") whose share is nearest the
+/// gate setting's; none without one.
+std::optional<std::string> nearest_fixed_rate(Table& table, const std::set<std::string>& robots,
+                                              const std::string& gate) {
+  std::vector<std::string> fixed_rates;
+  for (const auto& [setting, runs] : table) {
+    if (setting == "fixed" || is_fixed_every(setting)) fixed_rates.push_back(setting);
+  }
+  if (fixed_rates.empty() || robots.empty()) return std::nullopt;
+  const double share = mean_share(table, robots, gate);
+  return *std::min_element(fixed_rates.begin(), fixed_rates.end(), [&](const auto& a, const auto& b) {
+    return std::abs(mean_share(table, robots, a) - share) < std::abs(mean_share(table, robots, b) - share);
+  });
 }
 
 /// Each gate setting against the fixed-rate run ("fixed", "fixed-N") whose
@@ -224,18 +268,12 @@ void keyframe_section(std::ostream& md, const fs::path& results) {
 void gate_against_fixed_rates(std::ostream& md, Table& table, const std::set<std::string>& robots,
                               const std::vector<std::string>& gates, const std::string& heading) {
   const auto mean = [&](const std::string& setting, const std::string& robot, double (*of)(const RobotEval&)) {
-    return spread(values(table[setting][robot], of)).mean;
+    return mean_of(table, setting, robot, of);
   };
-  const auto mean_share = [&](const std::string& setting) {
-    double s = 0;
-    for (const auto& r : robots) s += mean(setting, r, share_of) / static_cast<double>(robots.size());
-    return s;
-  };
-  std::vector<std::string> fixed_rates;
-  for (const auto& [setting, runs] : table) {
-    if (setting == "fixed" || is_fixed_every(setting)) fixed_rates.push_back(setting);
-  }
-  if (fixed_rates.empty() || robots.empty()) return;
+  const bool any_fixed_rate = std::any_of(table.begin(), table.end(), [](const auto& setting_runs) {
+    return setting_runs.first == "fixed" || is_fixed_every(setting_runs.first);
+  });
+  if (!any_fixed_rate || robots.empty()) return;
   md << "\n" << heading << "\n\nEach setting of the gate against the fixed-rate "
         "run whose share is nearest its own (every N-th frame, N = 1 / the gate's mean share, rounded), ATE RMSE "
         "in mm, mean over seeds:\n\n| setting | robot | gate ATE | fixed-rate ATE | gate share | fixed share |\n"
@@ -243,10 +281,8 @@ void gate_against_fixed_rates(std::ostream& md, Table& table, const std::set<std
   std::string verdicts;
   for (const auto& gate : gates) {
     if (!table.count(gate)) continue;
-    const double share = mean_share(gate);
-    const auto fixed = *std::min_element(fixed_rates.begin(), fixed_rates.end(), [&](const auto& a, const auto& b) {
-      return std::abs(mean_share(a) - share) < std::abs(mean_share(b) - share);
-    });
+    const double share = mean_share(table, robots, gate);
+    const auto fixed = *nearest_fixed_rate(table, robots, gate);
     int better = 0;
     for (const auto& r : robots) {
       const double g = mean(gate, r, ate_of), f = mean(fixed, r, ate_of);
@@ -273,13 +309,23 @@ Table evaluate_runs(const std::vector<ReportRun>& runs, std::set<std::string>& r
   return table;
 }
 
-double phase_share(const slat::eval::MotionPhaseEval& p) {
-  return p.frames ? static_cast<double>(p.keyframes) / static_cast<double>(p.frames) : 0.0;
-}
-double rest_share_of(const RobotEval& r) { return phase_share(r.at_rest); }
+double rest_share_of(const RobotEval& r) { return r.at_rest.keyframe_share(); }
 double rest_ate_of(const RobotEval& r) { return r.at_rest.position_mm.rmse; }
-double moving_share_of(const RobotEval& r) { return phase_share(r.moving); }
+double moving_share_of(const RobotEval& r) { return r.moving.keyframe_share(); }
 double moving_ate_of(const RobotEval& r) { return r.moving.position_mm.rmse; }
+double rest_frames_of(const RobotEval& r) {
+  const auto all = r.at_rest.frames + r.moving.frames;
+  return all ? static_cast<double>(r.at_rest.frames) / static_cast<double>(all) : 0.0;
+}
+double burst_of(const RobotEval& r) {
+  return r.keyframes ? static_cast<double>(r.keyframes_after_keyframe) / static_cast<double>(r.keyframes) : 0.0;
+}
+double nees_of(const RobotEval& r) { return r.nees_mean; }
+std::string per_robot_names(const std::set<std::string>& robots) {
+  std::string list;
+  for (const auto& r : robots) list += (list.empty() ? "" : " / ") + r;
+  return list;
+}
 
 /// A table's settings in the page's order: Table 5.2's, then "fixed-N" by N.
 std::vector<std::string> in_page_order(const Table& table) {
@@ -303,21 +349,27 @@ void uneven_section(std::ostream& md, const std::vector<ReportRun>& runs) {
   if (runs.empty()) return;
   std::set<std::string> robots;
   auto table = evaluate_runs(runs, robots);
+  const auto mean = [&](const std::string& setting, const std::string& robot, double (*of)(const RobotEval&)) {
+    return mean_of(table, setting, robot, of);
+  };
+  // "a / b / c" over the robots.
+  const auto per_robot = [&](const std::string& setting, double (*of)(const RobotEval&), double scale, int digits) {
+    std::string list;
+    for (const auto& r : robots) list += (list.empty() ? "" : " / ") + fmt(scale * mean(setting, r, of), digits);
+    return list;
+  };
+  const auto order = in_page_order(table);
   md << "\n## Uneven information: robots that stop and go\n\nLockstep runs of `config/scenarios/stand-and-go.yaml`: "
         "the three robots walk short legs and stand still between them, 5-7 s each time, heads scanning; they steer "
-        "by dead reckoning, so every setting walks the same paths. A fixed rate spends most of its frames on the "
-        "stands. At rest and moving are the frames in which the robot's truth stood still or not (slat-eval run); "
-        "ATE RMSE in mm and keyframe share, mean over seeds:\n\n"
+        "by dead reckoning, so every setting walks the same paths. The robots stand still in "
+     << per_robot(order.front(), rest_frames_of, 100, 0)
+     << " % of the frames (robots " << per_robot_names(robots)
+     << "), and a fixed rate spends the same part of its frames there. At rest and moving are the frames in which "
+        "the robot's truth stood still or not (slat-eval run, without alignment); ATE RMSE in mm and keyframe share, "
+        "mean over seeds:\n\n"
      << "| setting | robot | ATE | share | at rest: ATE | share | moving: ATE | share | keyframes right after "
         "another | own-pose NEES mean |\n|---|---|---|---|---|---|---|---|---|---|\n";
-  const auto mean = [&](const std::string& setting, const std::string& robot, double (*of)(const RobotEval&)) {
-    return spread(values(table[setting][robot], of)).mean;
-  };
-  const auto nees_of = [](const RobotEval& r) { return r.nees_mean; };
-  const auto burst_of = [](const RobotEval& r) {
-    return r.keyframes ? static_cast<double>(r.keyframes_after_keyframe) / static_cast<double>(r.keyframes) : 0.0;
-  };
-  for (const auto& setting : in_page_order(table)) {
+  for (const auto& setting : order) {
     for (const auto& r : robots) {
       md << "| " << setting << " | " << r << " | " << fmt(mean(setting, r, ate_of)) << " | "
          << fmt(100 * mean(setting, r, share_of), 1) << " % | " << fmt(mean(setting, r, rest_ate_of)) << " | "
@@ -328,31 +380,34 @@ void uneven_section(std::ostream& md, const std::vector<ReportRun>& runs) {
   }
   gate_against_fixed_rates(md, table, robots, {"tau0.6", "tau0.6gap"},
                            "### Stop and go: the gate against a fixed rate at the same share");
-  // Where the difference comes from: the stands, which the gate skips.
+  // Where the difference comes from, with this suite's numbers.
+  const auto all_robots = [&](const std::string& a, const std::string& b, double (*of)(const RobotEval&)) {
+    return std::all_of(robots.begin(), robots.end(), [&](const auto& r) { return mean(a, r, of) > mean(b, r, of); });
+  };
   if (!table.count("tau0.6")) return;
-  double gate_rest = 0, gate_rest_share = 0, fixed_rest = 0, fixed_rest_share = 0;
-  std::size_t fixed_runs = 0;
-  for (const auto& r : robots) {
-    gate_rest = std::max(gate_rest, mean("tau0.6", r, rest_ate_of));
-    gate_rest_share = std::max(gate_rest_share, mean("tau0.6", r, rest_share_of));
+  const auto fixed = nearest_fixed_rate(table, robots, "tau0.6");
+  if (!fixed) return;
+  md << "\nAt rest tau 0.6 takes " << per_robot("tau0.6", rest_share_of, 100, 1)
+     << " % of the frames (only what moves in view makes a keyframe there), " << *fixed << " "
+     << per_robot(*fixed, rest_share_of, 100, 1) << " %; the error at rest is " << per_robot("tau0.6", rest_ate_of, 1, 0)
+     << " mm against " << per_robot(*fixed, rest_ate_of, 1, 0) << " mm.";
+  if (all_robots("tau0.6", *fixed, rest_ate_of)) {
+    md << " A standing robot's camera does not sway, so its frames at rest are the best measured of the run: the "
+          "fixed rate corrects there what the walk left, the gate hardly looks.";
   }
-  for (const auto& setting : in_page_order(table)) {
-    if (!is_fixed_every(setting)) continue;
-    ++fixed_runs;
-    for (const auto& r : robots) {
-      fixed_rest = std::max(fixed_rest, mean(setting, r, rest_ate_of));
-      fixed_rest_share = std::max(fixed_rest_share, mean(setting, r, rest_share_of));
-    }
+  md << " Of tau 0.6's keyframes " << per_robot("tau0.6", burst_of, 100, 0)
+     << " % come right after another (frames whose camera error, while walking, is nearly the same), and its "
+        "own-pose NEES mean is "
+     << per_robot("tau0.6", nees_of, 1, 2) << " against " << per_robot(*fixed, nees_of, 1, 2) << " for " << *fixed;
+  md << (all_robots("tau0.6", *fixed, nees_of) ? ": the filter, which takes them as independent, grows overconfident."
+                                                : ".");
+  if (const auto gap_fixed = table.count("tau0.6gap") ? nearest_fixed_rate(table, robots, "tau0.6gap") : std::nullopt) {
+    md << " At least 6 frames apart (tau0.6gap): " << per_robot("tau0.6gap", burst_of, 100, 0)
+       << " % right after another, NEES " << per_robot("tau0.6gap", nees_of, 1, 2) << ", ATE "
+       << per_robot("tau0.6gap", ate_of, 1, 0) << " mm against " << per_robot(*gap_fixed, ate_of, 1, 0) << " mm for "
+       << *gap_fixed << ".";
   }
-  if (fixed_runs == 0) return;
-  md << "\nAt rest the gate at tau 0.6 takes at most " << fmt(100 * gate_rest_share, 1)
-     << " % of the frames (only what moves in view makes a keyframe there), and its error there is up to "
-     << fmt(gate_rest) << " mm; the fixed rates take their share there too, and their error at rest is at most "
-     << fmt(fixed_rest) << " mm. A standing robot's camera does not sway, so the frames at rest are the best "
-        "measured of the run, and the fixed rate corrects there what the walk left. The gate's keyframes also come "
-        "in bursts of consecutive frames, which share the walk's camera error (correlated over 0.3 s) while the "
-        "filter takes them as independent: its NEES is higher than the fixed rate's. Keeping them at least 6 frames "
-        "apart (tau0.6gap) lowers both the bursts and the NEES, but not to the fixed rate's ATE.\n";
+  md << "\n";
 }
 
 }  // namespace
@@ -375,10 +430,13 @@ void write_report(const std::vector<ReportRun>& runs, const std::vector<ReportRu
                   const fs::path& keyframe_results, const fs::path& config_dir) {
   std::set<std::string> robots;
   auto table = evaluate_runs(runs, robots);
+  // The trade-off's points in the order of the runs (the figure's series are coloured in that order).
   std::vector<TradeOffPoint> points;
-  for (const auto& [setting, by_robot] : table) {
-    for (const auto& [robot, evals] : by_robot) {
-      for (const auto& e : evals) points.push_back({setting, e.keyframe_share, e.estimate.position_mm.rmse});
+  std::set<std::string> pointed;
+  for (const auto& run : runs) {
+    if (!pointed.insert(run.setting).second) continue;
+    for (const auto& [robot, evals] : table[run.setting]) {
+      for (const auto& e : evals) points.push_back({run.setting, e.keyframe_share, e.estimate.position_mm.rmse});
     }
   }
   const auto figures = page.parent_path() / page.stem();

@@ -140,13 +140,14 @@ std::vector<std::string> run_robots(const fs::path& run) {
   return out;
 }
 
-bool at_rest(const Trajectory& truth, double t_s) {
+std::optional<bool> stood_still(const Trajectory& truth, double t_s) {
   constexpr double half_window_s = 0.05, max_speed_mm_s = 20, max_turn_rad_s = 0.05;
   const auto now = pose_at(truth, t_s);
+  if (!now) return std::nullopt;
   auto before = pose_at(truth, t_s - half_window_s), after = pose_at(truth, t_s + half_window_s);
   if (!before) before = now;  // at the ends of the truth, the half window there is
   if (!after) after = now;
-  if (!before || !after || after->t_s <= before->t_s) return false;
+  if (after->t_s <= before->t_s) return std::nullopt;
   const double span_s = after->t_s - before->t_s;
   const double moved = std::hypot(after->x_mm - before->x_mm, after->y_mm - before->y_mm);
   const double turned = std::abs(std::remainder(after->theta_rad - before->theta_rad, 2.0 * M_PI));
@@ -155,19 +156,22 @@ bool at_rest(const Trajectory& truth, double t_s) {
 
 namespace {
 
-/// Frames, keyframes and own-position errors split by whether the robot stood still.
+/// Frames, keyframes and own-position errors (without alignment) split by
+/// whether the robot stood still; what the truth does not cover is left out.
 void split_by_motion(const Trajectory& truth, const Trajectory& estimate, const std::vector<GateSample>& gate,
                      RobotEval& r) {
   for (const auto& g : gate) {
-    auto& phase = at_rest(truth, g.t_s) ? r.at_rest : r.moving;
+    const auto still = stood_still(truth, g.t_s);
+    if (!still) continue;  // outside the truth
+    auto& phase = *still ? r.at_rest : r.moving;
     ++phase.frames;
     phase.keyframes += g.keyframe ? 1 : 0;
   }
   std::vector<double> resting, moving;
   for (const auto& e : estimate) {
-    if (const auto q = pose_at(truth, e.t_s)) {
-      (at_rest(truth, e.t_s) ? resting : moving).push_back(std::hypot(e.x_mm - q->x_mm, e.y_mm - q->y_mm));
-    }
+    const auto q = pose_at(truth, e.t_s);
+    const auto still = stood_still(truth, e.t_s);
+    if (q && still) (*still ? resting : moving).push_back(std::hypot(e.x_mm - q->x_mm, e.y_mm - q->y_mm));
   }
   r.at_rest.position_mm = error_stats(std::move(resting));
   r.moving.position_mm = error_stats(std::move(moving));

@@ -1,7 +1,8 @@
 // slat-eval: metrics and plots of sim runs.
 //   slat-eval ate --truth T --estimate E [--align none|se2|se3]   absolute trajectory error (TUM files)
 //   slat-eval rpe --truth T --estimate E [--delta S]              relative pose error
-//   slat-eval run RUN                  per robot: ATE of the estimate and of odometry, keyframe share,
+//   slat-eval run RUN                  per robot: ATE of the estimate and of odometry, keyframe share
+//                                      (at rest and moving, keyframes right after another),
 //                                      teammates, tracks and ball against the truth
 //   slat-eval keyframes RUN            keyframe ratio, event recall and precision, entropy timeline
 //   slat-eval plot RUN... --out DIR    trajectories on the field, entropy over time, ATE against
@@ -73,10 +74,6 @@ int rpe_command(const std::string& truth, const std::string& estimate, double de
   return 0;
 }
 
-double share(std::size_t part, std::size_t whole) {
-  return whole ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0;
-}
-
 int run_command(const std::string& run, const Common& c) {
   json robots = json::array();
   for (const auto& robot : eval::run_robots(run)) {
@@ -89,7 +86,7 @@ int run_command(const std::string& run, const Common& c) {
     print_stats("own pose (odometry)", r.odometry.position_mm);
     for (const auto& [name, phase] : {std::pair{"at rest", &r.at_rest}, std::pair{"moving", &r.moving}}) {
       std::printf("  %-22s %zu frames, %zu keyframes (%.1f %%), own pose rmse %.1f mm\n", name, phase->frames,
-                  phase->keyframes, share(phase->keyframes, phase->frames),
+                  phase->keyframes, 100 * phase->keyframe_share(),
                   phase->position_mm.rmse);
     }
     std::printf("  %-22s estimate %.2f deg, odometry %.2f deg\n", "heading rmse",

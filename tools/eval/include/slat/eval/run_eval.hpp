@@ -22,13 +22,16 @@ namespace slat::eval {
 struct MotionPhaseEval {
   std::size_t frames = 0;
   std::size_t keyframes = 0;
-  ErrorStats position_mm;
+  ErrorStats position_mm;  // without alignment
+  double keyframe_share() const {
+    return frames ? static_cast<double>(keyframes) / static_cast<double>(frames) : 0.0;
+  }
 };
 
 /// Whether the truth says the robot stood still at t: over the 0.1 s around
 /// it (what of it the truth covers), slower than 20 mm/s and turning slower
-/// than 0.05 rad/s.
-bool at_rest(const Trajectory& truth, double t_s);
+/// than 0.05 rad/s. None where the truth does not cover t.
+std::optional<bool> stood_still(const Trajectory& truth, double t_s);
 
 struct RobotEval {
   std::string robot;  // "T_P"
