@@ -24,7 +24,10 @@ namespace dds = eprosima::fastdds::dds;
 
 std::string team_partition(const std::string& ns, int team) { return ns + ".team" + std::to_string(team); }
 
-namespace {
+// DdsTransport::Impl holds it, so it is not in the anonymous namespace (a
+// class of external linkage may not have members of internal-linkage types:
+// -Wsubobject-linkage in the unity build).
+namespace detail {
 
 class ReaderListener : public dds::DataReaderListener {
  public:
@@ -48,6 +51,12 @@ class ReaderListener : public dds::DataReaderListener {
  private:
   IncomingQueue& queue_;
 };
+
+}  // namespace detail
+
+using detail::ReaderListener;
+
+namespace {
 
 /// The builtin DDS-Security plugins with the team's files: PKI-DH
 /// authentication against the team CA, access control by the CA-signed

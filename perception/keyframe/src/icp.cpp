@@ -14,7 +14,11 @@
 #include <utility>
 
 namespace slat::perception::keyframe {
-namespace {
+
+// IcpTarget::Index holds these, so they are not in the anonymous namespace
+// (a class of external linkage may not have members of internal-linkage
+// types: -Wsubobject-linkage in the unity build).
+namespace detail {
 
 /// nanoflann's view of a point set.
 struct PointCloud {
@@ -29,6 +33,13 @@ struct PointCloud {
 
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>, PointCloud, 2,
                                                    std::size_t>;
+
+}  // namespace detail
+
+using detail::KdTree;
+using detail::PointCloud;
+
+namespace {
 
 /// nanoflann::KNNResultSet, but its worst distance starts at a bound instead
 /// of the largest double: the tree search then prunes every branch beyond it

@@ -52,6 +52,13 @@ Yuv shade(const Yuv& c, double f) {
           sat(128.0 + (c.v - 128.0) * std::min(1.0, f))};
 }
 
+}  // namespace
+
+// The types Renderer::Impl holds are not in the anonymous namespace: a class
+// of external linkage may not have members of internal-linkage types
+// (-Wsubobject-linkage in the unity build).
+namespace detail {
+
 // A convex polyhedron in field coordinates, drawn face by face with back faces
 // culled (so its own faces never overlap).
 struct Solid {
@@ -65,6 +72,18 @@ struct Solid {
   Vec3 centre = Vec3::Zero();
   std::uint8_t id = kIdGround;
 };
+
+struct Wall {
+  // Cells along the wall (kWallRes) by height (kWallRes).
+  cv::Mat cells;  // CV_8UC3
+};
+
+}  // namespace detail
+
+using detail::Solid;
+using detail::Wall;
+
+namespace {
 
 const Vec3 kLight = Vec3(-0.35, 0.25, 1.0).normalized();
 
@@ -204,11 +223,6 @@ cv::Mat smooth_noise(int rows, int cols, int coarse, std::mt19937& rng) {
   cv::resize(small, big, cv::Size(cols, rows), 0, 0, cv::INTER_CUBIC);
   return big;
 }
-
-struct Wall {
-  // Cells along the wall (kWallRes) by height (kWallRes).
-  cv::Mat cells;  // CV_8UC3
-};
 
 }  // namespace
 
