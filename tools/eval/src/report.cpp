@@ -47,6 +47,9 @@ bool is_fixed_every(const std::string& setting) {
                      [](char c) { return c >= '0' && c <= '9'; });
 }
 
+/// Any fixed-rate baseline: at tau 0.6's share ("fixed") or every N-th frame ("fixed-N").
+bool is_fixed_rate(const std::string& setting) { return setting == "fixed" || is_fixed_every(setting); }
+
 struct Spread {
   double mean = 0, min = 0, max = 0;
   std::size_t n = 0;
@@ -254,7 +257,7 @@ std::optional<std::string> nearest_fixed_rate(Table& table, const std::set<std::
                                               const std::string& gate) {
   std::vector<std::string> fixed_rates;
   for (const auto& [setting, runs] : table) {
-    if (setting == "fixed" || is_fixed_every(setting)) fixed_rates.push_back(setting);
+    if (is_fixed_rate(setting)) fixed_rates.push_back(setting);
   }
   if (fixed_rates.empty() || robots.empty()) return std::nullopt;
   const double share = mean_share(table, robots, gate);
@@ -270,9 +273,8 @@ void gate_against_fixed_rates(std::ostream& md, Table& table, const std::set<std
   const auto mean = [&](const std::string& setting, const std::string& robot, double (*of)(const RobotEval&)) {
     return mean_of(table, setting, robot, of);
   };
-  const bool any_fixed_rate = std::any_of(table.begin(), table.end(), [](const auto& setting_runs) {
-    return setting_runs.first == "fixed" || is_fixed_every(setting_runs.first);
-  });
+  const bool any_fixed_rate =
+      std::any_of(table.begin(), table.end(), [](const auto& setting_runs) { return is_fixed_rate(setting_runs.first); });
   if (!any_fixed_rate || robots.empty()) return;
   md << "\n" << heading << "\n\nEach setting of the gate against the fixed-rate "
         "run whose share is nearest its own (every N-th frame, N = 1 / the gate's mean share, rounded), ATE RMSE "
@@ -321,9 +323,11 @@ double burst_of(const RobotEval& r) {
   return r.keyframes ? static_cast<double>(r.keyframes_after_keyframe) / static_cast<double>(r.keyframes) : 0.0;
 }
 double nees_of(const RobotEval& r) { return r.nees_mean; }
-std::string per_robot_names(const std::set<std::string>& robots) {
+/// "a / b / c": f of each robot, in the robots' order.
+template <class F>
+std::string per_robot_list(const std::set<std::string>& robots, F f) {
   std::string list;
-  for (const auto& r : robots) list += (list.empty() ? "" : " / ") + r;
+  for (const auto& r : robots) list += (list.empty() ? "" : " / ") + f(r);
   return list;
 }
 
@@ -352,18 +356,15 @@ void uneven_section(std::ostream& md, const std::vector<ReportRun>& runs) {
   const auto mean = [&](const std::string& setting, const std::string& robot, double (*of)(const RobotEval&)) {
     return mean_of(table, setting, robot, of);
   };
-  // "a / b / c" over the robots.
   const auto per_robot = [&](const std::string& setting, double (*of)(const RobotEval&), double scale, int digits) {
-    std::string list;
-    for (const auto& r : robots) list += (list.empty() ? "" : " / ") + fmt(scale * mean(setting, r, of), digits);
-    return list;
+    return per_robot_list(robots, [&](const std::string& r) { return fmt(scale * mean(setting, r, of), digits); });
   };
   const auto order = in_page_order(table);
   md << "\n## Uneven information: robots that stop and go\n\nLockstep runs of `config/scenarios/stand-and-go.yaml`: "
         "the three robots walk short legs and stand still between them, 5-7 s each time, heads scanning; they steer "
         "by dead reckoning, so every setting walks the same paths. The robots stand still in "
      << per_robot(order.front(), rest_frames_of, 100, 0)
-     << " % of the frames (robots " << per_robot_names(robots)
+     << " % of the frames (robots " << per_robot_list(robots, [](const std::string& r) { return r; })
      << "), and a fixed rate spends the same part of its frames there. At rest and moving are the frames in which "
         "the robot's truth stood still or not (slat-eval run, without alignment); ATE RMSE in mm and keyframe share, "
         "mean over seeds:\n\n"
