@@ -261,7 +261,10 @@ void Localizer::update_keyframe(core::Nanoseconds stamp, const Detections& detec
 void Localizer::update_keyframe(core::Nanoseconds stamp, const Detections& detections, const ViewCone& view) {
   if (!started_ || stamp > now_) predict(stamp, core::OdometryDelta());
   stamp = std::max(stamp, now_);
-  append({{stamp, 1, next_order_++}, KeyframeEvent{std::make_shared<const Detections>(detections), view}});
+  append({{stamp, 1, next_order_++},
+          KeyframeEvent{std::make_shared<const Detections>(detections), view,
+                        last_own_keyframe_ ? core::to_seconds(stamp - *last_own_keyframe_) : 0.0}});
+  last_own_keyframe_ = stamp;
   if (detections.ball.valid) {
     const auto& ekf = best().ekf;
     ball_.update(ball_in_field(stamp, ekf.robot_pose(0), ekf.robot_covariance(0), polar(detections.ball.measurement)));
@@ -506,7 +509,28 @@ bool Localizer::stale_duplicate(const Hypothesis& h, const std::vector<MovingEst
 
 // --- measurement updates ----------------------------------------------------
 
-std::vector<Localizer::Observation> Localizer::own_observations(const Detections& d) const {
+void Localizer::add_correlated_camera_error(std::vector<Observation>& observations, double since_previous_s) const {
+  // The noise model's camera part counts (1 + rho) / (1 - rho) times: that
+  // many frames of an AR(1) error rho apart tell as much as one independent
+  // one. The first keyframe, or one long after the previous, is as it was.
+  const auto& c = params_.association.camera_error;
+  if (c.correlation_s <= 0.0 || since_previous_s <= 0.0) return;
+  const double rho = std::exp(-since_previous_s / c.correlation_s);
+  const double extra = std::min((1.0 + rho) / (1.0 - rho), c.max_scale) - 1.0;
+  if (extra <= 0.0) return;
+  for (Observation& o : observations) {
+    for (int k = 0; k < o.point_count; ++k) {
+      auto& p = o.points[static_cast<std::size_t>(k)];
+      const double r = p.z[0];
+      // A tilt t moves a ground point at range r by t (r^2 + h^2) / h.
+      const double range_sigma = c.tilt_sigma_rad * (r * r + c.height_mm * c.height_mm) / c.height_mm;
+      p.R(0, 0) += extra * range_sigma * range_sigma;
+      p.R(1, 1) += extra * c.yaw_sigma_rad * c.yaw_sigma_rad;
+    }
+  }
+}
+
+std::vector<Localizer::Observation> Localizer::own_observations(const Detections& d, double since_previous_s) const {
   const auto& ap = params_.association;
   std::vector<Observation> out;
   auto usable = [&](const PolarMeasurement& p) { return p.z[0] >= ap.min_range_mm; };
@@ -551,11 +575,13 @@ std::vector<Localizer::Observation> Localizer::own_observations(const Detections
     o.points[0] = polar(d.robots[i].measurement);
     if (usable(o.points[0])) out.push_back(o);
   }
+  add_correlated_camera_error(out, since_previous_s);
   for (std::size_t i = 0; i < out.size(); ++i) out[i].index = i;
   return out;
 }
 
-std::vector<Localizer::Observation> Localizer::team_observations(const net::TeamMeasurement& m, int observer) const {
+std::vector<Localizer::Observation> Localizer::team_observations(const net::TeamMeasurement& m, int observer,
+                                                                 double since_previous_s) const {
   std::vector<Observation> out;
   auto add = [&](Observation o) {
     o.observer = observer;
@@ -597,6 +623,7 @@ std::vector<Localizer::Observation> Localizer::team_observations(const net::Team
   for (std::uint32_t i = 0; i < std::min(m.moving_object_count, net::TeamMeasurement::kMaxMovingObjects); ++i) {
     add_robot(m.moving_objects[i], 0);
   }
+  add_correlated_camera_error(out, since_previous_s);
   for (std::size_t i = 0; i < out.size(); ++i) out[i].index = i;
   return out;
 }
@@ -611,7 +638,7 @@ void Localizer::teammate_carried(int player) {
 }
 
 void Localizer::process_keyframe(core::Nanoseconds stamp, const KeyframeEvent& e) {
-  run_update(stamp, own_observations(*e.detections), &e.view);
+  run_update(stamp, own_observations(*e.detections, e.since_previous_s), &e.view);
   const auto& ap = params_.association;
   if (best().lost_streak >= ap.lost_keyframes && best().lost_streak_measurements >= ap.lost_min_measurements) {
     relocalize_near(*e.detections, e.view);
@@ -683,7 +710,7 @@ void Localizer::process_team(core::Nanoseconds stamp, const TeamEvent& e) {
     }
   }
   if (slot < 0) return;
-  run_update(stamp, team_observations(m, slot), nullptr);
+  run_update(stamp, team_observations(m, slot, e.since_previous_s), nullptr);
   if (m.view_range_mm > 0) {
     const ViewCone view{m.view_bearing_rad, m.view_half_angle_rad, m.view_range_mm};
     for (auto& h : hypotheses_) {

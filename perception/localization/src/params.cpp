@@ -96,6 +96,13 @@ void read_association(const ConfigNode& n, AssociationParams& p) {
   non_negative(n, "min_range_mm", p.min_range_mm);
   non_negative(n, "min_line_length_mm", p.min_line_length_mm);
   if (const auto c = n.optional_child("line_point_noise")) read_point_noise(*c, p.line_point_noise);
+  if (const auto c = n.optional_child("camera_error")) {
+    non_negative(*c, "correlation_s", p.camera_error.correlation_s);
+    non_negative(*c, "yaw_sigma_rad", p.camera_error.yaw_sigma_rad);
+    non_negative(*c, "tilt_sigma_rad", p.camera_error.tilt_sigma_rad);
+    positive(*c, "height_mm", p.camera_error.height_mm);
+    p.camera_error.max_scale = c->get<double>("max_scale", p.camera_error.max_scale, core::in_closed(1.0, 1000.0));
+  }
   p.branch_likelihood_ratio = n.get<double>("branch_likelihood_ratio", p.branch_likelihood_ratio,
                                             core::in_open(0.0, 1.0));
   non_negative(n, "max_branches_per_update", p.max_branches_per_update);

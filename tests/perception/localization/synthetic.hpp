@@ -31,6 +31,16 @@ struct SeenRobot {
   std::uint8_t team = 0;
 };
 
+/// The camera's orientation error, one for all of a frame's measurements and
+/// slowly changing (first-order Gauss-Markov), as the sim's walking camera
+/// errs (sim/scenario.hpp ErrorModel). Zero sigmas: none.
+struct CameraSway {
+  double yaw_sigma_rad = 0.0;
+  double tilt_sigma_rad = 0.0;
+  double correlation_s = 0.3;
+  double height_mm = 460.0;
+};
+
 class SyntheticWorld {
  public:
   explicit SyntheticWorld(unsigned seed, const LocalizationParams& params = {})
@@ -44,14 +54,25 @@ class SyntheticWorld {
 
   double gauss(double sigma) { return std::normal_distribution<double>(0.0, sigma)(rng_); }
 
+  /// The camera error drifts on by dt (call once a frame).
+  void sway(double dt) {
+    if (camera.yaw_sigma_rad == 0.0 && camera.tilt_sigma_rad == 0.0) return;  // and draws nothing
+    const double keep = std::exp(-dt / camera.correlation_s);
+    const double fresh = std::sqrt(1.0 - keep * keep);
+    yaw_error_ = keep * yaw_error_ + fresh * gauss(camera.yaw_sigma_rad);
+    tilt_error_ = keep * tilt_error_ + fresh * gauss(camera.tilt_sigma_rad);
+  }
+
   /// Range and bearing of a robot-frame point with noise drawn from `noise`,
   /// and that noise's variances.
   RangeBearing measure(const core::Point2<core::RobotFrame>& p, const Noise& noise) {
     const double r = p.norm();
     const double sr = noise.range_base_mm + noise.range_per_mm2 * r * r;
+    // A camera tilted down by t sees a ground point nearer: by t (r^2 + h^2) / h.
+    const double tilt_shift = tilt_error_ * (r * r + camera.height_mm * camera.height_mm) / camera.height_mm;
     RangeBearing m;
-    m.range_mm = static_cast<float>(r + gauss(sr));
-    m.bearing_rad = static_cast<float>(p.angle() + gauss(noise.bearing_rad));
+    m.range_mm = static_cast<float>(r - tilt_shift + gauss(sr));
+    m.bearing_rad = static_cast<float>(p.angle() + yaw_error_ + gauss(noise.bearing_rad));
     m.var_range = static_cast<float>(sr * sr);
     m.var_bearing = static_cast<float>(noise.bearing_rad * noise.bearing_rad);
     return m;
@@ -139,8 +160,11 @@ class SyntheticWorld {
   Noise landmark_noise{40.0, 8e-6, 0.025};
   Noise robot_noise{60.0, 1e-5, 0.03};
   Noise ball_noise{30.0, 8e-6, 0.02};
+  CameraSway camera;
 
  private:
+  double yaw_error_ = 0.0;
+  double tilt_error_ = 0.0;
   core::FieldModel field_;
   LocalizationParams params_;
   std::mt19937 rng_;

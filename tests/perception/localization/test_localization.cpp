@@ -55,6 +55,7 @@ struct Walk {
     stamp += kFrame;
     ++frame;
     localizer.predict(stamp, world.odometry(motion, core::to_seconds(kFrame)));
+    world.sway(core::to_seconds(kFrame));
     return frame % keyframe_every == 0;
   }
 
@@ -112,6 +113,7 @@ TEST(LocalizationParams, LoadsTheShippedConfig) {
   EXPECT_EQ(p.association.max_hypotheses, 8u);
   EXPECT_GT(p.association.gate, 0.0);
   EXPECT_EQ(p.initial_poses.kickoff.size(), 5u);
+  EXPECT_EQ(p.association.camera_error.correlation_s, 0.3);
 }
 
 TEST(LocalizationParams, BadValuesNameFileLineAndKey) {
@@ -122,6 +124,17 @@ TEST(LocalizationParams, BadValuesNameFileLineAndKey) {
     EXPECT_NE(std::string(e.what()).find("loc.yaml:2: association.gate"), std::string::npos) << e.what();
   }
   EXPECT_THROW(LocalizationParams::from_config(core::ConfigNode::parse("tracks:\n  max_track: 3\n", "loc.yaml")),
+               core::ConfigError);
+  try {
+    LocalizationParams::from_config(
+        core::ConfigNode::parse("association:\n  camera_error:\n    correlation_s: -0.3\n", "loc.yaml"));
+    FAIL() << "accepted a negative correlation time";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("loc.yaml:3: association.camera_error.correlation_s"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(LocalizationParams::from_config(
+                   core::ConfigNode::parse("association:\n  camera_error:\n    max_scale: 0.5\n", "loc.yaml")),
                core::ConfigError);
   // The per-step sigmas of before are gone: an old config says so, it is not read with other units.
   EXPECT_THROW(LocalizationParams::from_config(
@@ -213,6 +226,57 @@ TEST(Localizer, NeesWithinChiSquareBoundsOnASyntheticRun) {
   EXPECT_EQ(stats.keyframes, steps);
   EXPECT_GT(stats.measurements, 3 * steps);
   EXPECT_NEAR(stats.nis_per_dof_mean, 1.0, 0.5);
+}
+
+// The camera's orientation error is shared by a frame's measurements and
+// changes slowly (0.3 s, as the sim's and a walking NAO's): frames close in
+// time carry nearly the same error. Taken as independent, 30 frames a second
+// make the filter sure of what one error put there.
+TEST(Localizer, ACameraErrorCorrelatedInTimeDoesNotMakeTheFilterOverconfident) {
+  const core::RobotPose start(-2500.0, -1000.0, 0.2);
+  struct Consistency {
+    double mean = 0;
+    double above_bound = 0;  // share of frames with NEES above the two-sided 99 % bound
+    double position_rmse = 0;
+  };
+  const auto run_with = [&](double correlation_s) {
+    LocalizationParams p;
+    p.association.camera_error.correlation_s = correlation_s;
+    Walk run(11, start, p);
+    run.world.camera = {.yaw_sigma_rad = p.association.camera_error.yaw_sigma_rad,
+                        .tilt_sigma_rad = p.association.camera_error.tilt_sigma_rad};
+    run.localizer.reset({{start, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
+    constexpr double kHigh = 12.838;  // chi-square, 3 dof, two-sided 99 %
+    Consistency c;
+    double squared = 0;
+    std::size_t frames = 0;
+    for (std::size_t i = 0; i < 1800; ++i) {  // 60 s, every frame a keyframe
+      run.step(walk_motion(i), 1);
+      if (i < 90) continue;
+      const auto& ekf = run.localizer.best().ekf;
+      const double e = testing::nees(run.truth, ekf.robot_pose(0), ekf.robot_covariance(0));
+      c.mean += e;
+      c.above_bound += e > kHigh ? 1.0 : 0.0;
+      squared += std::pow(run.position_error(), 2);
+      ++frames;
+    }
+    c.mean /= static_cast<double>(frames);
+    c.above_bound /= static_cast<double>(frames);
+    c.position_rmse = std::sqrt(squared / static_cast<double>(frames));
+    return c;
+  };
+  const Consistency independent = run_with(0.0);
+  const Consistency correlated = run_with(0.3);
+  std::printf("[ nees     ] independent: mean %.2f, above %.1f %%, %.1f mm; correlated: mean %.2f, above %.1f %%, %.1f mm\n",
+              independent.mean, 100 * independent.above_bound, independent.position_rmse, correlated.mean,
+              100 * correlated.above_bound, correlated.position_rmse);
+  // (Seeds 1-4 and 11: the mean falls by a third, the frames above the bound
+  // by half or more, the error stays. What is left above 3 is the error's
+  // share within a frame, which the filter does not model.)
+  EXPECT_LT(correlated.mean, 0.75 * independent.mean);
+  EXPECT_LT(correlated.above_bound, 0.5 * independent.above_bound);
+  EXPECT_LT(correlated.above_bound, 0.1);
+  EXPECT_LT(correlated.position_rmse, 1.05 * independent.position_rmse);
 }
 
 // A blind turn (facing a goal's net, nothing to see) predicted in many

@@ -152,6 +152,7 @@ class Localizer {
   struct KeyframeEvent {
     std::shared_ptr<const Detections> detections;
     ViewCone view;
+    double since_previous_s = 0.0;  // since the previous own keyframe (0: the first)
   };
   struct TeamEvent {
     std::shared_ptr<const net::TeamMeasurement> message;
@@ -235,8 +236,11 @@ class Localizer {
   void replay_from(const EventKey& key);
   void append(Event e);
 
-  std::vector<Observation> own_observations(const Detections& d) const;
-  std::vector<Observation> team_observations(const net::TeamMeasurement& m, int observer) const;
+  /// since_previous_s: since the observer's previous keyframe, for its camera's correlated error.
+  std::vector<Observation> own_observations(const Detections& d, double since_previous_s) const;
+  std::vector<Observation> team_observations(const net::TeamMeasurement& m, int observer,
+                                             double since_previous_s) const;
+  void add_correlated_camera_error(std::vector<Observation>& observations, double since_previous_s) const;
   Eigen::Matrix3d odometry_noise(const core::OdometryDelta& delta, double dt) const;
   /// What a new start's filters begin with: the best hypothesis's
   /// calibration, or the prior (nullopt: calibration off).
@@ -255,6 +259,7 @@ class Localizer {
   FilterStatistics stats_;
   std::array<MateBook, WorldModel::kMaxTeammates> mates_{};
   core::Nanoseconds now_ = 0;
+  std::optional<core::Nanoseconds> last_own_keyframe_;
   bool started_ = false;
   std::uint64_t next_order_ = 0;
   std::uint32_t next_track_id_ = 1;

@@ -72,6 +72,21 @@ struct PointNoise {
   double bearing_rad = 0.025;
 };
 
+/// The camera's orientation error (torso sway, joint play while walking) is
+/// one error shared by all of a frame's measurements and slowly changing, not
+/// white noise: measurements taken soon after the previous keyframe carry much
+/// of the same error. The filter inflates the camera's part of a
+/// measurement's noise by (1 + rho) / (1 - rho), rho = exp(-dt / correlation_s),
+/// dt the time since the previous own keyframe: a run of n frames 0 s apart
+/// then tells as much as one. correlation_s = 0: off.
+struct CameraErrorParams {
+  double correlation_s = 0.3;
+  double yaw_sigma_rad = 0.005;   ///< the camera part of a bearing
+  double tilt_sigma_rad = 0.002;  ///< of a range: tilt * (r^2 + h^2) / h
+  double height_mm = 460.0;
+  double max_scale = 30.0;
+};
+
 struct TeammateParams {
   /// Teammates move between their messages without us knowing how: a random
   /// walk of this strength until their odometry arrives.
@@ -152,6 +167,7 @@ struct AssociationParams {
   double min_range_mm = 150.0;
   double min_line_length_mm = 300.0;  ///< shorter lines give only their closest point
   PointNoise line_point_noise;
+  CameraErrorParams camera_error;
   /// A measurement is ambiguous (the hypothesis branches) when the second
   /// best association's likelihood is at least this share of the best's.
   double branch_likelihood_ratio = 0.25;
