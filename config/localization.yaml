@@ -63,12 +63,16 @@ association:                  # data association and multiple hypothesis trackin
     range_base_mm: 40
     range_per_mm2: 0.000008
     bearing_rad: 0.025
-  camera_error:               # the camera's orientation error (sway, joint play) is one error for a whole
-    correlation_s: 0.3        # frame and changes slowly: its part of the noise grows by (1 + rho) / (1 - rho),
-    yaw_sigma_rad: 0.005      # rho = exp(-dt / correlation_s), dt since the previous keyframe (0: off).
-    tilt_sigma_rad: 0.002     # Its part: yaw^2 of a bearing's variance, (tilt (r^2 + h^2) / h)^2 of a range's
-    height_mm: 460            # (h: the camera's height); the sim's walking camera errs by these
-    max_scale: 30
+  camera_error:               # the camera's orientation error (sway, joint play) is one error for a whole frame
+    correlation_s: 0.3        # and changes slowly (first-order Gauss-Markov, this time constant; 0: not modelled):
+                              # its part of a measurement's noise counts (1 + rho) / (1 - rho) times, rho =
+                              # exp(-dt / correlation_s), dt since the observer's previous keyframe (a teammate's:
+                              # its previous message). Landmarks, lines and robots; the ball tracker's are as they were.
+    yaw_sigma_rad: 0.005      # its part of a bearing's variance: yaw^2
+    tilt_sigma_rad: 0.002     # of a range's: (tilt (r^2 + h^2) / h)^2. Both as the sim's walking camera errs
+                              # (sim/scenario.hpp ErrorModel, kept equal by hand)
+    height_mm: 460            # h, as detection.yaml's noise model takes it (the upper camera stands at 460-510 mm)
+    max_scale: 30             # at most this many times (a burst of keyframes at 30 Hz: 18 times)
   branch_likelihood_ratio: 0.25
   max_branches_per_update: 2
   max_hypotheses: 8

@@ -263,7 +263,8 @@ void Localizer::update_keyframe(core::Nanoseconds stamp, const Detections& detec
   stamp = std::max(stamp, now_);
   append({{stamp, 1, next_order_++},
           KeyframeEvent{std::make_shared<const Detections>(detections), view,
-                        last_own_keyframe_ ? core::to_seconds(stamp - *last_own_keyframe_) : 0.0}});
+                        last_own_keyframe_ ? std::optional(core::to_seconds(stamp - *last_own_keyframe_))
+                                           : std::nullopt}});
   last_own_keyframe_ = stamp;
   if (detections.ball.valid) {
     const auto& ekf = best().ekf;
@@ -509,14 +510,16 @@ bool Localizer::stale_duplicate(const Hypothesis& h, const std::vector<MovingEst
 
 // --- measurement updates ----------------------------------------------------
 
-void Localizer::add_correlated_camera_error(std::vector<Observation>& observations, double since_previous_s) const {
+void Localizer::add_correlated_camera_error(std::vector<Observation>& observations,
+                                            std::optional<double> since_previous_s) const {
   // The noise model's camera part counts (1 + rho) / (1 - rho) times: that
   // many frames of an AR(1) error rho apart tell as much as one independent
-  // one. The first keyframe, or one long after the previous, is as it was.
+  // one. The first keyframe, or one long after the previous, is as it was;
+  // one at the same instant gets max_scale.
   const auto& c = params_.association.camera_error;
-  if (c.correlation_s <= 0.0 || since_previous_s <= 0.0) return;
-  const double rho = std::exp(-since_previous_s / c.correlation_s);
-  const double extra = std::min((1.0 + rho) / (1.0 - rho), c.max_scale) - 1.0;
+  if (c.correlation_s <= 0.0 || !since_previous_s) return;
+  const double rho = std::exp(-std::max(*since_previous_s, 0.0) / c.correlation_s);
+  const double extra = (rho < 1.0 ? std::min((1.0 + rho) / (1.0 - rho), c.max_scale) : c.max_scale) - 1.0;
   if (extra <= 0.0) return;
   for (Observation& o : observations) {
     for (int k = 0; k < o.point_count; ++k) {
@@ -530,7 +533,8 @@ void Localizer::add_correlated_camera_error(std::vector<Observation>& observatio
   }
 }
 
-std::vector<Localizer::Observation> Localizer::own_observations(const Detections& d, double since_previous_s) const {
+std::vector<Localizer::Observation> Localizer::own_observations(const Detections& d,
+                                                                std::optional<double> since_previous_s) const {
   const auto& ap = params_.association;
   std::vector<Observation> out;
   auto usable = [&](const PolarMeasurement& p) { return p.z[0] >= ap.min_range_mm; };
@@ -581,7 +585,7 @@ std::vector<Localizer::Observation> Localizer::own_observations(const Detections
 }
 
 std::vector<Localizer::Observation> Localizer::team_observations(const net::TeamMeasurement& m, int observer,
-                                                                 double since_previous_s) const {
+                                                                 std::optional<double> since_previous_s) const {
   std::vector<Observation> out;
   auto add = [&](Observation o) {
     o.observer = observer;
@@ -710,7 +714,10 @@ void Localizer::process_team(core::Nanoseconds stamp, const TeamEvent& e) {
     }
   }
   if (slot < 0) return;
-  run_update(stamp, team_observations(m, slot, e.since_previous_s), nullptr);
+  // A teammate's messages are its keyframes; 0 is its first (a repeated stamp was dropped).
+  run_update(stamp,
+             team_observations(m, slot, e.since_previous_s > 0.0 ? std::optional(e.since_previous_s) : std::nullopt),
+             nullptr);
   if (m.view_range_mm > 0) {
     const ViewCone view{m.view_bearing_rad, m.view_half_angle_rad, m.view_range_mm};
     for (auto& h : hypotheses_) {

@@ -33,7 +33,8 @@ struct SeenRobot {
 
 /// The camera's orientation error, one for all of a frame's measurements and
 /// slowly changing (first-order Gauss-Markov), as the sim's walking camera
-/// errs (sim/scenario.hpp ErrorModel). Zero sigmas: none.
+/// errs (sim/scenario.hpp ErrorModel). By default the filter's own model of
+/// it (LocalizationParams association.camera_error); zero sigmas: none.
 struct CameraSway {
   double yaw_sigma_rad = 0.0;
   double tilt_sigma_rad = 0.0;
@@ -47,6 +48,9 @@ class SyntheticWorld {
       : field_(core::FieldModel::from_dimensions({})), params_(params), rng_(seed) {
     line_noise_ = {params.association.line_point_noise.range_base_mm, params.association.line_point_noise.range_per_mm2,
                    params.association.line_point_noise.bearing_rad};
+    if (const auto& c = params.association.camera_error; c.correlation_s > 0.0) {
+      camera = {c.yaw_sigma_rad, c.tilt_sigma_rad, c.correlation_s, c.height_mm};
+    }
   }
 
   const core::FieldModel& field() const { return field_; }
@@ -54,25 +58,36 @@ class SyntheticWorld {
 
   double gauss(double sigma) { return std::normal_distribution<double>(0.0, sigma)(rng_); }
 
-  /// The camera error drifts on by dt (call once a frame).
-  void sway(double dt) {
-    if (camera.yaw_sigma_rad == 0.0 && camera.tilt_sigma_rad == 0.0) return;  // and draws nothing
+  /// The camera error drifts on by dt (call once a frame). Standing, the
+  /// sway settles: it decays without new draws, as in the sim.
+  void sway(double dt, bool walking) {
+    if (camera.yaw_sigma_rad == 0.0 && camera.tilt_sigma_rad == 0.0) return;
     const double keep = std::exp(-dt / camera.correlation_s);
+    yaw_error_ *= keep;
+    tilt_error_ *= keep;
+    if (!walking) return;  // and draws nothing
     const double fresh = std::sqrt(1.0 - keep * keep);
-    yaw_error_ = keep * yaw_error_ + fresh * gauss(camera.yaw_sigma_rad);
-    tilt_error_ = keep * tilt_error_ + fresh * gauss(camera.tilt_sigma_rad);
+    yaw_error_ += fresh * gauss(camera.yaw_sigma_rad);
+    tilt_error_ += fresh * gauss(camera.tilt_sigma_rad);
   }
 
   /// Range and bearing of a robot-frame point with noise drawn from `noise`,
-  /// and that noise's variances.
+  /// and that noise's variances. Of those variances the camera's part is
+  /// the sway's, shared by the frame and drifting (sway()); the rest is
+  /// drawn afresh.
   RangeBearing measure(const core::Point2<core::RobotFrame>& p, const Noise& noise) {
     const double r = p.norm();
     const double sr = noise.range_base_mm + noise.range_per_mm2 * r * r;
-    // A camera tilted down by t sees a ground point nearer: by t (r^2 + h^2) / h.
-    const double tilt_shift = tilt_error_ * (r * r + camera.height_mm * camera.height_mm) / camera.height_mm;
+    // A tilt t off what the joints say moves a ground point at range r by
+    // t (r^2 + h^2) / h along the ray.
+    const double tilt_per_rad = (r * r + camera.height_mm * camera.height_mm) / camera.height_mm;
+    const double camera_range_sigma = camera.tilt_sigma_rad * tilt_per_rad;
+    const double white_range = std::sqrt(std::max(sr * sr - camera_range_sigma * camera_range_sigma, 0.0));
+    const double white_bearing = std::sqrt(std::max(
+        noise.bearing_rad * noise.bearing_rad - camera.yaw_sigma_rad * camera.yaw_sigma_rad, 0.0));
     RangeBearing m;
-    m.range_mm = static_cast<float>(r - tilt_shift + gauss(sr));
-    m.bearing_rad = static_cast<float>(p.angle() + yaw_error_ + gauss(noise.bearing_rad));
+    m.range_mm = static_cast<float>(r + tilt_error_ * tilt_per_rad + gauss(white_range));
+    m.bearing_rad = static_cast<float>(p.angle() + yaw_error_ + gauss(white_bearing));
     m.var_range = static_cast<float>(sr * sr);
     m.var_bearing = static_cast<float>(noise.bearing_rad * noise.bearing_rad);
     return m;

@@ -55,7 +55,7 @@ struct Walk {
     stamp += kFrame;
     ++frame;
     localizer.predict(stamp, world.odometry(motion, core::to_seconds(kFrame)));
-    world.sway(core::to_seconds(kFrame));
+    world.sway(core::to_seconds(kFrame), motion.x() != 0.0 || motion.y() != 0.0 || motion.theta() != 0.0);
     return frame % keyframe_every == 0;
   }
 
@@ -231,52 +231,66 @@ TEST(Localizer, NeesWithinChiSquareBoundsOnASyntheticRun) {
 // The camera's orientation error is shared by a frame's measurements and
 // changes slowly (0.3 s, as the sim's and a walking NAO's): frames close in
 // time carry nearly the same error. Taken as independent, 30 frames a second
-// make the filter sure of what one error put there.
-TEST(Localizer, ACameraErrorCorrelatedInTimeDoesNotMakeTheFilterOverconfident) {
+// make the filter sure of what one error put there. (The synthetic world's
+// camera errs as the filter's model says, association.camera_error.)
+struct Consistency {
+  double nees_mean = 0;
+  double above_bound = 0;  // share of frames with NEES above the two-sided 99 % bound
+  double position_rmse = 0;
+};
+
+Consistency consistency_with_camera_sway(double correlation_s, std::size_t keyframe_every, unsigned seed) {
   const core::RobotPose start(-2500.0, -1000.0, 0.2);
-  struct Consistency {
-    double mean = 0;
-    double above_bound = 0;  // share of frames with NEES above the two-sided 99 % bound
-    double position_rmse = 0;
-  };
-  const auto run_with = [&](double correlation_s) {
-    LocalizationParams p;
-    p.association.camera_error.correlation_s = correlation_s;
-    Walk run(11, start, p);
-    run.world.camera = {.yaw_sigma_rad = p.association.camera_error.yaw_sigma_rad,
-                        .tilt_sigma_rad = p.association.camera_error.tilt_sigma_rad};
-    run.localizer.reset({{start, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
-    constexpr double kHigh = 12.838;  // chi-square, 3 dof, two-sided 99 %
-    Consistency c;
-    double squared = 0;
-    std::size_t frames = 0;
-    for (std::size_t i = 0; i < 1800; ++i) {  // 60 s, every frame a keyframe
-      run.step(walk_motion(i), 1);
-      if (i < 90) continue;
-      const auto& ekf = run.localizer.best().ekf;
-      const double e = testing::nees(run.truth, ekf.robot_pose(0), ekf.robot_covariance(0));
-      c.mean += e;
-      c.above_bound += e > kHigh ? 1.0 : 0.0;
-      squared += std::pow(run.position_error(), 2);
-      ++frames;
-    }
-    c.mean /= static_cast<double>(frames);
-    c.above_bound /= static_cast<double>(frames);
-    c.position_rmse = std::sqrt(squared / static_cast<double>(frames));
-    return c;
-  };
-  const Consistency independent = run_with(0.0);
-  const Consistency correlated = run_with(0.3);
-  std::printf("[ nees     ] independent: mean %.2f, above %.1f %%, %.1f mm; correlated: mean %.2f, above %.1f %%, %.1f mm\n",
-              independent.mean, 100 * independent.above_bound, independent.position_rmse, correlated.mean,
-              100 * correlated.above_bound, correlated.position_rmse);
-  // (Seeds 1-4 and 11: the mean falls by a third, the frames above the bound
-  // by half or more, the error stays. What is left above 3 is the error's
-  // share within a frame, which the filter does not model.)
-  EXPECT_LT(correlated.mean, 0.75 * independent.mean);
-  EXPECT_LT(correlated.above_bound, 0.5 * independent.above_bound);
-  EXPECT_LT(correlated.above_bound, 0.1);
-  EXPECT_LT(correlated.position_rmse, 1.05 * independent.position_rmse);
+  LocalizationParams p;
+  Walk run(seed, start, p);  // the world's sway: the filter's default model
+  p.association.camera_error.correlation_s = correlation_s;
+  run.localizer = Localizer(p, run.world.field(), 1, kOwnJersey);
+  run.localizer.reset({{start, pose_covariance(30.0, 30.0, 0.02)}}, run.stamp);
+  constexpr double kHigh = 12.838;  // chi-square, 3 dof, two-sided 99 %
+  Consistency c;
+  double squared = 0;
+  std::size_t frames = 0;
+  for (std::size_t i = 0; i < 1800; ++i) {  // 60 s
+    run.step(walk_motion(i), keyframe_every);
+    if (i < 90) continue;
+    const auto& ekf = run.localizer.best().ekf;
+    const double e = testing::nees(run.truth, ekf.robot_pose(0), ekf.robot_covariance(0));
+    c.nees_mean += e;
+    c.above_bound += e > kHigh ? 1.0 : 0.0;
+    squared += std::pow(run.position_error(), 2);
+    ++frames;
+  }
+  c.nees_mean /= static_cast<double>(frames);
+  c.above_bound /= static_cast<double>(frames);
+  c.position_rmse = std::sqrt(squared / static_cast<double>(frames));
+  return c;
+}
+
+TEST(Localizer, ACameraErrorCorrelatedInTimeDoesNotMakeTheFilterOverconfident) {
+  for (unsigned seed : {1u, 2u, 3u, 4u}) {
+    SCOPED_TRACE(seed);
+    // Every frame a keyframe: taken as independent, NEES means of 5-9 and
+    // 5-22 % of the frames above the bound; modelled, the mean falls by a
+    // third or more and the share above the bound by 2.8x or more, and the
+    // error does not grow. (What keeps the mean above 3 is the error shared
+    // within a frame, which the filter does not model.)
+    const Consistency independent = consistency_with_camera_sway(0.0, 1, seed);
+    const Consistency correlated = consistency_with_camera_sway(0.3, 1, seed);
+    std::printf("[ nees     ] seed %u, every frame: independent mean %.2f, above %.1f %%, %.1f mm; correlated %.2f, "
+                "%.1f %%, %.1f mm\n",
+                seed, independent.nees_mean, 100 * independent.above_bound, independent.position_rmse,
+                correlated.nees_mean, 100 * correlated.above_bound, correlated.position_rmse);
+    EXPECT_LT(correlated.nees_mean, 0.75 * independent.nees_mean);
+    EXPECT_GT(correlated.nees_mean, 2.0);  // and not far the other way either
+    EXPECT_LT(correlated.above_bound, 0.5 * independent.above_bound);
+    EXPECT_LT(correlated.above_bound, 0.07);
+    EXPECT_LT(correlated.position_rmse, 1.05 * independent.position_rmse);
+    // A keyframe every 0.5 s: the error has mostly changed by the next one,
+    // and the filter is nearly as it was.
+    const Consistency sparse_independent = consistency_with_camera_sway(0.0, 15, seed);
+    const Consistency sparse_correlated = consistency_with_camera_sway(0.3, 15, seed);
+    EXPECT_NEAR(sparse_correlated.nees_mean / sparse_independent.nees_mean, 1.0, 0.1);
+  }
 }
 
 // A blind turn (facing a goal's net, nothing to see) predicted in many

@@ -400,7 +400,8 @@ void uneven_section(std::ostream& md, const std::vector<ReportRun>& runs) {
      << " % come right after another (frames whose camera error, while walking, is nearly the same), and its "
         "own-pose NEES mean is "
      << per_robot("tau0.6", nees_of, 1, 2) << " against " << per_robot(*fixed, nees_of, 1, 2) << " for " << *fixed;
-  md << (all_robots("tau0.6", *fixed, nees_of) ? ": the filter is more overconfident with them." : ".");
+  md << (all_robots("tau0.6", *fixed, nees_of) ? ", higher for every robot: the filter is surer of itself with them."
+                                                : ".");
   if (const auto gap_fixed = table.count("tau0.6gap") ? nearest_fixed_rate(table, robots, "tau0.6gap") : std::nullopt) {
     md << " At least 6 frames apart (tau0.6gap): " << per_robot("tau0.6gap", burst_of, 100, 0)
        << " % right after another, NEES " << per_robot("tau0.6gap", nees_of, 1, 2) << ", ATE "

@@ -152,7 +152,7 @@ class Localizer {
   struct KeyframeEvent {
     std::shared_ptr<const Detections> detections;
     ViewCone view;
-    double since_previous_s = 0.0;  // since the previous own keyframe (0: the first)
+    std::optional<double> since_previous_s;  // since the previous own keyframe (none: the first)
   };
   struct TeamEvent {
     std::shared_ptr<const net::TeamMeasurement> message;
@@ -236,11 +236,13 @@ class Localizer {
   void replay_from(const EventKey& key);
   void append(Event e);
 
-  /// since_previous_s: since the observer's previous keyframe, for its camera's correlated error.
-  std::vector<Observation> own_observations(const Detections& d, double since_previous_s) const;
+  /// since_previous_s: since the observer's previous keyframe (none: the
+  /// first), for its camera's error correlated in time.
+  std::vector<Observation> own_observations(const Detections& d, std::optional<double> since_previous_s) const;
   std::vector<Observation> team_observations(const net::TeamMeasurement& m, int observer,
-                                             double since_previous_s) const;
-  void add_correlated_camera_error(std::vector<Observation>& observations, double since_previous_s) const;
+                                             std::optional<double> since_previous_s) const;
+  void add_correlated_camera_error(std::vector<Observation>& observations,
+                                   std::optional<double> since_previous_s) const;
   Eigen::Matrix3d odometry_noise(const core::OdometryDelta& delta, double dt) const;
   /// What a new start's filters begin with: the best hypothesis's
   /// calibration, or the prior (nullopt: calibration off).

@@ -74,11 +74,13 @@ struct PointNoise {
 
 /// The camera's orientation error (torso sway, joint play while walking) is
 /// one error shared by all of a frame's measurements and slowly changing, not
-/// white noise: measurements taken soon after the previous keyframe carry much
-/// of the same error. The filter inflates the camera's part of a
-/// measurement's noise by (1 + rho) / (1 - rho), rho = exp(-dt / correlation_s),
-/// dt the time since the previous own keyframe: a run of n frames 0 s apart
-/// then tells as much as one. correlation_s = 0: off.
+/// white noise: measurements taken soon after the observer's previous keyframe
+/// carry much of the same error. The filter counts the camera's part of a
+/// landmark's, line's or robot's noise (1 + rho) / (1 - rho) times (at most
+/// max_scale), rho = exp(-dt / correlation_s), dt since the observer's
+/// previous keyframe or message: so many frames of an AR(1) error tell as
+/// much as one independent one. The error shared within one frame is not
+/// modelled. correlation_s = 0: off.
 struct CameraErrorParams {
   double correlation_s = 0.3;
   double yaw_sigma_rad = 0.005;   ///< the camera part of a bearing
