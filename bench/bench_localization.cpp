@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <tuple>
 #include <vector>
 
 namespace {
@@ -58,9 +59,10 @@ struct Setup {
     return m;
   }
 
-  Setup(int tracks, int hypotheses) {
+  Setup(int tracks, int hypotheses, bool camera_correlation) {
     // Keep exactly H hypotheses: nothing pruned or merged, no branching
     // beyond the bound.
+    if (!camera_correlation) params.association.camera_error.correlation_s = 0.0;
     params.association.max_hypotheses = static_cast<std::size_t>(hypotheses);
     params.association.prune_log_weight = -1e12;
     params.association.merge_distance_mm = -1.0;
@@ -89,10 +91,12 @@ struct Setup {
   }
 };
 
-Setup& setup(int tracks, int hypotheses) {
-  static std::map<std::pair<int, int>, std::unique_ptr<Setup>> cache;
-  auto& s = cache[{tracks, hypotheses}];
-  if (!s) s = std::make_unique<Setup>(tracks, hypotheses);
+/// camera_correlation false: the camera's error taken as white (the
+/// baseline of association.camera_error).
+Setup& setup(int tracks, int hypotheses, bool camera_correlation = true) {
+  static std::map<std::tuple<int, int, bool>, std::unique_ptr<Setup>> cache;
+  auto& s = cache[{tracks, hypotheses, camera_correlation}];
+  if (!s) s = std::make_unique<Setup>(tracks, hypotheses, camera_correlation);
   return *s;
 }
 
@@ -130,7 +134,7 @@ void BM_Predict(benchmark::State& state) {
 // --- per keyframe -----------------------------------------------------------
 
 void BM_KeyframeUpdate(benchmark::State& state) {
-  Setup& s = setup(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  Setup& s = setup(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), state.range(2) != 0);
   std::optional<Localizer> l;
   for (auto _ : state) {
     state.PauseTiming();
@@ -245,8 +249,10 @@ void BM_PosesFromOneFrame(benchmark::State& state) {
 
 BENCHMARK(BM_PosesFromOneFrame)->ArgName("local")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Predict)->ArgNames({"tracks", "hyps"})->Args({5, 1})->Args({5, 8})->Args({0, 8})->Args({10, 8})->Args({5, 2})->Args({5, 4})->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_KeyframeUpdate)->ArgNames({"tracks", "hyps"})
-    ->Args({5, 1})->Args({5, 2})->Args({5, 4})->Args({5, 8})->Args({0, 8})->Args({10, 8})->Args({0, 1})->Args({10, 1})
+// camera 0: the camera's error taken as white, beside the same set-up with it correlated in time.
+BENCHMARK(BM_KeyframeUpdate)->ArgNames({"tracks", "hyps", "camera"})
+    ->Args({5, 1, 1})->Args({5, 2, 1})->Args({5, 4, 1})->Args({5, 8, 1})->Args({0, 8, 1})->Args({10, 8, 1})
+    ->Args({0, 1, 1})->Args({10, 1, 1})->Args({5, 1, 0})->Args({5, 8, 0})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TeammateMessage)->ArgNames({"hyps", "late"})->Args({1, 0})->Args({8, 0})->Args({1, 1})->Args({8, 1})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KeyframeAndTeamMessages)->ArgName("hyps")->Arg(1)->Arg(8)->Unit(benchmark::kMicrosecond);
