@@ -67,8 +67,8 @@ class SyntheticWorld {
     tilt_error_ *= keep;
     if (!walking) return;  // and draws nothing
     const double fresh = std::sqrt(1.0 - keep * keep);
-    yaw_error_ += fresh * gauss(camera.yaw_sigma_rad);
-    tilt_error_ += fresh * gauss(camera.tilt_sigma_rad);
+    if (camera.yaw_sigma_rad > 0.0) yaw_error_ += fresh * gauss(camera.yaw_sigma_rad);
+    if (camera.tilt_sigma_rad > 0.0) tilt_error_ += fresh * gauss(camera.tilt_sigma_rad);
   }
 
   /// Range and bearing of a robot-frame point with noise drawn from `noise`,
