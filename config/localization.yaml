@@ -70,7 +70,7 @@ association:                  # data association and multiple hypothesis trackin
                               # its previous message). Landmarks, lines and robots; the ball tracker's are as they were.
     yaw_sigma_rad: 0.005      # its part of a bearing's variance: yaw^2
     tilt_sigma_rad: 0.002     # of a range's: (tilt (r^2 + h^2) / h)^2. Both as the sim's walking camera errs
-                              # (sim/scenario.hpp ErrorModel, kept equal by hand)
+                              # (sim/scenario.hpp ErrorModel; test_sim_world holds them equal)
     height_mm: 460            # h, as detection.yaml's noise model takes it (the upper camera stands at 460-510 mm)
     max_scale: 30             # at most this many times (a burst of keyframes at 30 Hz: 18 times)
   branch_likelihood_ratio: 0.25

@@ -6,5 +6,5 @@ slat_test(test_sim_render
 
 slat_test(test_sim_world
   SOURCES test_world.cpp
-  DEPS slat::sim
+  DEPS slat::sim slat::perception_localization
   LABELS unit)

@@ -11,6 +11,7 @@
 #include "slat/behavior/script.hpp"
 #include "slat/core/angle.hpp"
 #include "slat/motion/walk.hpp"
+#include "slat/perception/localization/params.hpp"
 #include "slat/sim/run_output.hpp"
 #include "slat/sim/scenario.hpp"
 #include "slat/sim/world.hpp"
@@ -139,6 +140,18 @@ TEST(ErrorModel, OdometryAloneDriftsAwayFromTheTruth) {
   core::OdometryDelta exact;
   for (int i = 0; i < 3000; ++i) exact = exact * sim::World::true_motion(walk, 0.01, none, rng);
   EXPECT_NEAR(core::distance(exact.position(), commanded.position()), 0.0, 1e-6);
+}
+
+// The filter's consistency on the sim rests on its model of the camera's
+// error being the sim's (config/localization.yaml association.camera_error):
+// change one, change the other.
+TEST(ErrorModel, TheCamerasErrorIsTheOneTheShippedFilterModels) {
+  const auto filter = perception::localization::LocalizationParams::load(std::string(SLAT_SOURCE_DIR) + "/config");
+  const sim::ErrorModel sim;
+  const auto& c = filter.association.camera_error;
+  EXPECT_DOUBLE_EQ(c.correlation_s, sim.camera_error_correlation_s);
+  EXPECT_DOUBLE_EQ(c.yaw_sigma_rad, sim.camera_yaw_sigma_rad);
+  EXPECT_DOUBLE_EQ(c.tilt_sigma_rad, sim.camera_tilt_sigma_rad);
 }
 
 TEST(ErrorModel, TheCamerasErrorIsASlowAngleOfItsSigma) {
