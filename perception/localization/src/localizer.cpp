@@ -524,9 +524,7 @@ void Localizer::add_correlated_camera_error(std::vector<Observation>& observatio
   for (Observation& o : observations) {
     for (int k = 0; k < o.point_count; ++k) {
       auto& p = o.points[static_cast<std::size_t>(k)];
-      const double r = p.z[0];
-      // A tilt t moves a ground point at range r by t (r^2 + h^2) / h.
-      const double range_sigma = c.tilt_sigma_rad * (r * r + c.height_mm * c.height_mm) / c.height_mm;
+      const double range_sigma = c.range_shift_mm(c.tilt_sigma_rad, p.z[0]);
       p.R(0, 0) += extra * range_sigma * range_sigma;
       p.R(1, 1) += extra * c.yaw_sigma_rad * c.yaw_sigma_rad;
     }

@@ -31,26 +31,15 @@ struct SeenRobot {
   std::uint8_t team = 0;
 };
 
-/// The camera's orientation error, one for all of a frame's measurements and
-/// slowly changing (first-order Gauss-Markov), as the sim's walking camera
-/// errs (sim/scenario.hpp ErrorModel). By default the filter's own model of
-/// it (LocalizationParams association.camera_error); zero sigmas: none.
-struct CameraSway {
-  double yaw_sigma_rad = 0.0;
-  double tilt_sigma_rad = 0.0;
-  double correlation_s = 0.3;
-  double height_mm = 460.0;
-};
-
 class SyntheticWorld {
  public:
   explicit SyntheticWorld(unsigned seed, const LocalizationParams& params = {})
       : field_(core::FieldModel::from_dimensions({})), params_(params), rng_(seed) {
     line_noise_ = {params.association.line_point_noise.range_base_mm, params.association.line_point_noise.range_per_mm2,
                    params.association.line_point_noise.bearing_rad};
-    if (const auto& c = params.association.camera_error; c.correlation_s > 0.0) {
-      camera = {c.yaw_sigma_rad, c.tilt_sigma_rad, c.correlation_s, c.height_mm};
-    }
+    // The camera errs as the filter's model says (none when it models none).
+    camera = params.association.camera_error;
+    if (camera.correlation_s <= 0.0) camera.yaw_sigma_rad = camera.tilt_sigma_rad = 0.0;
   }
 
   const core::FieldModel& field() const { return field_; }
@@ -78,15 +67,12 @@ class SyntheticWorld {
   RangeBearing measure(const core::Point2<core::RobotFrame>& p, const Noise& noise) {
     const double r = p.norm();
     const double sr = noise.range_base_mm + noise.range_per_mm2 * r * r;
-    // A tilt t off what the joints say moves a ground point at range r by
-    // t (r^2 + h^2) / h along the ray.
-    const double tilt_per_rad = (r * r + camera.height_mm * camera.height_mm) / camera.height_mm;
-    const double camera_range_sigma = camera.tilt_sigma_rad * tilt_per_rad;
+    const double camera_range_sigma = camera.range_shift_mm(camera.tilt_sigma_rad, r);
     const double white_range = std::sqrt(std::max(sr * sr - camera_range_sigma * camera_range_sigma, 0.0));
     const double white_bearing = std::sqrt(std::max(
         noise.bearing_rad * noise.bearing_rad - camera.yaw_sigma_rad * camera.yaw_sigma_rad, 0.0));
     RangeBearing m;
-    m.range_mm = static_cast<float>(r + tilt_error_ * tilt_per_rad + gauss(white_range));
+    m.range_mm = static_cast<float>(r + camera.range_shift_mm(tilt_error_, r) + gauss(white_range));
     m.bearing_rad = static_cast<float>(p.angle() + yaw_error_ + gauss(white_bearing));
     m.var_range = static_cast<float>(sr * sr);
     m.var_bearing = static_cast<float>(noise.bearing_rad * noise.bearing_rad);
@@ -175,7 +161,10 @@ class SyntheticWorld {
   Noise landmark_noise{40.0, 8e-6, 0.025};
   Noise robot_noise{60.0, 1e-5, 0.03};
   Noise ball_noise{30.0, 8e-6, 0.02};
-  CameraSway camera;
+  /// The camera's orientation error: one for all of a frame's measurements,
+  /// slowly changing (first-order Gauss-Markov), as the sim's walking camera
+  /// errs. Zero sigmas: none.
+  CameraErrorParams camera;
 
  private:
   double yaw_error_ = 0.0;

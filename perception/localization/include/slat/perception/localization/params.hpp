@@ -87,6 +87,12 @@ struct CameraErrorParams {
   double tilt_sigma_rad = 0.002;  ///< of a range: tilt * (r^2 + h^2) / h
   double height_mm = 460.0;
   double max_scale = 30.0;
+
+  /// How far a tilt of the camera moves a ground point at range r along the
+  /// ray: tilt (r^2 + h^2) / h.
+  double range_shift_mm(double tilt_rad, double range_mm) const {
+    return tilt_rad * (range_mm * range_mm + height_mm * height_mm) / height_mm;
+  }
 };
 
 struct TeammateParams {
