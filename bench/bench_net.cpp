@@ -129,11 +129,8 @@ class Spawned {
 
 std::string program_dir() { return std::filesystem::read_symlink("/proc/self/exe").parent_path().string(); }
 
-shm::BoardLayout perception_layout() {
-  shm::BoardLayout layout("perception");
-  layout.latest<net::TeamMeasurement>(std::string(net::kOutgoingEntry));
-  return runtime::with_runtime_entries(std::move(layout));
-}
+/// The perception board as slat-net reads it: the bench stands in for slat-perception.
+using PerceptionStandIn = runtime::ProcessBoard<"perception", net::OutgoingEntry>;
 
 void BM_EndToEnd(benchmark::State& state, bool spl, bool netns) {
   const std::string ns = "bnet" + std::to_string(getpid()) + (spl ? "s" : "d") + (netns ? "n" : "");
@@ -154,11 +151,10 @@ void BM_EndToEnd(benchmark::State& state, bool spl, bool netns) {
   constexpr int kTeam = 9;
   const int port = 20000 + static_cast<int>(getpid() % 20000);
   const int domain = 100 + static_cast<int>(getpid() % 100);
-  std::vector<std::unique_ptr<shm::BoardWriter>> perception;
+  std::vector<std::unique_ptr<shm::Writer<PerceptionStandIn>>> perception;
   std::vector<std::unique_ptr<Spawned>> nets;
   for (int player = 1; player <= 2; ++player) {
-    perception.push_back(std::make_unique<shm::BoardWriter>(shm::BoardName{ns, kTeam, player, "perception"},
-                                                            perception_layout()));
+    perception.push_back(std::make_unique<shm::Writer<PerceptionStandIn>>(shm::BoardName{ns, kTeam, player, "perception"}));
     std::vector<std::string> argv = lab ? lab->exec_prefix(player) : std::vector<std::string>{};
     const std::vector<std::string> command{program_dir() + "/slat-net", "--ns", ns, "--team", std::to_string(kTeam),
                                   "--player", std::to_string(player), "--config-dir",
@@ -173,19 +169,19 @@ void BM_EndToEnd(benchmark::State& state, bool spl, bool netns) {
     }
     nets.push_back(std::make_unique<Spawned>(argv));
   }
-  auto outgoing = perception[0]->latest<net::TeamMeasurement>(std::string(net::kOutgoingEntry));
-  auto board = shm::BoardReader::wait_open(shm::BoardName{ns, kTeam, 2, "team"}, net::board_layout(),
-                                           10 * core::kNanosPerSecond);
+  auto& outgoing = perception[0]->entry<"outgoing">();
+  shm::Reader<net::TeamBoard> board(shm::BoardName{ns, kTeam, 2, "team"});
+  const bool board_up = board.wait_open(10 * core::kNanosPerSecond);
   auto remove_boards = [&] {
     nets.clear();
     for (const auto& b : shm::list_boards(ns)) shm::remove_board(b);
   };
-  if (!board || !nets[0]->ok() || !nets[1]->ok()) {
+  if (!board_up || !nets[0]->ok() || !nets[1]->ok()) {
     remove_boards();
     state.SkipWithError("slat-net did not start");
     return;
   }
-  auto teammates = board->latest<net::TeamStatus>("teammates");
+  const auto& teammates = board.entry<"teammates">();
   net::TeamStatus status;
   auto arrived = [&](double marker) {
     return teammates.read(status) && status.of(1).active && status.of(1).message.pose_x_mm == marker;
@@ -197,7 +193,7 @@ void BM_EndToEnd(benchmark::State& state, bool spl, bool netns) {
     auto m = message(4, 2, 0);
     m.pose_x_mm = ++marker;
     outgoing.write(m);
-    perception[0]->heartbeat();
+    perception[0]->board().heartbeat();
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   if (!arrived(marker)) {

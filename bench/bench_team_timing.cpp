@@ -40,13 +40,7 @@ class PeriodLog {
   explicit PeriodLog(shm::BoardName board) : board_(std::move(board)) {}
 
   void poll() {
-    if (!reader_) {
-      reader_ = shm::BoardReader::try_open(board_, motion::board_layout());
-      if (!reader_) return;
-      history_ = reader_->latest<motion::MotionHistory>("history");
-      state_ = reader_->latest<motion::MotionState>("state");
-    }
-    const auto h = history_.read();
+    const auto h = board_.read<"history">();
     if (!h) return;
     for (std::uint32_t i = h->value.count; i-- > 0;) {  // oldest first
       const auto stamp = h->value.back(i).stamp_ns;
@@ -55,19 +49,15 @@ class PeriodLog {
       last_ = stamp;
     }
   }
-  std::optional<motion::MotionState> state() const {
-    if (!reader_) return std::nullopt;
-    const auto s = state_.read();
+  std::optional<motion::MotionState> state() {
+    const auto s = board_.read<"state">();
     if (!s) return std::nullopt;
     return s->value;
   }
   std::vector<double>& jitter_us() { return jitter_us_; }
 
  private:
-  shm::BoardName board_;
-  std::optional<shm::BoardReader> reader_;
-  shm::EntryReader<motion::MotionHistory> history_;
-  shm::EntryReader<motion::MotionState> state_;
+  shm::Reader<motion::Board> board_;
   core::Nanoseconds last_ = 0;
   std::vector<double> jitter_us_;
 };
@@ -117,18 +107,14 @@ void BM_MotionWithTheWholeTeam(benchmark::State& state) {
                              SLAT_BENCH_SOURCE_DIR "/config", "--out", out.string(), "--duration", "24",
                              "--log-level", "warn"});
     std::vector<PeriodLog> logs;
-    std::vector<std::optional<shm::BoardReader>> behavior(3);
+    std::vector<shm::Reader<behavior::Board>> behavior;
+    for (int p = 1; p <= 3; ++p) behavior.emplace_back(ns.board("behavior", 1, p));
     std::vector<std::optional<core::Nanoseconds>> asked(3), walked(3);
     for (int p = 1; p <= 3; ++p) logs.emplace_back(ns.board("motion", 1, p));
     poll_for(22, [&] {
       for (std::size_t i = 0; i < logs.size(); ++i) {
         logs[i].poll();
-        if (!behavior[i]) {
-          behavior[i] = shm::BoardReader::try_open(ns.board("behavior", 1, static_cast<int>(i) + 1),
-                                                   behavior::board_layout());
-          continue;
-        }
-        const auto request = behavior[i]->latest<motion::MotionRequest>("request").read();
+        const auto request = behavior[i].read<"request">();
         if (!asked[i] && request && request->value.mode == motion::MotionMode::walk) asked[i] = request->info.written_ns;
         const auto motion_state = logs[i].state();
         if (asked[i] && !walked[i] && motion_state && motion_state->walking) walked[i] = motion_state->sample.stamp_ns;

@@ -81,30 +81,19 @@ constexpr Nanoseconds kAckTimeoutNs = 1'000'000'000;
 /// number and the writer's CLOCK_MONOTONIC stamp.
 template <std::size_t Bytes>
 struct Payload {
-  static constexpr std::string_view kTypeName = "BenchPayload";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   std::uint64_t sequence{};
   std::int64_t stamp_ns{};
   std::array<std::uint8_t, Bytes - 16> bytes{};
-  static constexpr auto fields() {
-    return std::tuple{shm::field("sequence", &Payload::sequence),
-                      shm::field("stamp_ns", &Payload::stamp_ns),
-                      shm::field("bytes", &Payload::bytes)};
-  }
+  SLAT_REPRESENTATION_NAMED(Payload, "BenchPayload", 1, sequence, stamp_ns, bytes)
 };
 static_assert(sizeof(Payload<kSmall>) == kSmall && sizeof(Payload<kMedium>) == kMedium &&
               sizeof(Payload<kImage>) == kImage);
 
 /// What the reader sends back after each wake-up: the latency it measured.
 struct Ack {
-  static constexpr std::string_view kTypeName = "BenchAck";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   std::uint64_t sequence{};
   std::int64_t latency_ns{};
-  static constexpr auto fields() {
-    return std::tuple{shm::field("sequence", &Ack::sequence),
-                      shm::field("latency_ns", &Ack::latency_ns)};
-  }
+  SLAT_REPRESENTATION_NAMED(Ack, "BenchAck", 1, sequence, latency_ns)
 };
 
 template <std::size_t N>

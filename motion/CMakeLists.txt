@@ -1,7 +1,10 @@
+# The motion board's types (and Action), for its readers without the walk engine.
+slat_library(motion_types SOURCES src/board.cpp DEPS slat::core slat::shm slat::runtime)
+
 slat_library(motion
   SOURCES src/walk.cpp src/joints.cpp src/leg_kinematics.cpp src/lipm_walk.cpp
-    src/keyframes.cpp src/fall_detector.cpp src/engine.cpp src/board.cpp
-  DEPS slat::core slat::shm slat::runtime)
+    src/keyframes.cpp src/fall_detector.cpp src/engine.cpp
+  DEPS slat::core slat::shm slat::runtime slat::motion_types)
 
 
 # The LoLA bridge's protocol (msgpack over a Unix socket).

@@ -15,7 +15,8 @@ add_subdirectory(localization)
 add_subdirectory(keyframe)
 
 slat_executable(slat-perception
-  SOURCES src/main.cpp src/localization_stage.cpp
+  SOURCES src/main.cpp src/inputs.cpp src/pipeline.cpp src/keyframe_status.cpp src/localization_stage.cpp
+          src/outputs.cpp
   DEPS slat::perception_camera slat::perception_frames slat::perception_preprocessing
        slat::perception_detection slat::perception_team slat::perception_keyframe
-       slat::perception_localization slat::runtime slat::motion slat::net_types)
+       slat::perception_localization slat::runtime slat::motion_types slat::net_types)

@@ -8,10 +8,10 @@ namespace slat::behavior {
 
 namespace {
 
-BehaviorOutput stand(const TeamView& view, const char* state) {
+BehaviorOutput stand(const TeamView& view, std::string_view state) {
   BehaviorOutput out;
   out.role = "none";
-  out.state = state;
+  out.state = std::string(state);
   out.target = view.own_pose;
   return out;
 }
@@ -90,18 +90,18 @@ BehaviorOutput GameBehavior::step(const GameSituation& game, const TeamView& vie
     return stand(view, "penalised");
   }
   switch (game.phase) {
-    case GamePhase::initial:
-    case GamePhase::finished:
-    case GamePhase::standby:
+    case net::GameState::initial:
+    case net::GameState::finished:
+    case net::GameState::standby:
       striker_.reset();
-      return stand(view, to_string(game.phase));
-    case GamePhase::set: {
+      return stand(view, net::to_string(game.phase));
+    case net::GameState::set: {
       striker_.reset();
       auto out = stand(view, "set");
       out.request = with_head_on_ball(out.request, view);
       return out;
     }
-    case GamePhase::ready: {
+    case net::GameState::ready: {
       const auto target = ready_pose(view.own_player, game.own_kickoff);
       BehaviorOutput out;
       out.role = "none";
@@ -111,7 +111,7 @@ BehaviorOutput GameBehavior::step(const GameSituation& game, const TeamView& vie
       out.state = out.request.mode == motion::MotionMode::stand ? "ready_position" : "walk_to_ready";
       return out;
     }
-    case GamePhase::playing: return play(game, view, action, time_s);
+    case net::GameState::playing: return play(game, view, action, time_s);
   }
   return stand(view, "?");
 }

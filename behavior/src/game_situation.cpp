@@ -2,24 +2,12 @@
 
 namespace slat::behavior {
 
-const char* to_string(GamePhase phase) {
-  switch (phase) {
-    case GamePhase::initial: return "initial";
-    case GamePhase::ready: return "ready";
-    case GamePhase::set: return "set";
-    case GamePhase::playing: return "playing";
-    case GamePhase::finished: return "finished";
-    case GamePhase::standby: return "standby";
-  }
-  return "?";
-}
-
 GameSituation read_situation(const net::GameControllerState& state, int team, int player) {
   GameSituation s;
   if (!state.valid) return s;
   s.from_gamecontroller = true;
   // STATE_* of RoboCupGameControlData: 0 initial .. 4 finished, 5 standby.
-  s.phase = state.state <= 5 ? static_cast<GamePhase>(state.state) : GamePhase::initial;
+  s.phase = core::is_named<net::GameState>(static_cast<int>(state.state)) ? state.state : net::GameState::initial;
   const auto& own = state.own_team();
   for (std::size_t i = 0; i < net::kGcMaxPlayers; ++i) s.penalised_players[i + 1] = own.players[i].penalty != 0;
   if (player >= 1 && player <= static_cast<int>(net::kGcMaxPlayers)) {

@@ -12,8 +12,6 @@
 // reads:  motion board (state: odometry, the action being played),
 //         perception board (world), team board (game: the GameController)
 // writes: behavior board (request, status)
-#include <cstring>
-
 #include <spdlog/spdlog.h>
 
 #include "slat/behavior/board.hpp"
@@ -43,38 +41,6 @@ class DeadReckoning {
   std::optional<core::Pose2D<core::OdometryFrame, core::RobotFrame>> first_;
 };
 
-/// The latest value of an entry on a board another process writes, once that
-/// board exists (its process may start later, or not at all).
-template <class T>
-class LatestFrom {
- public:
-  LatestFrom(shm::BoardName board, shm::BoardLayout layout, std::string entry)
-      : board_(std::move(board)), layout_(std::move(layout)), entry_(std::move(entry)) {}
-
-  std::optional<T> read() {
-    if (!reader_) {
-      reader_ = shm::BoardReader::try_open(board_, layout_);
-      if (!reader_) return std::nullopt;
-      value_ = reader_->latest<T>(entry_);
-    }
-    const auto v = value_.read();
-    if (!v) return std::nullopt;
-    return v->value;
-  }
-
- private:
-  shm::BoardName board_;
-  shm::BoardLayout layout_;
-  std::string entry_;
-  std::optional<shm::BoardReader> reader_;
-  shm::EntryReader<T> value_;
-};
-
-void copy_text(char* out, std::size_t size, const char* text) {
-  std::strncpy(out, text, size - 1);
-  out[size - 1] = '\0';
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -99,57 +65,53 @@ int main(int argc, char** argv) {
       game.emplace(field.dimensions(), *game_params);
     }
 
-    shm::BoardWriter board(ctx.board(std::string(behavior::kBoard)), behavior::board_layout());
+    // reads: motion (odometry, the action), perception (the world model), team (the GameController)
+    shm::Reader<motion::Board> motion_board(ctx.board<motion::Board>());
+    shm::Reader<perception::Board> perception_board(ctx.board<perception::Board>());
+    shm::Reader<net::TeamBoard> team_board(ctx.board<net::TeamBoard>());
+    if (!motion_board.wait_open(30 * core::kNanosPerSecond)) throw std::runtime_error("no motion board appeared within 30 s");
+    // writes: the behavior board (the request to motion, the status)
+    shm::Writer<behavior::Board> board(ctx.board<behavior::Board>());
     ctx.attach(board);
-    auto request_out = board.latest<motion::MotionRequest>("request");
-    auto status_out = board.latest<behavior::BehaviorStatus>("status");
-
-    auto motion_board = shm::BoardReader::wait_open(ctx.board(std::string(motion::kBoard)),
-                                                    motion::board_layout(),
-                                                    30 * core::kNanosPerSecond);
-    if (!motion_board) throw std::runtime_error("no motion board appeared within 30 s");
-    const auto motion_state = motion_board->latest<motion::MotionState>("state");
 
     behavior::ScriptFollower follower(me ? me->script : behavior::Script{});
     DeadReckoning dead_reckoning(me ? me->start : core::RobotPose{});
-    LatestFrom<perception::WorldModel> world(ctx.board(std::string(perception::kBoard)),
-                                             perception::board_layout(), "world");
-    LatestFrom<net::GameControllerState> gamecontroller(ctx.board(std::string(net::kBoard)), net::board_layout(),
-                                                        "game");
 
     ctx.run_periodic(rate_hz, runtime::Phase::behavior, [&] {
-      const auto state = motion_state.read();
+      const auto state = motion_board.read<"state">();
       if (!state) return;  // motion has not written yet
       const auto now = ctx.now();
       const double t = core::to_seconds(now);
       const auto dead_reckoned = dead_reckoning.update(state->value.sample.odometry);
-      const auto model = world.read();
+      const auto world = perception_board.read<"world">();
+      const auto model = world ? std::optional(world->value) : std::nullopt;
       behavior::BehaviorStatus status;
       motion::MotionRequest request;
       if (game) {
         const auto view = model ? behavior::view_from(*model, player, dead_reckoned, now, game_params->view)
                                 : behavior::TeamView{player, dead_reckoned, {}, std::nullopt, {}};
-        const auto situation =
-            behavior::read_situation(gamecontroller.read().value_or(net::GameControllerState{}), team, player);
-        const auto out = game->step(situation, view, static_cast<motion::Action>(state->value.action), t);
+        const auto gamecontroller = team_board.read<"game">();
+        const auto situation = behavior::read_situation(
+            gamecontroller ? gamecontroller->value : net::GameControllerState{}, team, player);
+        const auto out = game->step(situation, view, state->value.action, t);
         request = out.request;
-        copy_text(status.game, sizeof status.game, behavior::to_string(situation.phase));
-        copy_text(status.role, sizeof status.role, out.role.c_str());
-        copy_text(status.state, sizeof status.state, out.state.c_str());
+        status.game.assign(net::to_string(situation.phase));
+        status.role.assign(out.role);
+        status.state.assign(out.state);
         status.target = out.target;
         status.believed_pose = view.own_pose;
       } else {
         request = follower.step(dead_reckoned, t);
-        copy_text(status.game, sizeof status.game, "scripted");
-        copy_text(status.role, sizeof status.role, me ? "scripted" : "idle");
-        copy_text(status.state, sizeof status.state, follower.state_name());
+        status.game.assign("scripted");
+        status.role.assign(me ? "scripted" : "idle");
+        status.state.assign(follower.state_name());
         status.target = follower.target(dead_reckoned);
         status.believed_pose = model && model->own.valid ? model->own.pose : dead_reckoned;
         status.waypoint = static_cast<std::uint32_t>(follower.index());
         status.finished = follower.finished() ? 1 : 0;
       }
-      request_out.write(request, now);
-      status_out.write(status, now);
+      board.write<"request">(request, now);
+      board.write<"status">(status, now);
     });
   });
 }

@@ -25,21 +25,6 @@ double torso_height(const JointArray& joints, const LegDimensions& legs) {
 
 }  // namespace
 
-std::string_view to_string(Action a) {
-  switch (a) {
-    case Action::stand: return "stand";
-    case Action::walk: return "walk";
-    case Action::sit: return "sit";
-    case Action::kick_left: return "kick_left";
-    case Action::kick_right: return "kick_right";
-    case Action::get_up_front: return "get_up_front";
-    case Action::get_up_back: return "get_up_back";
-    case Action::falling: return "falling";
-    case Action::getting_ready: return "getting_ready";
-  }
-  return "?";
-}
-
 MotionLibrary MotionLibrary::load(const std::filesystem::path& config_dir) {
   MotionLibrary lib;
   for (const char* name : kMotionNames) lib.motions.emplace(name, load_keyframe_motion(config_dir, name));

@@ -26,18 +26,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
 
   return process.run(argc, argv, [&](runtime::Context& ctx) {
-    shm::BoardWriter board(ctx.board(std::string(motion::lola::kBridgeBoard)), motion::lola::bridge_board_layout());
+    shm::Reader<motion::Board> motion_board(ctx.board<motion::Board>());
+    shm::Writer<motion::lola::BridgeBoard> board(ctx.board<motion::lola::BridgeBoard>());
     ctx.attach(board);
-    auto sensors_out = board.latest<motion::lola::Sensors>("sensors");
-    auto status_out = board.latest<motion::lola::LolaBridgeStatus>("status");
     const auto library = motion::MotionLibrary::load(ctx.config_dir());
     const motion::KeyframeMotion sit = library.get("sit");
     motion::lola::Bridge bridge(socket_path, sit, missed_for_safe_sit);
     spdlog::info("LoLA at {}; motion's targets from its board", socket_path);
 
-    const auto motion_board = ctx.board(std::string(motion::kBoard));
-    std::optional<shm::BoardReader> motion_reader;
-    shm::EntryReader<motion::MotionJoints> joints;
     std::uint64_t joints_taken = 0, targets_taken = 0;
     std::optional<motion::lola::Sensors> sensors;
     ctx.run_on_input(
@@ -47,15 +43,11 @@ int main(int argc, char** argv) {
         },
         [&] {
           const auto now = ctx.now();
-          if (sensors) sensors_out.write(*sensors, now);
-          if (!motion_reader) {
-            motion_reader = shm::BoardReader::try_open(motion_board, motion::board_layout());
-            if (motion_reader) joints = motion_reader->latest<motion::MotionJoints>("joints");
-          }
+          if (sensors) board.write<"sensors">(*sensors, now);
           // Only targets newer than the last: a dead motion's last targets
           // stay on its board, and must not keep the robot stiff.
-          if (motion_reader && joints.version() > joints_taken) {
-            if (const auto j = joints.read()) {
+          if (motion_board.open() && motion_board.entry<"joints">().version() > joints_taken) {
+            if (const auto j = motion_board.read<"joints">()) {
               joints_taken = j->info.version;
               bridge.set_targets(j->value.target, j->value.stiffness);
               ++targets_taken;
@@ -70,7 +62,7 @@ int main(int argc, char** argv) {
           status.safe_sit = stats.safe_sit ? 1 : 0;
           status.safe_sits = stats.safe_sits;
           status.targets_taken = targets_taken;
-          status_out.write(status, now);
+          board.write<"status">(status, now);
         });
   });
 }

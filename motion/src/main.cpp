@@ -36,14 +36,15 @@ constexpr core::Nanoseconds kBehaviorStaleAfter = 500 * core::kNanosPerMilli;
 /// is gone or silent.
 class RequestSource {
  public:
-  explicit RequestSource(shm::BoardName behavior_board) : name_(std::move(behavior_board)) {}
+  explicit RequestSource(shm::BoardName behavior_board) : behavior_(std::move(behavior_board)) {}
 
   motion::MotionRequest current(core::Nanoseconds now, bool& stale, std::uint64_t& version) {
-    if (!reader_ || reader_->replaced()) connect();
+    if (behavior_.board() && behavior_.board()->replaced()) behavior_.close();
     stale = true;
     version = 0;
-    if (!reader_ || !reader_->writer_status().alive) return {};
-    const auto request = entry_.read();
+    // No board: behavior has not started yet; stand until it does.
+    if (!behavior_.open() || !behavior_.board()->writer_status().alive) return {};
+    const auto request = behavior_.read<"request">();
     if (!request || now - request->info.stamp_ns > kBehaviorStaleAfter) return {};
     stale = false;
     version = request->info.version;
@@ -51,25 +52,13 @@ class RequestSource {
   }
 
  private:
-  void connect() {
-    reader_.reset();
-    reader_ = shm::BoardReader::try_open_any(name_);  // none: behavior has not started yet, stand until it does
-    if (reader_) entry_ = reader_->latest<motion::MotionRequest>("request");
-  }
-
-  shm::BoardName name_;
-  std::optional<shm::BoardReader> reader_;
-  shm::EntryReader<motion::MotionRequest> entry_;
+  shm::Reader<motion::BehaviorRequest> behavior_;
 };
 
-/// The board's writers and the history, one place for both loops.
+/// What a cycle writes to the motion board, and the history it keeps.
 class BoardOut {
  public:
-  explicit BoardOut(shm::BoardWriter& board)
-      : state_(board.latest<motion::MotionState>("state")),
-        history_(board.latest<motion::MotionHistory>("history")),
-        joints_(board.latest<motion::MotionJoints>("joints")),
-        status_(board.latest<motion::MotionStatus>("status")) {}
+  explicit BoardOut(shm::Writer<motion::Board>& board) : board_(board) {}
 
   void write(const motion::MotionEngine& engine, const std::optional<motion::Imu>& imu,
              core::Nanoseconds now, bool stale, std::uint64_t version,
@@ -84,12 +73,12 @@ class BoardOut {
     state.walking = engine.walk().walking() ? 1 : 0;
     state.behavior_stale = stale ? 1 : 0;
     state.request_version = version;
-    state.action = static_cast<std::uint8_t>(engine.action());
+    state.action = engine.action();
     state.action_elapsed_s = engine.action_elapsed_s();
     state.action_contact_s = engine.action_contact_s();
     history_buffer_.push(state.sample);
-    state_.write(state, now);
-    history_.write(history_buffer_, now);
+    board_.write<"state">(state, now);
+    board_.write<"history">(history_buffer_, now);
 
     motion::MotionJoints joints;
     joints.stamp_ns = now;
@@ -97,20 +86,17 @@ class BoardOut {
     joints.stiffness.fill(engine.stiffness());
     joints.measured = measured ? *measured : engine.joints();
     joints.measured_from_robot = measured ? 1 : 0;
-    joints_.write(joints, now);
+    board_.write<"joints">(joints, now);
 
-    status.action = static_cast<std::uint8_t>(engine.action());
-    status.fall_state = static_cast<std::uint8_t>(engine.fall_state());
+    status.action = engine.action();
+    status.fall_state = engine.fall_state();
     status.legs_exact = engine.walk().legs_exact() ? 1 : 0;
     status.steps = engine.walk().steps_taken();
-    status_.write(status, now);
+    board_.write<"status">(status, now);
   }
 
  private:
-  shm::EntryWriter<motion::MotionState> state_;
-  shm::EntryWriter<motion::MotionHistory> history_;
-  shm::EntryWriter<motion::MotionJoints> joints_;
-  shm::EntryWriter<motion::MotionStatus> status_;
+  shm::Writer<motion::Board>& board_;
   motion::MotionHistory history_buffer_;
 };
 
@@ -147,24 +133,24 @@ int main(int argc, char** argv) {
   return process.run(argc, argv, [&](runtime::Context& ctx) {
     const bool on_lola = process.cli().count("--lola") > 0 || through_bridge;
     if (on_lola && lola_path.empty()) lola_path = motion::lola::kDefaultSocket;
-    shm::BoardWriter board(ctx.board(std::string(motion::kBoard)), motion::board_layout());
+    // reads: behavior's request; writes: the motion board
+    RequestSource requests(ctx.board<motion::BehaviorRequest>());
+    shm::Writer<motion::Board> board(ctx.board<motion::Board>());
     ctx.attach(board);
     BoardOut out(board);
 
     const auto library = motion::MotionLibrary::load(ctx.config_dir());
     const motion::KeyframeMotion sit = library.get("sit");
     motion::MotionEngine engine(library);
-    if (board.took_over()) {
+    if (board.board().took_over()) {
       // A restarted motion continues the odometry its predecessor left.
-      const auto reader = shm::BoardReader::open(board.name(), motion::board_layout());
-      if (const auto last = reader.latest<motion::MotionState>("state").read()) {
+      shm::Reader<motion::Board> previous(board.name());
+      if (const auto last = previous.read<"state">()) {
         engine.walk().reset_odometry(last->value.sample.odometry);
         spdlog::info("took over the motion board; odometry continues from ({:.0f}, {:.0f})",
                      last->value.sample.odometry.x(), last->value.sample.odometry.y());
       }
     }
-    RequestSource requests(ctx.board("behavior"));
-
     if (!on_lola) {
       const double period_s = 1.0 / rate_hz;
       std::optional<core::Nanoseconds> last_time;
@@ -187,7 +173,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<motion::lola::Link> bridge;
     if (through_bridge) {
       spdlog::info("on LoLA through slat-lola-bridge");
-      bridge = std::make_unique<motion::lola::BoardLink>(ctx.board(std::string(motion::lola::kBridgeBoard)));
+      bridge = std::make_unique<motion::lola::BoardLink>(ctx.board<motion::lola::BridgeBoard>());
     } else {
       spdlog::info("on LoLA at {}", lola_path);
       bridge = std::make_unique<motion::lola::Bridge>(lola_path, sit, missed_for_safe_sit);

@@ -5,13 +5,3 @@
 SLAT_SHM_SCHEMA_HERE(slat::net::TeamStatus);
 SLAT_SHM_SCHEMA_HERE(slat::net::GameControllerState);
 SLAT_SHM_SCHEMA_HERE(slat::net::TeamMeasurement);
-
-namespace slat::net {
-
-shm::BoardLayout board_layout() {
-  shm::BoardLayout layout{std::string(kBoard)};
-  layout.latest<TeamStatus>("teammates").latest<GameControllerState>("game");
-  return runtime::with_runtime_entries(std::move(layout));
-}
-
-}  // namespace slat::net

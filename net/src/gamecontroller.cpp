@@ -100,7 +100,7 @@ GcParse parse_game_control(std::span<const std::byte> packet, int team, GameCont
   g.competition_phase = in.u8();
   g.competition_type = in.u8();
   g.game_phase = in.u8();
-  g.state = in.u8();
+  g.state = static_cast<GameState>(in.u8());
   g.set_play = in.u8();
   g.first_half = in.u8();
   g.kicking_team = in.u8();
@@ -130,7 +130,7 @@ std::array<std::byte, kGcDataSize> encode_game_control(const GameControllerState
   out.u8(g.competition_phase);
   out.u8(g.competition_type);
   out.u8(g.game_phase);
-  out.u8(g.state);
+  out.u8(static_cast<std::uint8_t>(g.state));
   out.u8(g.set_play);
   out.u8(g.first_half);
   out.u8(g.kicking_team);

@@ -21,8 +21,7 @@ bool same_sequence(std::uint32_t a, std::uint32_t b) { return (a & 0xffffu) == (
 
 struct LockstepDelivery::Mate {
   TeammateBoard where;
-  std::unique_ptr<shm::BoardReader> board;  // opened once it exists
-  std::optional<shm::EntryReader<TeamStatus>> status;
+  std::unique_ptr<shm::Reader<TeamBoard>> board;  // of where.board
   std::optional<std::uint32_t> last_arrived;  // sequence of the latest message that came in
   bool warned = false;
 
@@ -31,20 +30,15 @@ struct LockstepDelivery::Mate {
   /// phase, but these two fields change only when it sends.)
   std::optional<std::uint32_t> sent_at(std::int64_t now_ns) {
     if (!open()) return std::nullopt;
-    const auto sample = status->read();
+    const auto sample = board->read<"teammates">();
     if (!sample || sample->value.published == 0 || sample->value.last_published_ns != now_ns) return std::nullopt;
     return sample->value.last_published_sequence;
   }
 
   bool open() {
-    if (board) return true;
     if (warned) return false;  // a board of another layout stays one
     try {
-      auto reader = shm::BoardReader::try_open(where.board, board_layout());
-      if (!reader) return false;
-      board = std::make_unique<shm::BoardReader>(std::move(*reader));
-      status.emplace(board->latest<TeamStatus>("teammates"));
-      return true;
+      return board->open();
     } catch (const shm::BoardError& e) {
       spdlog::warn("lockstep delivery: team board of player {}: {} (not waited for)", where.player, e.what());
       warned = true;
@@ -58,6 +52,7 @@ LockstepDelivery::LockstepDelivery(std::int32_t team, std::vector<TeammateBoard>
     : team_(team), timeout_ns_(timeout_ns), keep_waiting_(std::move(keep_waiting)) {
   for (auto& t : teammates) {
     auto mate = std::make_unique<Mate>();
+    mate->board = std::make_unique<shm::Reader<TeamBoard>>(t.board);
     mate->where = std::move(t);
     mates_.push_back(std::move(mate));
   }

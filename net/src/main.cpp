@@ -33,33 +33,28 @@ constexpr core::Nanoseconds kDeliveryTimeout = 2 * core::kNanosPerSecond;
 /// The "outgoing" entry of this robot's perception board: each new version once.
 class OutgoingSource {
  public:
-  explicit OutgoingSource(shm::BoardName name) : name_(std::move(name)) {}
+  explicit OutgoingSource(shm::BoardName name) : perception_(std::move(name)) {}
 
   std::optional<net::TeamMeasurement> next() {
-    if (!reader_ || reader_->replaced()) connect();
-    if (!reader_ || entry_.version() <= seen_) return std::nullopt;
-    auto sample = entry_.read();
+    if (perception_.board() && perception_.board()->replaced()) {
+      perception_.close();
+      seen_ = 0;
+    }
+    try {
+      if (!perception_.open()) return std::nullopt;  // perception has not started yet
+    } catch (const shm::BoardError& e) {
+      spdlog::warn("perception board {}: {}", perception_.name().segment(), e.what());
+      return std::nullopt;
+    }
+    if (perception_.entry<"outgoing">().version() <= seen_) return std::nullopt;
+    auto sample = perception_.read<"outgoing">();
     if (!sample) return std::nullopt;
     seen_ = sample->info.version;
     return sample->value;
   }
 
  private:
-  void connect() {
-    reader_.reset();
-    seen_ = 0;
-    try {
-      reader_ = shm::BoardReader::try_open_any(name_);  // none: perception has not started yet
-      if (reader_) entry_ = reader_->latest<net::TeamMeasurement>(net::kOutgoingEntry);
-    } catch (const shm::BoardError& e) {
-      spdlog::warn("perception board {}: {}", name_.segment(), e.what());
-      reader_.reset();
-    }
-  }
-
-  shm::BoardName name_;
-  std::optional<shm::BoardReader> reader_;
-  shm::EntryReader<net::TeamMeasurement> entry_;
+  shm::Reader<net::PerceptionOutgoing> perception_;
   std::uint64_t seen_ = 0;
 };
 
@@ -210,16 +205,14 @@ int main(int argc, char** argv) {
     auto transport = make_transport(ctx, config);
     GameControllerLink gc(overrides.gc_address, config.gc_port, config.gc_return_port,
                           static_cast<core::Nanoseconds>(config.gc_return_period_s * 1e9));
-    shm::BoardWriter board(ctx.board(std::string(net::kBoard)), net::board_layout());
+    shm::Writer<net::TeamBoard> board(ctx.board<net::TeamBoard>());
     ctx.attach(board);
-    auto teammates_out = board.latest<net::TeamStatus>("teammates");
-    auto game_out = board.latest<net::GameControllerState>("game");
 
     const net::Identity self{opts.team, opts.player, config.players};
     const net::StampLimits limits{static_cast<std::int64_t>(config.max_age_s * 1e9),
                                   static_cast<std::int64_t>(config.max_future_s * 1e9)};
     net::TeamTracker tracker(self, limits, static_cast<std::int64_t>(2.5 * config.send_period_s * 1e9));
-    OutgoingSource outgoing(ctx.board("perception"));
+    OutgoingSource outgoing(ctx.board<net::PerceptionOutgoing>());
     net::GameControllerState game;
     std::optional<net::TeamMeasurement> last_own;
     std::uint32_t sequence = 0;
@@ -230,8 +223,8 @@ int main(int argc, char** argv) {
       governor.emplace(net::BudgetParams{config.players, config.spl_budget_reserve, config.spl_half_duration_s, 32,
                                          config.spl_burst, config.spl_require_gamecontroller});
     }
-    teammates_out.write(tracker.status(), ctx.now());
-    game_out.write(game, ctx.now());
+    board.write<"teammates">(tracker.status(), ctx.now());
+    board.write<"game">(game, ctx.now());
     spdlog::info("team {} player {}: domain {}, partition {}, GameController port {}", opts.team, opts.player,
                  config.domain_id, net::team_partition(opts.ns, opts.team), config.gc_port);
 
@@ -269,17 +262,17 @@ int main(int argc, char** argv) {
       return !incoming.empty();
     };
     const auto keep_game = [&](core::Nanoseconds now) {
-      if (gc.poll(opts.team, now, game)) game_out.write(game, now);
+      if (gc.poll(opts.team, now, game)) board.write<"game">(game, now);
       if (gc.maybe_send_return(now, return_info(opts, last_own))) {
         ++game.returns_sent;
-        game_out.write(game, now);
+        board.write<"game">(game, now);
       }
     };
 
     if (ctx.lockstep()) {
       std::vector<net::TeammateBoard> mates;
       for (int p = 1; p <= config.players; ++p) {
-        if (p != opts.player) mates.push_back({p, ctx.board(std::string(net::kBoard), opts.team, p)});
+        if (p != opts.player) mates.push_back({p, ctx.board<net::TeamBoard>(opts.team, p)});
       }
       net::LockstepDelivery delivery(opts.team, std::move(mates), kDeliveryTimeout, [&] {
         ctx.publish_if_due();  // the heartbeat goes on while it waits
@@ -289,7 +282,7 @@ int main(int argc, char** argv) {
         const core::Nanoseconds now = ctx.now();
         bool team_changed = send_own(now, [&] { delivery.wait_until_heard(*transport); });
         team_changed = tracker.check_silence(now) || team_changed;
-        if (team_changed) teammates_out.write(tracker.status(), now);
+        if (team_changed) board.write<"teammates">(tracker.status(), now);
         keep_game(now);
       };
       const auto delivery_step = [&] {
@@ -299,7 +292,7 @@ int main(int argc, char** argv) {
         const auto timeouts_before = tracker.status().delivery_timeouts;
         tracker.count_delivery_timeouts(delivery.timeouts());
         const bool timed_out = tracker.status().delivery_timeouts != timeouts_before;
-        if (take_incoming(now) || timed_out) teammates_out.write(tracker.status(), now);
+        if (take_incoming(now) || timed_out) board.write<"teammates">(tracker.status(), now);
       };
       ctx.run_lockstep_steps(lockstep_rate_hz, {{runtime::Phase::net, send_step},
                                                 {runtime::Phase::team_delivery, delivery_step}});
@@ -311,7 +304,7 @@ int main(int argc, char** argv) {
         transport->receive(incoming);
         team_changed = take_incoming(now) || team_changed;
         team_changed = tracker.check_silence(now) || team_changed;
-        if (team_changed) teammates_out.write(tracker.status(), now);
+        if (team_changed) board.write<"teammates">(tracker.status(), now);
         keep_game(now);
       };
       // Wakes at once for teammates' messages, and polls the perception

@@ -1,3 +1,3 @@
 slat_library(perception_camera
   SOURCES src/camera_at_frame.cpp
-  DEPS slat::perception_representations slat::motion slat::core)
+  DEPS slat::perception_representations slat::motion_types slat::core)

@@ -1,16 +1,17 @@
 #pragma once
-// The MR-SLAT stage of slat-perception: wires perception/localization's
-// Localizer (a library that knows no board) to the boards.
+// The MR-SLAT stage of slat-perception: perception/localization's Localizer
+// (a library that knows no board) fed with what the pipeline hands it.
 //
-// reads:  team board - the teammates' latest messages, the GameController state
-// inputs: every frame's stamp and odometry, and the motion's action (the
-//         own kick); a keyframe's detections and view
-// writes: perception board entry "world" (WorldModel), every frame
+// inputs: every frame - its stamp and odometry, the body's state (the own
+//         kick), the team board (teammates' messages, the GameController);
+//         a keyframe  - its detections and view
+// output: the world model (every frame) and, on keyframes, the team message
 //
-// Where it starts: from --start-pose when given (a scenario's known start, as
-// in the thesis's experiments), else from the game state (SPL rules): the
-// sidelines in INITIAL and READY, the kick-off position after a manual
-// placement in SET, a sideline after a penalty.
+// Where it starts: a restarted perception continues from the estimate it
+// last published (its board outlives it); else from the known start pose when
+// given (a scenario's, as in the thesis's experiments); else from the game
+// state (SPL rules): the sidelines in INITIAL and READY, the kick-off
+// position after a manual placement in SET, a sideline after a penalty.
 //
 // While the robot is penalised a referee carries it off the field, at a time
 // no one tells it: its own pose is published as unknown (own.valid = 0), and
@@ -21,81 +22,81 @@
 #include <array>
 #include <optional>
 
+#include "inputs.hpp"
 #include "slat/core/field.hpp"
 #include "slat/core/pose2d.hpp"
 #include "slat/motion/board.hpp"
 #include "slat/net/board.hpp"
 #include "slat/perception/localization/localizer.hpp"
+#include "slat/perception/representations.hpp"
 #include "slat/perception/world_model.hpp"
-#include "slat/runtime/process.hpp"
-#include "slat/shm/board.hpp"
 
 namespace slat::perception {
 
+/// What localization is told at its start.
+struct LocalizationSetup {
+  std::filesystem::path config_dir;
+  int team = 1;
+  int player = 1;
+  std::optional<core::RobotPose> start;  // a known start pose (field frame)
+  std::optional<PoseEstimate> resume;    // what a predecessor last published
+};
+
 class LocalizationStage {
  public:
-  /// start: the known start pose (field frame), or none: from the game state.
-  LocalizationStage(runtime::Context& ctx, shm::BoardWriter& board, std::optional<core::RobotPose> start);
+  explicit LocalizationStage(const LocalizationSetup& setup);
   // The localizer points at field_: the stage stays where it was made.
   LocalizationStage(const LocalizationStage&) = delete;
   LocalizationStage& operator=(const LocalizationStage&) = delete;
 
-  /// Every frame: odometry prediction, then the teammates' new messages.
-  /// True when the game state says the robot was placed (READY, SET after a
-  /// manual placement, back from a penalty; the estimate restarts unless it
-  /// already agrees): what it sees now is new to the filter.
-  bool frame(core::Nanoseconds stamp, const core::Pose2D<core::OdometryFrame, core::RobotFrame>& odometry);
-  /// Every frame: what the body does (motion board "state"). When a kick's
-  /// swing passes its contact time (the motion's), the ball tracker takes
-  /// the own kick.
-  void own_motion(const motion::MotionState& state);
-  /// The own kick not yet told to the teammates, if it happened by `stamp`
-  /// (the team message's); a kick older than the teammates would take is
-  /// dropped.
-  std::optional<localization::BallKick> take_kick_for_message(core::Nanoseconds stamp);
+  /// Every frame: the odometry prediction, the game state, the teammates'
+  /// new messages and the own kick. True when the game state says the robot
+  /// was placed (READY, SET after a manual placement, back from a penalty;
+  /// the estimate restarts unless it already agrees): what it sees now is
+  /// new to the filter.
+  bool frame(core::Nanoseconds stamp, const core::Pose2D<core::OdometryFrame, core::RobotFrame>& odometry,
+             const TeamInput& team, const std::optional<motion::MotionState>& body_state);
   /// A keyframe's measurement update (after frame() of the same stamp).
   void keyframe(core::Nanoseconds stamp, const Detections& detections, const localization::ViewCone& view);
-  /// Writes the world model of the latest frame to the board.
-  void publish(core::Nanoseconds stamp);
-
-  const WorldModel& world() const { return world_; }
-  /// The GameController's latest word: this robot is penalised (it stays
-  /// so if the GameController falls silent, as behavior's view does).
-  bool penalised() const { return penalised_; }
-  /// Odometry corrected by what the filter learnt of this robot's walk.
-  core::OdometryDelta corrected_odometry(const core::OdometryDelta& delta) const {
-    return localizer_.corrected_odometry(delta);
-  }
+  /// The world model of the latest frame.
+  const WorldModel& world(core::Nanoseconds stamp);
+  /// A keyframe's message for the teammates: its detections with the
+  /// odometry since the last message, the keyframe's utility e_t, the own
+  /// kick since the last one and what the camera covered. None while the
+  /// robot is penalised (it does not know where it stands).
+  std::optional<net::TeamMeasurement> team_message(core::Nanoseconds stamp, const Detections& detections,
+                                                   const core::Pose2D<core::OdometryFrame, core::RobotFrame>& odometry,
+                                                   double utility, const localization::ViewCone& view);
   /// The localizer's default view, for the caller to aim by its camera.
   localization::ViewCone default_view() const { return localizer_.default_view(); }
 
  private:
+  void start(core::Nanoseconds stamp);
   /// True when the robot was placed (see frame()).
-  bool follow_game_state(core::Nanoseconds stamp);
-  void read_teammates();
-  bool open_team_board();
+  bool follow_game_state(core::Nanoseconds stamp, const std::optional<net::GameControllerState>& game);
+  void read_teammates(const std::optional<shm::Sample<net::TeamStatus>>& teammates);
+  void own_motion(const motion::MotionState& state);
+  std::optional<localization::BallKick> take_kick_for_message(core::Nanoseconds stamp);
 
-  runtime::Context& ctx_;
+  int player_;
   localization::InitialPoseParams start_params_;  // before localizer_: make_localizer fills it
   core::FieldModel field_;
   localization::Localizer localizer_;
   std::optional<core::RobotPose> start_;
+  std::optional<PoseEstimate> resume_;
   bool started_ = false;
   std::optional<core::Pose2D<core::OdometryFrame, core::RobotFrame>> last_odometry_;
+  std::optional<core::Pose2D<core::OdometryFrame, core::RobotFrame>> last_message_odometry_;
   std::optional<localization::BallKick> unsent_kick_;
-  std::uint8_t last_action_ = 0;
+  motion::Action last_action_ = motion::Action::stand;
   double last_action_elapsed_s_ = 0.0;
-  std::optional<shm::BoardReader> team_board_;
-  shm::EntryReader<net::TeamStatus> teammates_in_;
-  shm::EntryReader<net::GameControllerState> game_in_;
   net::TeamStatus teammates_{};
   std::uint64_t teammates_seen_ = 0;
-  std::uint8_t last_game_state_ = 255;
+  std::optional<net::GameState> last_game_state_;
   std::uint8_t last_penalty_ = 0;
   bool penalised_ = false;
   std::array<bool, WorldModel::kMaxTeammates> penalised_mates_{};  // index: player - 1
   WorldModel world_{};
-  shm::EntryWriter<WorldModel> world_out_;
 };
 
 }  // namespace slat::perception

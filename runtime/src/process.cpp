@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "slat/core/logging.hpp"
+#include "slat/runtime/board.hpp"
 
 namespace slat::runtime {
 
@@ -100,8 +101,9 @@ shm::BoardName Context::board(const std::string& kind, int team, int player) con
 
 void Context::attach(shm::BoardWriter& board) {
   board_ = &board;
-  stats_writer_ = board.latest<ProcessStats>(kProcessStatsEntry);
-  step_writer_ = board.latest<StepAck>(kStepEntry);
+  // Every process board holds these (runtime::ProcessBoard).
+  stats_writer_ = board.latest<ProcessStats>(ProcessEntry::name);
+  step_writer_ = board.latest<StepAck>(StepEntry::name);
   publish();
 }
 
@@ -116,7 +118,7 @@ void Context::publish() {
   if (!board_) return;
   board_->heartbeat();
   ProcessStats s;
-  std::strncpy(s.process, process_name_.c_str(), sizeof s.process - 1);
+  s.process.assign(process_name_);
   s.pid = getpid();
   s.started_ns = started_ns_;
   s.target_rate_hz = target_rate_hz_;
@@ -178,10 +180,11 @@ void Context::run_lockstep_steps(double rate_hz, const std::vector<PhaseStep>& s
   if (!options_.lockstep) throw std::logic_error("run_lockstep_steps without --lockstep");
   if (!board_) throw std::logic_error("lockstep needs attach() to a board for its acknowledgements");
   target_rate_hz_ = rate_hz;
-  const auto clock_name = board(std::string(kClockBoard), 0, 0);
-  auto clock_board = shm::BoardReader::wait_open(clock_name, clock_layout(), 30 * core::kNanosPerSecond);
-  if (!clock_board) throw std::runtime_error("lockstep: no sim clock at " + clock_name.segment());
-  const auto clock = clock_board->latest<SimClock>(kClockEntry);
+  shm::Reader<ClockBoard> clock_board(board<ClockBoard>(0, 0));
+  if (!clock_board.wait_open(30 * core::kNanosPerSecond)) {
+    throw std::runtime_error("lockstep: no sim clock at " + clock_board.name().segment());
+  }
+  const auto& clock = clock_board.entry<"clock">();
   const auto period = static_cast<core::Nanoseconds>(1e9 / rate_hz);
   std::optional<core::Nanoseconds> next_cycle;
   std::optional<std::uint64_t> cycle_tick;  // the tick whose first step ran

@@ -16,6 +16,7 @@ nlohmann::json to_json(const FieldInfo& field) {
     auto& sub = j["fields"] = nlohmann::json::array();
     for (const auto& f : field.fields) sub.push_back(to_json(f));
   }
+  if (!field.enum_names.empty()) j["enum"] = field.enum_names;
   return j;
 }
 
@@ -37,6 +38,7 @@ FieldInfo field_info_from_json(const nlohmann::json& j) {
   if (j.contains("fields")) {
     for (const auto& sub : j.at("fields")) f.fields.push_back(field_info_from_json(sub));
   }
+  if (j.contains("enum")) f.enum_names = j.at("enum").get<std::vector<std::string>>();
   return f;
 }
 
@@ -75,7 +77,13 @@ nlohmann::json decode_element(const FieldInfo& field, std::span<const std::byte>
   if (!field.fields.empty()) {
     return decode(field.fields, bytes.subspan(offset, field.element_size), max_array_elements);
   }
-  return decode_scalar(field.type, bytes.data() + offset);
+  auto value = decode_scalar(field.type, bytes.data() + offset);
+  // An enumeration by its name; a value it has no name for stays a number.
+  if (!field.enum_names.empty() && value.is_number_integer()) {
+    const auto i = value.get<std::int64_t>();
+    if (i >= 0 && static_cast<std::size_t>(i) < field.enum_names.size()) return field.enum_names[static_cast<std::size_t>(i)];
+  }
+  return value;
 }
 
 }  // namespace

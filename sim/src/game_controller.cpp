@@ -10,15 +10,10 @@ namespace slat::sim {
 
 namespace {
 
-GameStateCode parse_state(const core::ConfigNode& n) {
-  const auto name = n.require<std::string>(
-      "state", core::one_of({"initial", "ready", "set", "playing", "finished", "standby"}));
-  if (name == "ready") return GameStateCode::ready;
-  if (name == "set") return GameStateCode::set;
-  if (name == "playing") return GameStateCode::playing;
-  if (name == "finished") return GameStateCode::finished;
-  if (name == "standby") return GameStateCode::standby;
-  return GameStateCode::initial;
+net::GameState parse_state(const core::ConfigNode& n) {
+  constexpr auto names = enum_names(net::GameState{});
+  const auto name = n.require<std::string>("state", core::one_of({names.begin(), names.end()}));
+  return *core::enum_from_name<net::GameState>(name);
 }
 
 }  // namespace
@@ -58,10 +53,10 @@ net::GameControllerState game_at(const GameScript& script, double t_s, std::uint
   double playing_since_s = 0;
   for (const auto& change : script.states) {
     if (change.at_s > t_s) break;
-    g.state = static_cast<std::uint8_t>(change.state);
-    if (change.state == GameStateCode::playing) playing_since_s = change.at_s;
+    g.state = change.state;
+    if (change.state == net::GameState::playing) playing_since_s = change.at_s;
   }
-  const bool playing = g.state == static_cast<std::uint8_t>(GameStateCode::playing);
+  const bool playing = g.state == net::GameState::playing;
   g.secs_remaining = static_cast<std::int16_t>(
       std::lround(script.half_duration_s - (playing ? t_s - playing_since_s : 0.0)));
   for (int i = 0; i < 2; ++i) {

@@ -53,7 +53,9 @@ std::string robot_id(int team, int player) {
 }
 
 /// The board each robot process writes (net's is the team board).
-std::string board_of(const std::string& process) { return process == "net" ? "team" : process; }
+std::string board_of(const std::string& process) {
+  return process == "net" ? std::string(net::TeamBoard::kind) : process;
+}
 
 /// The lockstep phases a robot process steps in (slat-net sends, then delivers).
 std::vector<runtime::Phase> phases_of(const std::string& kind) {
@@ -67,12 +69,8 @@ std::vector<runtime::Phase> phases_of(const std::string& kind) {
 /// What one stack robot has in the sim: its motion input, its camera output.
 struct StackRobot {
   std::size_t index = 0;  // into World::robots()
-  shm::BoardName motion_board;
-  std::optional<shm::BoardReader> motion_reader;
-  shm::EntryReader<motion::MotionState> motion_state;
-  std::unique_ptr<shm::BoardWriter> camera_board;
-  shm::RingWriter<shm::CameraImage> upper;
-  shm::RingWriter<shm::CameraImage> lower;
+  std::unique_ptr<shm::Reader<motion::Board>> motion;
+  std::unique_ptr<shm::Writer<shm::CameraBoard>> camera;
   std::optional<core::Pose2D<core::OdometryFrame, core::RobotFrame>> first_odometry;
   std::unique_ptr<sim::TumWriter> odometry_tum;
   double odometry_sq_error_sum = 0;
@@ -84,19 +82,11 @@ struct StackRobot {
   // What the robot itself perceives and believes, recorded for the run folder.
   std::unique_ptr<sim::TumWriter> estimate_tum;
   std::ofstream world_log;
-  std::optional<shm::BoardReader> perception_reader;
-  std::optional<shm::EntryReader<perception::FrameInfo>> perception_frame;
-  std::optional<shm::EntryReader<perception::WorldModel>> world;
-  std::optional<shm::EntryReader<perception::StageTiming>> timing;
-  std::optional<shm::EntryReader<perception::KeyframeStatus>> gate_status;
-  std::optional<shm::EntryReader<perception::LineCandidates>> gate_lines;
-  std::optional<shm::EntryReader<perception::MovingObjectCandidates>> gate_moving;
-  std::optional<shm::EntryReader<perception::Detections>> detections;
+  std::unique_ptr<shm::Reader<perception::Board>> perception;
   std::uint64_t perception_seen = 0;
   std::ofstream keyframes;
   // What its behavior does: behavior/robot_T_P.jsonl.
-  std::optional<shm::BoardReader> behavior_reader;
-  std::optional<shm::EntryReader<behavior::BehaviorStatus>> behavior_status;
+  std::unique_ptr<shm::Reader<behavior::Board>> behavior;
   std::ofstream behavior_log;
   std::string last_behavior;  // game/role/state of the latest line
   double next_behavior_s = 0;
@@ -130,15 +120,14 @@ class GameControllerSender {
   int port_;
   std::unique_ptr<net::UdpSocket> socket_;
   std::uint8_t packet_number_ = 0;
-  int last_state_ = -1;
+  std::optional<net::GameState> last_state_;
   double next_send_s_ = 0;
 };
 
 struct AckWait {
   runtime::Phase phase;
   std::string process;
-  std::optional<shm::BoardReader> board;
-  shm::EntryReader<runtime::StepAck> ack;
+  std::unique_ptr<shm::Reader<runtime::ProcessPart>> board;
 };
 
 class Simulation {
@@ -151,12 +140,10 @@ class Simulation {
         scenario_(sim::load_scenario(options.scenario, field_)),
         world_(scenario_, field_),
         renderer_(field_, render_options()),
-        clock_board_(ctx.board(std::string(runtime::kClockBoard), 0, 0), runtime::clock_layout()),
-        truth_board_(ctx.board(std::string(sim::kTruthBoard), 0, 0), sim::truth_board_layout()),
+        clock_board_(ctx.board<runtime::ClockBoard>(0, 0)),
+        truth_board_(ctx.board<sim::TruthBoard>(0, 0)),
         game_controller_(scenario_.game, options.gc_address, options.gc_port) {
     ctx.attach(clock_board_);
-    clock_ = clock_board_.latest<runtime::SimClock>(runtime::kClockEntry);
-    truth_ = truth_board_.latest<sim::WorldTruth>("world");
     duration_s_ = options.duration_s > 0 ? options.duration_s : scenario_.duration_s;
     open_run_folder();
     for (std::size_t i = 0; i < world_.robots().size(); ++i) {
@@ -212,12 +199,11 @@ class Simulation {
     const auto& r = world_.robots()[index];
     StackRobot s;
     s.index = index;
-    s.motion_board = ctx_.board(std::string(motion::kBoard), r.config.team, r.config.player);
-    s.camera_board = std::make_unique<shm::BoardWriter>(
-        ctx_.board(std::string(shm::kCameraBoard), r.config.team, r.config.player),
-        shm::camera_board_layout());
-    s.upper = s.camera_board->ring<shm::CameraImage>("upper");
-    s.lower = s.camera_board->ring<shm::CameraImage>("lower");
+    const int team = r.config.team, player = r.config.player;
+    s.motion = std::make_unique<shm::Reader<motion::Board>>(ctx_.board<motion::Board>(team, player));
+    s.camera = std::make_unique<shm::Writer<shm::CameraBoard>>(ctx_.board<shm::CameraBoard>(team, player));
+    s.perception = std::make_unique<shm::Reader<perception::Board>>(ctx_.board<perception::Board>(team, player));
+    s.behavior = std::make_unique<shm::Reader<behavior::Board>>(ctx_.board<behavior::Board>(team, player));
     s.next_frame_s = static_cast<double>(stack_.size()) * kTick_s;
     const std::string id = robot_id(r.config.team, r.config.player);
     s.odometry_tum = std::make_unique<sim::TumWriter>(options_.out / "odometry" / ("robot_" + id + ".tum"));
@@ -228,7 +214,7 @@ class Simulation {
     stack_.push_back(std::move(s));
     for (const auto& kind : options_.expect) {
       for (const auto phase : phases_of(kind)) {
-        waits_.push_back(AckWait{phase, kind, std::nullopt, {}});
+        waits_.push_back(AckWait{phase, kind, nullptr});
         wait_robot_.push_back(index);
       }
     }
@@ -236,12 +222,7 @@ class Simulation {
 
   /// The latest motion state of a stack robot (its board may not exist yet).
   std::optional<motion::MotionState> motion_of(StackRobot& s) {
-    if (!s.motion_reader) {
-      s.motion_reader = shm::BoardReader::try_open(s.motion_board, motion::board_layout());
-      if (!s.motion_reader) return std::nullopt;
-      s.motion_state = s.motion_reader->latest<motion::MotionState>("state");
-    }
-    const auto state = s.motion_state.read();
+    const auto state = s.motion->read<"state">();
     if (!state) return std::nullopt;
     return state->value;
   }
@@ -282,7 +263,7 @@ class Simulation {
     }
     truth.ball = world_.ball().position;
     truth.ball_velocity_mm_s = {world_.ball().velocity_mm_s.x(), world_.ball().velocity_mm_s.y()};
-    truth_.write(truth, sim_now_);
+    truth_board_.write<"world">(truth, sim_now_);
     ball_tum_->write(t, core::RobotPose(world_.ball().position, 0.0));
     for (auto& s : stack_) {
       write_odometry(s, t, dt_s);
@@ -293,23 +274,9 @@ class Simulation {
   /// Per perception frame: the gate's decision and localization's world
   /// model (the own pose also as TUM, for the trajectory tools).
   void record_robot(StackRobot& s, double t) {
-    const auto& robot = world_.robots()[s.index].config;
-    if (!s.perception_reader) {
-      s.perception_reader = shm::BoardReader::try_open(
-          ctx_.board(std::string(perception::kBoard), robot.team, robot.player), perception::board_layout());
-    }
-    if (s.perception_reader) {
-      if (!s.perception_frame) {
-        s.perception_frame = s.perception_reader->latest<perception::FrameInfo>("frame");
-        s.gate_status = s.perception_reader->latest<perception::KeyframeStatus>("keyframe");
-        s.gate_lines = s.perception_reader->latest<perception::LineCandidates>("lines");
-        s.gate_moving = s.perception_reader->latest<perception::MovingObjectCandidates>("moving");
-        s.world = s.perception_reader->latest<perception::WorldModel>("world");
-        s.timing = s.perception_reader->latest<perception::StageTiming>("timing");
-        s.detections = s.perception_reader->latest<perception::Detections>("detections");
-      }
-      if (s.perception_frame->version() > s.perception_seen) {
-        if (const auto frame = s.perception_frame->read()) {
+    if (s.perception->open()) {
+      if (s.perception->entry<"frame">().version() > s.perception_seen) {
+        if (const auto frame = s.perception->read<"frame">()) {
           s.perception_seen = frame->info.version;
           s.keyframes << gate_record(s, t, frame->value).dump() << '\n';
           record_world(s, t, frame->value);
@@ -322,17 +289,10 @@ class Simulation {
   /// One line of behavior/robot_T_P.jsonl whenever the game state, the role
   /// or the role's state changes, and twice a second anyway.
   void record_behavior(StackRobot& s, double t) {
-    const auto& robot = world_.robots()[s.index].config;
-    if (!s.behavior_reader) {
-      s.behavior_reader = shm::BoardReader::try_open(
-          ctx_.board(std::string(behavior::kBoard), robot.team, robot.player), behavior::board_layout());
-      if (!s.behavior_reader) return;
-      s.behavior_status = s.behavior_reader->latest<behavior::BehaviorStatus>("status");
-    }
-    const auto status = s.behavior_status->read();
+    const auto status = s.behavior->read<"status">();
     if (!status) return;
     const auto& b = status->value;
-    const std::string what = std::string(b.game) + "/" + b.role + "/" + b.state;
+    const std::string what = fmt::format("{}/{}/{}", b.game.view(), b.role.view(), b.state.view());
     if (what == s.last_behavior && t < s.next_behavior_s) return;
     s.last_behavior = what;
     s.next_behavior_s = t + 0.5;
@@ -354,28 +314,28 @@ class Simulation {
                           {"frame", frame.frame_number},
                           {"camera", frame.camera},
                           {"keyframe", frame.keyframe}};
-    const auto status = s.gate_status->read();
+    const auto status = s.perception->read<"keyframe">();
     if (!status || status->value.frame_number != frame.frame_number) return record;
     record["gate"] = shm::to_json_value(status->value);
     const auto same_frame = [&](const auto& entry) { return entry && entry->info.stamp_ns == frame.stamp_ns; };
-    if (const auto timing = s.timing->read(); same_frame(timing)) {
+    if (const auto timing = s.perception->read<"timing">(); same_frame(timing)) {
       record["ms"] = shm::to_json_value(timing->value);  // perception's cost of the frame, per stage
     }
     const auto round_mm = [](const auto& p) { return nlohmann::json{std::round(p.x), std::round(p.y)}; };
-    if (const auto moving = s.gate_moving->read(); same_frame(moving)) {
+    if (const auto moving = s.perception->read<"moving">(); same_frame(moving)) {
       auto& out = record["moving"] = nlohmann::json::array();
       for (std::size_t i = 0; i < std::min<std::size_t>(moving->value.count, moving->value.candidates.size()); ++i) {
         const auto& c = moving->value.candidates[i];
         if (c.ground_valid) out.push_back(round_mm(c.ground));
       }
     }
-    if (const auto lines = s.gate_lines->read(); same_frame(lines)) {
+    if (const auto lines = s.perception->read<"lines">(); same_frame(lines)) {
       auto& out = record["lines"] = nlohmann::json::array();
       for (std::size_t i = 0; i < std::min<std::size_t>(lines->value.count, lines->value.points.size()); ++i) {
         out.push_back(round_mm(lines->value.points[i].ground));
       }
     }
-    if (const auto found = s.detections->read(); frame.keyframe && same_frame(found)) {
+    if (const auto found = s.perception->read<"detections">(); frame.keyframe && same_frame(found)) {
       record["detections"] = detections_record(found->value);
     }
     return record;
@@ -421,7 +381,7 @@ class Simulation {
   /// (own pose, teammates, tracks, ball, hypotheses), and the own pose in
   /// estimate/robot_T_P.tum.
   void record_world(StackRobot& s, double t, const perception::FrameInfo& frame) {  // t: this tick's sim time
-    const auto world = s.world->read();
+    const auto world = s.perception->read<"world">();
     if (!world || world->info.stamp_ns != frame.stamp_ns) return;
     const auto& w = world->value;
     t -= core::to_seconds(sim_now_ - frame.stamp_ns);  // the frame's own time, not this tick's
@@ -503,8 +463,8 @@ class Simulation {
       if (robots.empty()) {
         for (const auto& r : world_.robots()) robots.push_back({r.pose, r.config.team, r.config.player, true});
       }
-      render_camera(s, core::CameraId::upper, s.upper, robots);
-      if (scenario_.lower_camera) render_camera(s, core::CameraId::lower, s.lower, robots);
+      render_camera(s, core::CameraId::upper, s.camera->entry<"upper">(), robots);
+      if (scenario_.lower_camera) render_camera(s, core::CameraId::lower, s.camera->entry<"lower">(), robots);
       s.last_head_yaw = world_.robots()[s.index].body.head_yaw;
       ++frame_;
     }
@@ -568,7 +528,7 @@ class Simulation {
     c.lockstep = ctx_.lockstep() ? 1 : 0;
     c.running = running ? 1 : 0;
     c.tick_period_s = kTick_s;
-    clock_.write(c, sim_now_);
+    clock_board_.write<"clock">(c, sim_now_);
   }
 
   void open_ack_boards() {
@@ -576,9 +536,10 @@ class Simulation {
       const auto& robot = world_.robots()[wait_robot_[i]];
       auto& w = waits_[i];
       const auto name = ctx_.board(board_of(w.process), robot.config.team, robot.config.player);
-      w.board = shm::BoardReader::wait_open_any(name, core::from_seconds(options_.ack_timeout_s));
-      if (!w.board) throw std::runtime_error("lockstep: " + name.segment() + " did not appear");
-      w.ack = w.board->latest<runtime::StepAck>(runtime::kStepEntry);
+      w.board = std::make_unique<shm::Reader<runtime::ProcessPart>>(name);
+      if (!w.board->wait_open(core::from_seconds(options_.ack_timeout_s))) {
+        throw std::runtime_error("lockstep: " + name.segment() + " did not appear");
+      }
     }
   }
 
@@ -588,9 +549,9 @@ class Simulation {
       const auto start = core::monotonic_ns();
       bool warned = false;
       while (!ctx_.stop_requested()) {
-        const auto ack = w.ack.read();
+        const auto ack = w.board->read<"step">();
         if (ack && ack->value.tick == tick_ && ack->value.phase == static_cast<std::uint32_t>(phase)) break;
-        w.ack.wait_newer(ack ? ack->info.version : 0, 100 * core::kNanosPerMilli);
+        w.board->entry<"step">().wait_newer(ack ? ack->info.version : 0, 100 * core::kNanosPerMilli);
         const double waited = core::to_seconds(core::monotonic_ns() - start);
         if (!warned && waited > 5) {
           spdlog::warn("lockstep: waiting for {} at tick {}", w.board->name().segment(), tick_);
@@ -625,9 +586,8 @@ class Simulation {
   /// What the robot's slat-net has sent so far; none without one.
   std::optional<nlohmann::json> team_messages_sent(int team, int player) {
     try {
-      auto reader = shm::BoardReader::try_open(ctx_.board(std::string(net::kBoard), team, player), net::board_layout());
-      if (!reader) return std::nullopt;
-      const auto status = reader->latest<net::TeamStatus>("teammates").read();
+      shm::Reader<net::TeamBoard> team_board(ctx_.board<net::TeamBoard>(team, player));
+      const auto status = team_board.read<"teammates">();
       if (!status) return std::nullopt;
       return nlohmann::json{{"messages", status->value.published},
                             {"bytes", status->value.published_bytes},
@@ -681,10 +641,8 @@ class Simulation {
   sim::Scenario scenario_;
   sim::World world_;
   render::Renderer renderer_;
-  shm::BoardWriter clock_board_;
-  shm::BoardWriter truth_board_;
-  shm::EntryWriter<runtime::SimClock> clock_;
-  shm::EntryWriter<sim::WorldTruth> truth_;
+  shm::Writer<runtime::ClockBoard> clock_board_;
+  shm::Writer<sim::TruthBoard> truth_board_;
   GameControllerSender game_controller_;
   std::vector<StackRobot> stack_;
   std::vector<AckWait> waits_;

@@ -174,7 +174,7 @@ void World::replace_ball_if_out_long(double dt_s) {
   if (!game.enabled()) return;
   // The referee puts the ball back in PLAYING only: outside it the robots
   // do not play it.
-  const bool playing = game_at(game, time_s_, 0).state == static_cast<std::uint8_t>(GameStateCode::playing);
+  const bool playing = game_at(game, time_s_, 0).state == net::GameState::playing;
   const bool out = field_.dimensions().ball_place(ball_.position) != core::BallPlace::in_play;
   if (!playing || !out) {
     ball_out_for_s_ = 0;

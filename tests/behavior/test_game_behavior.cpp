@@ -33,7 +33,7 @@ TeamView view_of(int player, core::RobotPose pose, std::vector<TeammateOnField> 
   return v;
 }
 
-net::GameControllerState packet(std::uint8_t state, int team = 1) {
+net::GameControllerState packet(net::GameState state, int team = 1) {
   net::GameControllerState g;
   g.valid = 1;
   g.state = state;
@@ -50,22 +50,22 @@ net::GameControllerState packet(std::uint8_t state, int team = 1) {
 
 TEST(GameSituation, WithoutAGameControllerTheRobotPlays) {
   const auto s = read_situation(net::GameControllerState{}, 1, 2);
-  EXPECT_EQ(s.phase, GamePhase::playing);
+  EXPECT_EQ(s.phase, net::GameState::playing);
   EXPECT_FALSE(s.penalised);
   EXPECT_FALSE(s.from_gamecontroller);
 }
 
 TEST(GameSituation, ReadsStatePenaltiesKickoffAndGoalkeeper) {
-  const auto three = read_situation(packet(1), 1, 3);
-  EXPECT_EQ(three.phase, GamePhase::ready);
+  const auto three = read_situation(packet(net::GameState::ready), 1, 3);
+  EXPECT_EQ(three.phase, net::GameState::ready);
   EXPECT_TRUE(three.penalised);
   EXPECT_FALSE(three.own_kickoff);  // team 2 kicks off
   EXPECT_EQ(three.goalkeeper, 4);
-  const auto two = read_situation(packet(3), 1, 2);
-  EXPECT_EQ(two.phase, GamePhase::playing);
+  const auto two = read_situation(packet(net::GameState::playing), 1, 2);
+  EXPECT_EQ(two.phase, net::GameState::playing);
   EXPECT_FALSE(two.penalised);
   EXPECT_TRUE(two.penalised_players[3]);
-  EXPECT_EQ(std::string(to_string(read_situation(packet(5), 1, 2).phase)), "standby");
+  EXPECT_EQ(net::to_string(read_situation(packet(net::GameState::standby), 1, 2).phase), "standby");
 }
 
 TEST(Roles, KeeperIsTheGoalkeeperAndTheNearestFieldPlayerStrikes) {
@@ -204,9 +204,9 @@ TEST(GameBehavior, EachGameStateMakesTheRobotDoWhatTheRulesAsk) {
   GameBehavior game(f, load_game_params(test::config_dir(), f));
   const auto view = view_of(2, {-1000, -3000, 1.57}, {}, FieldPoint{0, 0});
   GameSituation s;
-  s.phase = GamePhase::initial;
+  s.phase = net::GameState::initial;
   EXPECT_EQ(game.step(s, view, motion::Action::stand, 0).request.mode, motion::MotionMode::stand);
-  s.phase = GamePhase::ready;
+  s.phase = net::GameState::ready;
   const auto ready = game.step(s, view, motion::Action::stand, 1);
   EXPECT_EQ(ready.request.mode, motion::MotionMode::walk);
   EXPECT_EQ(ready.state, "walk_to_ready");
@@ -214,9 +214,9 @@ TEST(GameBehavior, EachGameStateMakesTheRobotDoWhatTheRulesAsk) {
   s.own_kickoff = false;
   const auto theirs = game.ready_pose(2, false);
   EXPECT_GT(theirs.position().norm(), f.centre_circle_diameter / 2);  // outside the circle
-  s.phase = GamePhase::set;
+  s.phase = net::GameState::set;
   EXPECT_EQ(game.step(s, view, motion::Action::stand, 2).request.mode, motion::MotionMode::stand);
-  s.phase = GamePhase::playing;
+  s.phase = net::GameState::playing;
   const auto playing = game.step(s, view, motion::Action::stand, 3);
   EXPECT_EQ(playing.role, "striker");
   EXPECT_EQ(playing.request.mode, motion::MotionMode::walk);
@@ -246,7 +246,7 @@ TEST(GameBehavior, InTheOpponentsSetPlayTheStrikerWaitsOutsideTheRulesDistance) 
   GameBehavior game(f, load_game_params(test::config_dir(), f));
   const FieldPoint ball{1000, 500};
   const auto view = view_of(2, {0, 0, 0}, {}, ball);
-  auto gc = packet(3);
+  auto gc = packet(net::GameState::playing);
   gc.set_play = 4;  // kick-in
   gc.teams[0].players[2].penalty = 0;
   const auto theirs = read_situation(gc, 1, 2);  // team 2 kicks

@@ -24,11 +24,8 @@ inline int unique_domain() {
   return 20 + static_cast<int>((getpid() * 7 + counter++) % 200);
 }
 
-inline shm::BoardLayout perception_layout() {
-  shm::BoardLayout layout("perception");
-  layout.latest<net::TeamMeasurement>("outgoing");
-  return runtime::with_runtime_entries(std::move(layout));
-}
+/// A perception board with only what slat-net reads of it: the test stands in for slat-perception.
+using PerceptionStandIn = runtime::ProcessBoard<"perception", net::OutgoingEntry>;
 
 inline net::TeamMeasurement measurement(int player, double x) {
   net::TeamMeasurement m;
@@ -84,20 +81,18 @@ inline std::vector<std::string> spl_options(int team) {
 struct Robot {
   Robot(const test::ScopedNamespace& ns, int team, int player, int domain, std::vector<std::string> extra = {},
         std::vector<std::string> prefix = {})
-      : perception(ns.board("perception", team, player), perception_layout()),
-        outgoing(perception.latest<net::TeamMeasurement>("outgoing")),
+      : perception(ns.board("perception", team, player)),
         net_process(with_prefix(std::move(prefix), net_command(ns, team, player, domain, std::move(extra)))),
         team_board(ns.board("team", team, player)),
         player_number(player) {}
 
   void send(double x) {
-    outgoing.write(measurement(player_number, x));
-    perception.heartbeat();
+    perception.write<"outgoing">(measurement(player_number, x), core::monotonic_ns());
+    perception.board().heartbeat();
   }
   std::optional<net::TeamStatus> status() {
     try {
-      if (!reader) reader = shm::BoardReader::open(team_board, net::board_layout());
-      const auto s = reader->latest<net::TeamStatus>("teammates").read();
+      const auto s = team_board.read<"teammates">();
       if (!s) return std::nullopt;
       return s->value;
     } catch (const shm::BoardError&) {
@@ -105,11 +100,9 @@ struct Robot {
     }
   }
 
-  shm::BoardWriter perception;
-  shm::EntryWriter<net::TeamMeasurement> outgoing;
+  shm::Writer<PerceptionStandIn> perception;
   test::ChildProcess net_process;
-  shm::BoardName team_board;
-  std::optional<shm::BoardReader> reader;
+  shm::Reader<net::TeamBoard> team_board;
   int player_number;
 };
 

@@ -57,7 +57,7 @@ TEST(GameController, ParsesEveryField) {
   EXPECT_EQ(s.packet_number, 77);
   EXPECT_EQ(s.players_per_team, 7);
   EXPECT_EQ(s.competition_phase, 1);
-  EXPECT_EQ(s.state, 3);
+  EXPECT_EQ(s.state, GameState::playing);
   EXPECT_EQ(s.set_play, 4);
   EXPECT_EQ(s.first_half, 1);
   EXPECT_EQ(s.kicking_team, 34);

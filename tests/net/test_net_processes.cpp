@@ -216,8 +216,8 @@ TEST(NetProcesses, GameControllerStateAndReturnPacket) {
                                "--gc-port", std::to_string(gc_port), "--gc-return-port",
                                std::to_string(return_receiver.port()), "--log-level", "warn"});
   net::UdpSocket gc("127.0.0.1", 0);
-  auto board = shm::BoardReader::wait_open(ns.board("team", team, 2), net::board_layout(), 10 * core::kNanosPerSecond);
-  ASSERT_TRUE(board);
+  shm::Reader<net::TeamBoard> board(ns.board("team", team, 2));
+  ASSERT_TRUE(board.wait_open(10 * core::kNanosPerSecond));
   gc.send_to(gc_packet(17, team), "127.0.0.1", gc_port);
   gc.send_to(gc_packet(18, team + 1), "127.0.0.1", gc_port);
   auto short_packet = gc_packet(18, team);
@@ -245,10 +245,10 @@ TEST(NetProcesses, GameControllerStateAndReturnPacket) {
   EXPECT_EQ(answer->team, team);
   EXPECT_EQ(answer->player, 2);
 
-  const auto game = board->latest<net::GameControllerState>("game").read();
+  const auto game = board.read<"game">();
   ASSERT_TRUE(game);
   EXPECT_EQ(game->value.valid, 1);
-  EXPECT_EQ(game->value.state, 3);
+  EXPECT_EQ(game->value.state, net::GameState::playing);
   EXPECT_EQ(game->value.secs_remaining, 300);
   EXPECT_EQ(game->value.own_team().message_budget, 1200);
   EXPECT_EQ(game->value.packets, 1u);
@@ -267,8 +267,8 @@ TEST(NetProcesses, CompactMessagesKeepTheGameControllersBudget) {
   auto options = spl_options(team);
   options.insert(options.end(), {"--gc-address", "127.0.0.1", "--gc-port", std::to_string(gc_port)});
   Robot robot(ns, team, 1, unique_domain(), options);
-  auto board = shm::BoardReader::wait_open(ns.board("team", team, 1), net::board_layout(), 10 * core::kNanosPerSecond);
-  ASSERT_TRUE(board);
+  shm::Reader<net::TeamBoard> board(ns.board("team", team, 1));
+  ASSERT_TRUE(board.wait_open(10 * core::kNanosPerSecond));
 
   // 40 messages left for the team of 5, 10 in reserve: at most 6 for this robot.
   auto packet = gc_packet(18, static_cast<unsigned>(team));
@@ -278,7 +278,7 @@ TEST(NetProcesses, CompactMessagesKeepTheGameControllersBudget) {
   gc.send_to(packet, "127.0.0.1", gc_port);
   ASSERT_TRUE(test::wait_until(
       [&] {
-        const auto game = board->latest<net::GameControllerState>("game").read();
+        const auto game = board.read<"game">();
         return game && game->value.valid && game->value.own_team().message_budget == 40;
       },
       5.0));

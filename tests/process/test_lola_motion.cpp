@@ -65,15 +65,12 @@ class LolaRig {
 
   /// Behavior's board, written by the test (the process test's own pid is alive).
   void request(const motion::MotionRequest& r) {
-    if (!behavior_) {
-      behavior_.emplace(ns_.board("behavior"), behavior::board_layout());
-      request_ = behavior_->latest<motion::MotionRequest>("request");
-    }
-    request_.write(r, core::monotonic_ns());
+    if (!behavior_) behavior_.emplace(ns_.board("behavior"));
+    behavior_->write<"request">(r, core::monotonic_ns());
   }
 
-  std::optional<motion::MotionStatus> status() { return read<motion::MotionStatus>("status"); }
-  std::optional<motion::MotionState> state() { return read<motion::MotionState>("state"); }
+  std::optional<motion::MotionStatus> status() { return latest<"status">(); }
+  std::optional<motion::MotionState> state() { return latest<"state">(); }
 
   /// The emulator's record so far. It is still writing: a last line without
   /// its newline is not complete yet, and is left for the next read.
@@ -103,16 +100,9 @@ class LolaRig {
   }
 
  private:
-  template <class T>
-  std::optional<T> read(const char* entry) {
-    if (!reader_) {
-      try {
-        reader_.emplace(shm::BoardReader::open(ns_.board("motion"), motion::board_layout()));
-      } catch (const std::exception&) {
-        return std::nullopt;
-      }
-    }
-    const auto v = reader_->latest<T>(entry).read();
+  template <shm::Name Entry>
+  auto latest() -> std::optional<typename motion::Board::Entry<Entry>::Type> {
+    const auto v = motion_board_.read<Entry>();
     if (!v) return std::nullopt;
     return v->value;
   }
@@ -125,9 +115,8 @@ class LolaRig {
   std::optional<test::ChildProcess> motion_;
   std::optional<test::ChildProcess> behavior_process_;
   std::optional<test::ChildProcess> bridge_;
-  std::optional<shm::BoardWriter> behavior_;
-  shm::EntryWriter<motion::MotionRequest> request_;
-  std::optional<shm::BoardReader> reader_;
+  std::optional<shm::Writer<behavior::Board>> behavior_;
+  shm::Reader<motion::Board> motion_board_{ns_.board("motion")};
 };
 
 motion::MotionRequest walk_forward() {

@@ -14,6 +14,7 @@
 #include "slat/motion/board.hpp"
 #include "slat/net/board.hpp"
 #include "slat/net/team_measurement.hpp"
+#include "slat/perception/board.hpp"
 #include "slat/shm/board.hpp"
 #include "slat/sim/truth_board.hpp"
 #include "slat/testing/child_process.hpp"
@@ -123,30 +124,27 @@ TEST(Team, SigkilledRobotProcessIsRestartedAndWritesItsBoardAgain) {
   test::ScopedNamespace ns;
   const auto out = fresh_dir("restart");
   test::ChildProcess team(team_args("fig51b-walking-watcher.yaml", ns.name(), out, {"--duration", "120"}));
-  const auto motion_board = ns.board("motion", 1, 1);
-  std::optional<shm::BoardReader> reader;
+  shm::Reader<motion::Board> motion_board(ns.board("motion", 1, 1));
   ASSERT_TRUE(wait_until([&] {
-    reader = shm::BoardReader::wait_open(motion_board, motion::board_layout(), 0);
-    return reader && reader->writer_status().alive &&
-           reader->latest<motion::MotionState>("state").version() > 10;
+    return motion_board.open() && motion_board.board()->writer_status().alive &&
+           motion_board.entry<"state">().version() > 10;
   }, 60));
+  const auto* reader = motion_board.board();
   const auto first_pid = reader->writer_status().pid;
-  const auto versions_before = reader->latest<motion::MotionState>("state").version();
+  const auto versions_before = motion_board.entry<"state">().version();
   ASSERT_EQ(kill(first_pid, SIGKILL), 0);
   ASSERT_TRUE(wait_until([&] {
     const auto s = reader->writer_status();
     return s.alive && s.pid != first_pid;
   }, 30)) << "motion was not restarted";
   // The restarted motion writes the same board again, numbering on.
-  const auto state = reader->latest<motion::MotionState>("state");
+  const auto& state = motion_board.entry<"state">();
   EXPECT_TRUE(wait_until([&] { return state.version() > versions_before + 20; }, 30));
   EXPECT_EQ(reader->writer_status().generation, 2u);
   // And the robot walks on: in the sim's truth it keeps going down the field.
-  const auto truth_board = shm::BoardReader::wait_open(ns.board("truth", 0, 0), sim::truth_board_layout(),
-                                                       5 * core::kNanosPerSecond);
-  ASSERT_TRUE(truth_board);
-  const auto truth = truth_board->latest<sim::WorldTruth>("world");
-  const auto x_of_walker = [&] { return truth.read()->value.robots[0].pose.x(); };
+  shm::Reader<sim::TruthBoard> truth(ns.board("truth", 0, 0));
+  ASSERT_TRUE(truth.wait_open(5 * core::kNanosPerSecond));
+  const auto x_of_walker = [&] { return truth.read<"world">()->value.robots[0].pose.x(); };
   const double x_after_restart = x_of_walker();
   EXPECT_TRUE(wait_until([&] { return x_of_walker() > x_after_restart + 150; }, 30))
       << "the robot did not walk on after motion's restart: x " << x_of_walker();
@@ -191,22 +189,20 @@ TEST(Team, TeammatesHearEachOthersKeyframesThroughPerceptionAndNet) {
   test::ScopedNamespace ns;
   const auto out = fresh_dir("teammates");
   test::ChildProcess team(team_args("three-robot-localization.yaml", ns.name(), out, {"--duration", "120"}));
-  std::optional<shm::BoardReader> board;
+  shm::Reader<net::TeamBoard> board(ns.board("team", 1, 1));
   const bool heard = wait_until([&] {
-    if (!board) board = shm::BoardReader::wait_open(ns.board("team", 1, 1), net::board_layout(), 0);
-    if (!board) return false;
-    const auto status = board->latest<net::TeamStatus>("teammates").read();
+    const auto status = board.read<"teammates">();
     return status && status->value.teammates[1].received >= 5 && status->value.teammates[2].received >= 5;
   }, 90);
   ASSERT_TRUE(heard) << "robot 1.1 did not hear players 2 and 3";
-  const auto status = board->latest<net::TeamStatus>("teammates").read();
+  const auto status = board.read<"teammates">();
   EXPECT_EQ(status->value.teammates[0].received, 0u);  // its own slot stays empty
   EXPECT_EQ(status->value.teammates[1].active, 1);
   EXPECT_EQ(status->value.rejected.invalid_value, 0u);  // perception's messages pass slat-net's checks
   EXPECT_EQ(status->value.rejected.too_old, 0u);
   // What arrives is what perception measured: the message carries landmarks.
-  auto perception = shm::BoardReader::open_any(ns.board("perception", 1, 2));
-  const auto outgoing = perception.latest<net::TeamMeasurement>(net::kOutgoingEntry).read();
+  shm::Reader<perception::Board> perception(ns.board("perception", 1, 2));
+  const auto outgoing = perception.read<"outgoing">();
   ASSERT_TRUE(outgoing);
   EXPECT_EQ(outgoing->value.keyframe, 1);
   team.kill(SIGTERM);

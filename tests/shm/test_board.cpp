@@ -261,13 +261,9 @@ TEST(Board, ListFindsTheNamespacesBoards) {
 
 namespace {
 struct OtherPoint {
-  static constexpr std::string_view kTypeName = "Point";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   float a{};
   float b{};
-  static constexpr auto fields() {
-    return std::tuple{shm::field("a", &OtherPoint::a), shm::field("b", &OtherPoint::b)};
-  }
+  SLAT_REPRESENTATION_NAMED(OtherPoint, "Point", 1, a, b)  // Point's name, another layout
 };
 }  // namespace
 

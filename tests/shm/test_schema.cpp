@@ -41,7 +41,7 @@ TEST(Schema, DecodesValuesThroughTheFieldList) {
   s.stamp = -5;
   s.value = 2.5;
   s.xyz = {1, 2, 3};
-  std::snprintf(s.label, sizeof s.label, "abc");
+  s.label.assign("abc");
   s.flag = 7;
   s.points[1] = {1.5f, -2.0f};
   s.ok = true;
@@ -77,16 +77,10 @@ TEST(Schema, Fnv1aMatchesKnownValues) {
 
 namespace {
 struct WithPoses {
-  static constexpr std::string_view kTypeName = "WithPoses";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   slat::core::RobotPose pose;
   slat::core::Point2<slat::core::RobotFrame> seen;
   std::array<slat::core::Point2<slat::core::FieldFrame>, 2> corners;
-  static constexpr auto fields() {
-    return std::tuple{slat::shm::field("pose", &WithPoses::pose),
-                      slat::shm::field("seen", &WithPoses::seen),
-                      slat::shm::field("corners", &WithPoses::corners)};
-  }
+  SLAT_REPRESENTATION(WithPoses, 1, pose, seen, corners)
 };
 }  // namespace
 
@@ -107,13 +101,9 @@ TEST(Schema, CoreTypesCarryTheirFramesInTheTypeName) {
 
 namespace {
 struct BigArray {
-  static constexpr std::string_view kTypeName = "BigArray";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   std::uint32_t count{};
   std::array<std::uint8_t, 10000> bytes{};
-  static constexpr auto fields() {
-    return std::tuple{slat::shm::field("count", &BigArray::count), slat::shm::field("bytes", &BigArray::bytes)};
-  }
+  SLAT_REPRESENTATION(BigArray, 1, count, bytes)
 };
 }  // namespace
 

@@ -10,48 +10,39 @@
 namespace slat::test {
 
 struct Point {
-  static constexpr std::string_view kTypeName = "Point";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   float x{};
   float y{};
-  static constexpr auto fields() {
-    return std::tuple{shm::field("x", &Point::x), shm::field("y", &Point::y)};
-  }
+  SLAT_REPRESENTATION(Point, 1, x, y)
 };
 
 struct Sample {
-  static constexpr std::string_view kTypeName = "Sample";
-  static constexpr std::uint32_t kSchemaVersion = 2;
   std::int64_t stamp{};
   double value{};
   std::array<double, 3> xyz{};
-  char label[8]{};
+  shm::Text<8> label;
   std::uint8_t flag{};
   std::array<Point, 2> points{};
   bool ok{};
-  static constexpr auto fields() {
-    using S = Sample;
-    return std::tuple{shm::field("stamp", &S::stamp), shm::field("value", &S::value),
-                      shm::field("xyz", &S::xyz),     shm::field("label", &S::label),
-                      shm::field("flag", &S::flag),   shm::field("points", &S::points),
-                      shm::field("ok", &S::ok)};
-  }
+  SLAT_REPRESENTATION(Sample, 2, stamp, value, xyz, label, flag, points, ok)
+};
+
+enum class Mode : std::uint8_t { stand, walk };
+constexpr std::array<std::string_view, 2> enum_names(Mode) { return {"stand", "walk"}; }
+
+struct WithMode {
+  Mode mode = Mode::stand;
+  Mode unnamed = Mode::stand;
+  SLAT_REPRESENTATION(WithMode, 1, mode, unnamed)
 };
 
 /// A payload whose words all derive from its first: a torn read shows.
 template <std::size_t Bytes>
 struct Checked {
-  static constexpr std::string_view kTypeName = "Checked";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   static constexpr std::size_t kWords = Bytes / 8 - 2;
   std::uint64_t sequence{};
   std::array<std::uint64_t, kWords> words{};
   std::uint64_t checksum{};
-  static constexpr auto fields() {
-    return std::tuple{shm::field("sequence", &Checked::sequence),
-                      shm::field("words", &Checked::words),
-                      shm::field("checksum", &Checked::checksum)};
-  }
+  SLAT_REPRESENTATION(Checked, 1, sequence, words, checksum)
   void fill(std::uint64_t seq) {
     sequence = seq;
     std::uint64_t sum = seq;

@@ -296,7 +296,7 @@ constexpr double kKickContactS = 0.95;
 /// A stack robot's motion state: standing, or d seconds into a keyframe motion.
 motion::MotionState playing(motion::Action action, double elapsed_s) {
   motion::MotionState m;
-  m.action = static_cast<std::uint8_t>(action);
+  m.action = action;
   m.action_elapsed_s = elapsed_s;
   const bool kick = action == motion::Action::kick_left || action == motion::Action::kick_right;
   m.action_contact_s = kick ? kKickContactS : 0.0;
@@ -361,10 +361,10 @@ game:
 )"),
                                     field());
   ASSERT_TRUE(s.game.enabled());
-  EXPECT_EQ(sim::game_at(s.game, 0.5, 0).state, 0);
-  EXPECT_EQ(sim::game_at(s.game, 1.0, 0).state, 1);
+  EXPECT_EQ(sim::game_at(s.game, 0.5, 0).state, net::GameState::initial);
+  EXPECT_EQ(sim::game_at(s.game, 1.0, 0).state, net::GameState::ready);
   const auto playing = sim::game_at(s.game, 7.5, 9);
-  EXPECT_EQ(playing.state, 3);
+  EXPECT_EQ(playing.state, net::GameState::playing);
   EXPECT_EQ(playing.packet_number, 9);
   EXPECT_EQ(playing.kicking_team, 2);
   EXPECT_EQ(playing.teams[0].team_number, 1);

@@ -31,39 +31,25 @@ namespace {
 // ------------------------------------------------------ representations ---
 
 struct Vec2 {
-  static constexpr std::string_view kTypeName = "Vec2";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   float x{};
   float y{};
-  static constexpr auto fields() {
-    return std::tuple{shm::field("x", &Vec2::x), shm::field("y", &Vec2::y)};
-  }
+  SLAT_REPRESENTATION(Vec2, 1, x, y)
 };
 
 struct Status {
-  static constexpr std::string_view kTypeName = "Status";
-  static constexpr std::uint32_t kSchemaVersion = 3;
   std::int32_t mode{};
   double speed{};
   Vec2 target{};
   std::array<Vec2, 2> path{};
   std::array<std::int16_t, 3> counts{};
-  char label[8]{};
+  shm::Text<8> label;
   bool ok{};
-  static constexpr auto fields() {
-    using S = Status;
-    return std::tuple{shm::field("mode", &S::mode),     shm::field("speed", &S::speed),
-                      shm::field("target", &S::target), shm::field("path", &S::path),
-                      shm::field("counts", &S::counts), shm::field("label", &S::label),
-                      shm::field("ok", &S::ok)};
-  }
+  SLAT_REPRESENTATION(Status, 3, mode, speed, target, path, counts, label, ok)
 };
 
 struct Tick {
-  static constexpr std::string_view kTypeName = "Tick";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   std::uint64_t count{};
-  static constexpr auto fields() { return std::tuple{shm::field("count", &Tick::count)}; }
+  SLAT_REPRESENTATION(Tick, 1, count)
 };
 
 shm::BoardLayout probe_layout() {
@@ -79,7 +65,7 @@ Status sample_status() {
   s.target = {1.5f, -2.25f};
   s.path = {Vec2{0.5f, 1.0f}, Vec2{3.0f, 4.5f}};
   s.counts = {10, 20, 30};
-  std::snprintf(s.label, sizeof s.label, "kick");
+  s.label.assign("kick");
   s.ok = true;
   return s;
 }

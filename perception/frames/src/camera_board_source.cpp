@@ -8,9 +8,9 @@ namespace {
 
 class CameraBoardSource final : public FrameSource {
  public:
-  CameraBoardSource(shm::BoardReader board, core::CameraId camera)
+  CameraBoardSource(shm::Reader<shm::CameraBoard> board, core::CameraId camera)
       : board_(std::move(board)),
-        ring_(board_.ring<shm::CameraImage>(camera == core::CameraId::upper ? "upper" : "lower")) {}
+        ring_(camera == core::CameraId::upper ? board_.entry<"upper">() : board_.entry<"lower">()) {}
 
   std::optional<Frame> next(core::Nanoseconds timeout) override {
     if (!ring_.wait_newer(last_, timeout)) return std::nullopt;
@@ -31,7 +31,7 @@ class CameraBoardSource final : public FrameSource {
   std::uint64_t dropped() const override { return dropped_; }
 
  private:
-  shm::BoardReader board_;
+  shm::Reader<shm::CameraBoard> board_;
   shm::RingReader<shm::CameraImage> ring_;
   std::optional<shm::RingReader<shm::CameraImage>::View> current_;
   std::uint64_t last_ = 0;
@@ -42,9 +42,9 @@ class CameraBoardSource final : public FrameSource {
 
 std::unique_ptr<FrameSource> camera_board_source(const shm::BoardName& board, core::CameraId camera,
                                                  core::Nanoseconds wait_for_board) {
-  auto reader = shm::BoardReader::wait_open(board, shm::camera_board_layout(), wait_for_board);
-  if (!reader) throw std::runtime_error("no camera board " + board.segment() + " appeared");
-  return std::make_unique<CameraBoardSource>(std::move(*reader), camera);
+  shm::Reader<shm::CameraBoard> reader(board);
+  if (!reader.wait_open(wait_for_board)) throw std::runtime_error("no camera board " + board.segment() + " appeared");
+  return std::make_unique<CameraBoardSource>(std::move(reader), camera);
 }
 
 }  // namespace slat::perception

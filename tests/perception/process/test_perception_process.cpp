@@ -53,14 +53,12 @@ TEST(PerceptionProcess, CameraModelAtFrameTimeMatchesTheRenderingCamera) {
                            kSource + "/config/scenarios/fig51a-still-watcher.yaml", "--config-dir",
                            kSource + "/config", "--ns", ns.name(), "--out", out.string(), "--duration", "60",
                            "--log-level", "warn"});
-  std::optional<shm::BoardReader> board;
+  shm::Reader<perception::Board> board(ns.board("perception"));
   ASSERT_TRUE(wait_until([&] {
-    board = shm::BoardReader::wait_open(ns.board("perception"), perception::board_layout(), 0);
-    if (!board) return false;
-    const auto frame = board->latest<perception::FrameInfo>("frame").read();
+    const auto frame = board.read<"frame">();
     return frame && frame->value.processed >= 10;
   }, 90)) << "perception processed no frames";
-  const auto frame = board->latest<perception::FrameInfo>("frame").read();
+  const auto frame = board.read<"frame">();
   EXPECT_EQ(frame->value.camera_valid, 1);
   EXPECT_EQ(frame->value.width, 640);
   EXPECT_EQ(frame->value.height, 480);
@@ -71,11 +69,12 @@ TEST(PerceptionProcess, CameraModelAtFrameTimeMatchesTheRenderingCamera) {
   // The watcher stands still with a fixed head: the camera perception
   // computes from the motion board is the one the sim rendered with (a
   // standing robot's camera error stays at its start, none).
-  const auto matrix = board->latest<perception::CameraMatrix>("camera_matrix").read();
+  const auto matrix = board.read<"camera_matrix">();
   ASSERT_TRUE(matrix);
-  auto camera = shm::BoardReader::open(ns.board("camera"), shm::camera_board_layout());
+  shm::Reader<shm::CameraBoard> camera(ns.board("camera"));
+  ASSERT_TRUE(camera.open());
   shm::CameraImage image;
-  ASSERT_TRUE(camera.ring<shm::CameraImage>("upper").copy_latest(image));
+  ASSERT_TRUE(camera.entry<"upper">().copy_latest(image));
   EXPECT_TRUE(matrix->value.extrinsics.is_approx(image.extrinsics, 1e-3, 1e-6));
   EXPECT_NEAR(matrix->value.fx, image.fx, 1e-9);
   EXPECT_GT(matrix->value.horizon_v_left, 0);  // pitched down 12 degrees: the horizon is in the image
@@ -83,27 +82,27 @@ TEST(PerceptionProcess, CameraModelAtFrameTimeMatchesTheRenderingCamera) {
 
   // Image preprocessing runs on every frame: the watcher sees field lines
   // (the centre circle, the halfway line) below a field boundary.
-  const auto lines = board->latest<perception::LineCandidates>("lines").read();
+  const auto lines = board.read<"lines">();
   ASSERT_TRUE(lines);
   EXPECT_GT(lines->value.count, 20u);
-  const auto boundary = board->latest<perception::FieldBoundary>("boundary").read();
+  const auto boundary = board.read<"boundary">();
   ASSERT_TRUE(boundary);
   EXPECT_EQ(boundary->value.valid, 1);
 
   // Every frame is a keyframe until the gate lands: detection runs and finds
   // the halfway line and centre circle the watcher looks at.
-  const auto detections = board->latest<perception::Detections>("detections").read();
+  const auto detections = board.read<"detections">();
   ASSERT_TRUE(detections);
   EXPECT_GT(detections->value.line_count, 0u);
   EXPECT_TRUE(wait_until([&] {
-    const auto d = board->latest<perception::Detections>("detections").read();
+    const auto d = board.read<"detections">();
     for (std::uint32_t i = 0; d && i < d->value.landmark_count; ++i) {
       if (d->value.landmarks[i].kind == perception::LandmarkKind::centre_circle) return true;
     }
     return false;
   }, 30)) << "the centre circle 2.5 m ahead was never detected";
 
-  const auto timing = board->latest<perception::StageTiming>("timing").read();
+  const auto timing = board.read<"timing">();
   ASSERT_TRUE(timing);
   EXPECT_GE(timing->value.total_ms, timing->value.camera_ms + timing->value.preprocessing_ms - 1e-3f);
   EXPECT_GT(timing->value.preprocessing_ms, 0);
@@ -125,14 +124,11 @@ TEST(PerceptionProcess, CameraModelFollowsAScanningHeadFrameByFrame) {
   test::ChildProcess team({test::program("slat-team"), "--scenario", scenario,
                            "--config-dir", kSource + "/config", "--ns", ns.name(), "--out", out.string(),
                            "--duration", "60", "--log-level", "warn"});
-  std::optional<shm::BoardReader> board, camera;
-  ASSERT_TRUE(wait_until([&] {
-    board = shm::BoardReader::wait_open(ns.board("perception"), perception::board_layout(), 0);
-    camera = shm::BoardReader::wait_open(ns.board("camera"), shm::camera_board_layout(), 0);
-    return board && camera;
-  }, 90)) << "no perception or camera board";
-  const auto matrices = board->latest<perception::CameraMatrix>("camera_matrix");
-  const auto images = camera->ring<shm::CameraImage>("upper");
+  shm::Reader<perception::Board> board(ns.board("perception"));
+  shm::Reader<shm::CameraBoard> camera(ns.board("camera"));
+  ASSERT_TRUE(wait_until([&] { return board.open() && camera.open(); }, 90)) << "no perception or camera board";
+  const auto& matrices = board.entry<"camera_matrix">();
+  const auto& images = camera.entry<"upper">();
   shm::CameraImage image;
   int compared = 0;
   double worst_rad = 0.0, worst_mm = 0.0;

@@ -9,11 +9,9 @@
 
 namespace slat::behavior {
 
-enum class GamePhase : std::uint8_t { initial, ready, set, playing, finished, standby };
-const char* to_string(GamePhase phase);
 
 struct GameSituation {
-  GamePhase phase = GamePhase::playing;
+  net::GameState phase = net::GameState::playing;
   bool penalised = false;
   bool own_kickoff = true;         // also true while no team has the kick-off
   bool from_gamecontroller = false;

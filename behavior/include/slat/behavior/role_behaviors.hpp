@@ -16,7 +16,8 @@
 #include "slat/behavior/team_view.hpp"
 #include "slat/behavior/walk_to.hpp"
 #include "slat/core/field.hpp"
-#include "slat/motion/engine.hpp"
+#include "slat/motion/action.hpp"
+#include "slat/motion/request.hpp"
 #include "slat/motion/request.hpp"
 
 namespace slat::behavior {

@@ -35,6 +35,15 @@ struct TorsoState {
   double pitch = 0.0;
 };
 
+/// The angles a camera's pose depends on besides the torso's height: the
+/// head's joints and the torso's tilt (rad; head pitch positive looks down).
+struct BodyAngles {
+  double head_yaw = 0.0;
+  double head_pitch = 0.0;
+  double torso_roll = 0.0;
+  double torso_pitch = 0.0;
+};
+
 /// One camera of the head: its image and where it sits on the head.
 struct CameraMount {
   CameraIntrinsics intrinsics;

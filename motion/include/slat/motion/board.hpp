@@ -13,20 +13,16 @@
 #include <tuple>
 
 #include "slat/core/pose2d.hpp"
+#include "slat/motion/action.hpp"
 #include "slat/motion/joints.hpp"
-#include "slat/runtime/process_stats.hpp"
-#include "slat/shm/board.hpp"
+#include "slat/motion/request.hpp"
+#include "slat/runtime/board.hpp"
 #include "slat/shm/core_types.hpp"
 
 namespace slat::motion {
 
-inline constexpr std::string_view kBoard = "motion";
-
 /// Where the robot's body is, at one instant.
 struct MotionSample {
-  static constexpr std::string_view kTypeName = "MotionSample";
-  static constexpr std::uint32_t kSchemaVersion = 1;
-
   std::int64_t stamp_ns = 0;
   /// Integrated from the executed walk since motion started.
   core::Pose2D<core::OdometryFrame, core::RobotFrame> odometry;
@@ -36,22 +32,11 @@ struct MotionSample {
   double torso_roll = 0;   // rad, sway while walking
   double torso_pitch = 0;  // rad
 
-  static constexpr auto fields() {
-    using S = MotionSample;
-    return std::tuple{shm::field("stamp_ns", &S::stamp_ns),
-                      shm::field("odometry", &S::odometry),
-                      shm::field("head_yaw", &S::head_yaw),
-                      shm::field("head_pitch", &S::head_pitch),
-                      shm::field("torso_height_mm", &S::torso_height_mm),
-                      shm::field("torso_roll", &S::torso_roll),
-                      shm::field("torso_pitch", &S::torso_pitch)};
-  }
+  SLAT_REPRESENTATION(MotionSample, 1, stamp_ns, odometry, head_yaw, head_pitch, torso_height_mm, torso_roll,
+                      torso_pitch)
 };
 
 struct MotionState {
-  static constexpr std::string_view kTypeName = "MotionState";
-  static constexpr std::uint32_t kSchemaVersion = 3;
-
   MotionSample sample;
   double vx_mm_s = 0;  // the walk as executed (after limits), robot frame
   double vy_mm_s = 0;
@@ -59,28 +44,15 @@ struct MotionState {
   std::uint8_t walking = 0;
   std::uint8_t behavior_stale = 0;  // 1: behavior's board is stale, motion stands
   std::uint64_t request_version = 0;  // the behavior request it executes
-  std::uint8_t action = 0;            // motion::Action (engine.hpp), as in status
+  Action action = Action::stand;      // as in status
   double action_elapsed_s = 0;        // seconds into a keyframe motion (a kick's swing: the sim's ball)
   double action_contact_s = 0;        // when that motion's foot meets the ball (a kick's; 0: never)
 
-  static constexpr auto fields() {
-    using S = MotionState;
-    return std::tuple{shm::field("sample", &S::sample),
-                      shm::field("vx_mm_s", &S::vx_mm_s),
-                      shm::field("vy_mm_s", &S::vy_mm_s),
-                      shm::field("omega_rad_s", &S::omega_rad_s),
-                      shm::field("walking", &S::walking),
-                      shm::field("behavior_stale", &S::behavior_stale),
-                      shm::field("request_version", &S::request_version),
-                      shm::field("action", &S::action),
-                      shm::field("action_elapsed_s", &S::action_elapsed_s),
-                      shm::field("action_contact_s", &S::action_contact_s)};
-  }
+  SLAT_REPRESENTATION(MotionState, 3, sample, vx_mm_s, vy_mm_s, omega_rad_s, walking, behavior_stale,
+                      request_version, action, action_elapsed_s, action_contact_s)
 };
 
 struct MotionHistory {
-  static constexpr std::string_view kTypeName = "MotionHistory";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   static constexpr std::uint32_t kCapacity = 64;  // 0.64 s at 100 Hz
 
   std::uint32_t count = 0;   // valid samples
@@ -97,37 +69,22 @@ struct MotionHistory {
     return samples[(newest + kCapacity - i) % kCapacity];
   }
 
-  static constexpr auto fields() {
-    using S = MotionHistory;
-    return std::tuple{shm::field("count", &S::count), shm::field("newest", &S::newest),
-                      shm::field("samples", &S::samples)};
-  }
+  SLAT_REPRESENTATION(MotionHistory, 1, count, newest, samples)
 };
 
 struct MotionJoints {
-  static constexpr std::string_view kTypeName = "MotionJoints";
-  static constexpr std::uint32_t kSchemaVersion = 1;
-
   std::int64_t stamp_ns = 0;
   JointArray target{};     // rad, LoLA order (hands 0..1)
   JointArray stiffness{};  // 0..1
   JointArray measured{};   // LoLA's Position; the targets without a robot
   std::uint8_t measured_from_robot = 0;
 
-  static constexpr auto fields() {
-    using S = MotionJoints;
-    return std::tuple{shm::field("stamp_ns", &S::stamp_ns), shm::field("target", &S::target),
-                      shm::field("stiffness", &S::stiffness), shm::field("measured", &S::measured),
-                      shm::field("measured_from_robot", &S::measured_from_robot)};
-  }
+  SLAT_REPRESENTATION(MotionJoints, 1, stamp_ns, target, stiffness, measured, measured_from_robot)
 };
 
 struct MotionStatus {
-  static constexpr std::string_view kTypeName = "MotionStatus";
-  static constexpr std::uint32_t kSchemaVersion = 1;
-
-  std::uint8_t action = 0;      // motion::Action (engine.hpp)
-  std::uint8_t fall_state = 0;  // motion::FallState
+  Action action = Action::stand;
+  FallState fall_state = FallState::upright;
   std::uint8_t legs_exact = 1;  // the leg IK reached both soles
   std::uint64_t steps = 0;      // steps the walk has taken
   // LoLA (all zero in the sim):
@@ -140,21 +97,21 @@ struct MotionStatus {
   std::uint8_t safe_sit = 0;        // the bridge sat the robot down: motion's cycle missed
   std::uint64_t safe_sits = 0;      // how often that happened
 
-  static constexpr auto fields() {
-    using S = MotionStatus;
-    return std::tuple{shm::field("action", &S::action), shm::field("fall_state", &S::fall_state),
-                      shm::field("legs_exact", &S::legs_exact), shm::field("steps", &S::steps),
-                      shm::field("lola", &S::lola), shm::field("lola_connected", &S::lola_connected),
-                      shm::field("lola_silent", &S::lola_silent),
-                      shm::field("lola_packets", &S::lola_packets),
-                      shm::field("lola_malformed", &S::lola_malformed),
-                      shm::field("lola_last_packet_ns", &S::lola_last_packet_ns),
-                      shm::field("safe_sit", &S::safe_sit), shm::field("safe_sits", &S::safe_sits)};
-  }
+  SLAT_REPRESENTATION(MotionStatus, 1, action, fall_state, legs_exact, steps, lola, lola_connected,
+                      lola_silent, lola_packets, lola_malformed, lola_last_packet_ns, safe_sit, safe_sits)
 };
 
-/// The board's entries (the list above), for its writer and every reader.
-shm::BoardLayout board_layout();
+/// The motion board, <ns>.<team>.<player>.motion (entries above), written by slat-motion.
+using Board = runtime::ProcessBoard<"motion",
+                                    shm::Latest<"state", MotionState>,
+                                    shm::Latest<"history", MotionHistory>,
+                                    shm::Latest<"joints", MotionJoints>,
+                                    shm::Latest<"status", MotionStatus>>;
+
+/// The entry of behavior's board that motion follows (behavior's board
+/// declares it; motion sits below behavior and reads only this part of it).
+using RequestEntry = shm::Latest<"request", MotionRequest>;
+using BehaviorRequest = shm::BoardPart<"behavior", RequestEntry>;
 
 }  // namespace slat::motion
 

@@ -25,13 +25,6 @@
 
 namespace slat::motion {
 
-/// What the body is doing (the motion board's status.action).
-enum class Action : std::uint8_t {
-  stand = 0, walk = 1, sit = 2, kick_left = 3, kick_right = 4,
-  get_up_front = 5, get_up_back = 6, falling = 7, getting_ready = 8,  // the "stand" keyframes
-};
-std::string_view to_string(Action a);
-
 /// The IMU as LoLA reports it: body angles (roll, pitch) and rates, rad, rad/s.
 struct Imu {
   double roll = 0, pitch = 0;

@@ -3,6 +3,8 @@
 // and gyroscope: a fall starts when the body tilts past a limit or rotates
 // fast while tilted; the robot lies once the tilt is near horizontal and the
 // body has been still for a while, on its front (pitch > 0) or back.
+#include "slat/motion/action.hpp"
+
 namespace slat::motion {
 
 struct FallParams {
@@ -14,7 +16,6 @@ struct FallParams {
   double still_for_s = 0.6;
 };
 
-enum class FallState { upright, falling, lying_front, lying_back };
 
 class FallDetector {
  public:

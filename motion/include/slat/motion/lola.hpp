@@ -28,9 +28,6 @@ inline constexpr const char* kDefaultSocket = "/tmp/robocup";
 inline constexpr double kCycleHz = 83.33;  // one packet every 12 ms
 
 struct Sensors {
-  static constexpr std::string_view kTypeName = "LolaSensors";
-  static constexpr std::uint32_t kSchemaVersion = 1;
-
   JointArray position{}, stiffness{}, current{}, temperature{};
   std::array<double, 3> accelerometer{}, gyroscope{};
   std::array<double, 2> angles{};  // AngleX (roll), AngleY (pitch)
@@ -40,15 +37,8 @@ struct Sensors {
   std::array<double, 2> sonar{};
 
   // Also a board entry (slat-lola-bridge's "sensors", lola_board.hpp).
-  static constexpr auto fields() {
-    using S = Sensors;
-    return std::tuple{shm::field("position", &S::position),         shm::field("stiffness", &S::stiffness),
-                      shm::field("current", &S::current),           shm::field("temperature", &S::temperature),
-                      shm::field("accelerometer", &S::accelerometer), shm::field("gyroscope", &S::gyroscope),
-                      shm::field("angles", &S::angles),             shm::field("fsr", &S::fsr),
-                      shm::field("touch", &S::touch),               shm::field("battery", &S::battery),
-                      shm::field("sonar", &S::sonar)};
-  }
+  SLAT_REPRESENTATION_NAMED(Sensors, "LolaSensors", 1, position, stiffness, current, temperature, accelerometer, gyroscope, angles,
+                      fsr, touch, battery, sonar)
 };
 
 struct Actuators {

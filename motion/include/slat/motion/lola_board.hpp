@@ -14,16 +14,11 @@
 
 #include "slat/motion/lola.hpp"
 #include "slat/motion/lola_bridge.hpp"
-#include "slat/runtime/process_stats.hpp"
-#include "slat/shm/board.hpp"
+#include "slat/runtime/board.hpp"
 
 namespace slat::motion::lola {
 
-inline constexpr std::string_view kBridgeBoard = "lola";
-
 struct LolaBridgeStatus {
-  static constexpr std::string_view kTypeName = "LolaBridgeStatus";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   std::uint8_t connected = 0;
   std::uint64_t packets = 0;
   std::uint64_t malformed = 0;
@@ -31,17 +26,13 @@ struct LolaBridgeStatus {
   std::uint8_t safe_sit = 0;     // motion's targets stopped: the bridge sits the robot down
   std::uint64_t safe_sits = 0;
   std::uint64_t targets_taken = 0;  // new joint targets from the motion board
-  static constexpr auto fields() {
-    using S = LolaBridgeStatus;
-    return std::tuple{shm::field("connected", &S::connected),       shm::field("packets", &S::packets),
-                      shm::field("malformed", &S::malformed),       shm::field("last_packet_ns", &S::last_packet_ns),
-                      shm::field("safe_sit", &S::safe_sit),         shm::field("safe_sits", &S::safe_sits),
-                      shm::field("targets_taken", &S::targets_taken)};
-  }
+  SLAT_REPRESENTATION(LolaBridgeStatus, 1, connected, packets, malformed, last_packet_ns, safe_sit, safe_sits,
+                      targets_taken)
 };
 
-/// The bridge board's entries, for slat-lola-bridge and slat-motion.
-shm::BoardLayout bridge_board_layout();
+/// The bridge's board (entries above), for slat-lola-bridge and slat-motion.
+using BridgeBoard =
+    runtime::ProcessBoard<"lola", shm::Latest<"sensors", Sensors>, shm::Latest<"status", LolaBridgeStatus>>;
 
 /// Motion's side of slat-lola-bridge: sensors from its board; the targets go
 /// out on the motion board's "joints" entry, which the bridge reads.
@@ -53,11 +44,7 @@ class BoardLink final : public Link {
   BridgeStats stats() const override;
 
  private:
-  bool open();
-  shm::BoardName name_;
-  std::optional<shm::BoardReader> board_;
-  shm::EntryReader<Sensors> sensors_;
-  shm::EntryReader<LolaBridgeStatus> status_;
+  mutable shm::Reader<BridgeBoard> board_;
   std::uint64_t taken_ = 0;  // version of the last sensors handed out
 };
 

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <tuple>
 
+#include "slat/shm/board_spec.hpp"
 #include "slat/shm/schema.hpp"
 
 namespace slat::net {
@@ -33,26 +34,16 @@ enum class MeasurementKind : std::uint8_t {
 inline constexpr std::uint8_t kMaxMeasurementKind = 11;
 
 struct RangeBearing {
-  static constexpr std::string_view kTypeName = "RangeBearing";
-  static constexpr std::uint32_t kSchemaVersion = 1;
-
   std::uint8_t kind = 0;  // MeasurementKind
   std::uint8_t id = 0;    // player number of a teammate, track id; 0: unknown
   double range_mm = 0;
   double bearing_rad = 0;
   std::array<double, 3> covariance{};  // var_range (mm^2), cov (mm rad), var_bearing (rad^2)
 
-  static constexpr auto fields() {
-    using S = RangeBearing;
-    return std::tuple{shm::field("kind", &S::kind), shm::field("id", &S::id),
-                      shm::field("range_mm", &S::range_mm), shm::field("bearing_rad", &S::bearing_rad),
-                      shm::field("covariance", &S::covariance)};
-  }
+  SLAT_REPRESENTATION(RangeBearing, 1, kind, id, range_mm, bearing_rad, covariance)
 };
 
 struct TeamMeasurement {
-  static constexpr std::string_view kTypeName = "TeamMeasurement";
-  static constexpr std::uint32_t kSchemaVersion = 3;
   static constexpr std::uint32_t kMaxLandmarks = 16;
   static constexpr std::uint32_t kMaxRobots = 8;
   static constexpr std::uint32_t kMaxMovingObjects = 8;
@@ -97,41 +88,17 @@ struct TeamMeasurement {
   double view_half_angle_rad = 0;
   double view_range_mm = 0;
 
-  static constexpr auto fields() {
-    using S = TeamMeasurement;
-    return std::tuple{shm::field("team", &S::team),
-                      shm::field("player", &S::player),
-                      shm::field("sequence", &S::sequence),
-                      shm::field("stamp_ns", &S::stamp_ns),
-                      shm::field("odom_dx_mm", &S::odom_dx_mm),
-                      shm::field("odom_dy_mm", &S::odom_dy_mm),
-                      shm::field("odom_dtheta_rad", &S::odom_dtheta_rad),
-                      shm::field("pose_x_mm", &S::pose_x_mm),
-                      shm::field("pose_y_mm", &S::pose_y_mm),
-                      shm::field("pose_theta_rad", &S::pose_theta_rad),
-                      shm::field("pose_covariance", &S::pose_covariance),
-                      shm::field("keyframe", &S::keyframe),
-                      shm::field("entropy", &S::entropy),
-                      shm::field("landmark_count", &S::landmark_count),
-                      shm::field("landmarks", &S::landmarks),
-                      shm::field("robot_count", &S::robot_count),
-                      shm::field("robots", &S::robots),
-                      shm::field("moving_object_count", &S::moving_object_count),
-                      shm::field("moving_objects", &S::moving_objects),
-                      shm::field("ball_count", &S::ball_count),
-                      shm::field("ball", &S::ball),
-                      shm::field("kick_stamp_ns", &S::kick_stamp_ns),
-                      shm::field("kick_vx_mm_s", &S::kick_vx_mm_s),
-                      shm::field("kick_vy_mm_s", &S::kick_vy_mm_s),
-                      shm::field("kick_velocity_covariance", &S::kick_velocity_covariance),
-                      shm::field("view_bearing_rad", &S::view_bearing_rad),
-                      shm::field("view_half_angle_rad", &S::view_half_angle_rad),
-                      shm::field("view_range_mm", &S::view_range_mm)};
-  }
+  SLAT_REPRESENTATION(TeamMeasurement, 3, team, player, sequence, stamp_ns, odom_dx_mm, odom_dy_mm,
+                      odom_dtheta_rad, pose_x_mm, pose_y_mm, pose_theta_rad, pose_covariance, keyframe,
+                      entropy, landmark_count, landmarks, robot_count, robots, moving_object_count,
+                      moving_objects, ball_count, ball, kick_stamp_ns, kick_vx_mm_s, kick_vy_mm_s,
+                      kick_velocity_covariance, view_bearing_rad, view_half_angle_rad, view_range_mm)
 };
 
-/// The entry of the perception board that holds the outgoing message.
-inline constexpr std::string_view kOutgoingEntry = "outgoing";
+/// The entry of the perception board that holds the outgoing message
+/// (perception's board declares it; net reads only this part of it).
+using OutgoingEntry = shm::Latest<"outgoing", TeamMeasurement>;
+using PerceptionOutgoing = shm::BoardPart<"perception", OutgoingEntry>;
 
 }  // namespace slat::net
 

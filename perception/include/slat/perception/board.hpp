@@ -16,16 +16,11 @@
 #include "slat/net/team_measurement.hpp"
 #include "slat/perception/representations.hpp"
 #include "slat/perception/world_model.hpp"
-#include "slat/runtime/process_stats.hpp"
-#include "slat/shm/board.hpp"
+#include "slat/runtime/board.hpp"
 
 namespace slat::perception {
 
-inline constexpr std::string_view kBoard = "perception";
-
 struct FrameInfo {
-  static constexpr std::string_view kTypeName = "FrameInfo";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   std::int64_t stamp_ns = 0;       // the frame's exposure time
   std::uint64_t frame_number = 0;  // as the source numbered it
   std::uint64_t processed = 0;     // frames processed by this process
@@ -36,60 +31,32 @@ struct FrameInfo {
   std::uint8_t keyframe = 0;       // the keyframe gate passed it (on to detection and the team)
   std::uint64_t keyframes = 0;     // so far
   std::uint64_t dropped = 0;       // frames the source had that were overtaken or bad
-  static constexpr auto fields() {
-    using S = FrameInfo;
-    return std::tuple{shm::field("stamp_ns", &S::stamp_ns),
-                      shm::field("frame_number", &S::frame_number),
-                      shm::field("processed", &S::processed),
-                      shm::field("camera", &S::camera),
-                      shm::field("width", &S::width),
-                      shm::field("height", &S::height),
-                      shm::field("camera_valid", &S::camera_valid),
-                      shm::field("keyframe", &S::keyframe),
-                      shm::field("keyframes", &S::keyframes),
-                      shm::field("dropped", &S::dropped)};
-  }
+  SLAT_REPRESENTATION(FrameInfo, 1, stamp_ns, frame_number, processed, camera, width, height, camera_valid,
+                      keyframe, keyframes, dropped)
 };
 
 struct StageTiming {
-  static constexpr std::string_view kTypeName = "StageTiming";
-  static constexpr std::uint32_t kSchemaVersion = 2;
   float camera_ms = 0;
   float preprocessing_ms = 0;
   float gate_ms = 0;
   float detection_ms = 0;
   float localization_ms = 0;  // prediction, teammates' messages and (keyframes) the update
   float total_ms = 0;
-  static constexpr auto fields() {
-    using S = StageTiming;
-    return std::tuple{shm::field("camera_ms", &S::camera_ms),
-                      shm::field("preprocessing_ms", &S::preprocessing_ms),
-                      shm::field("gate_ms", &S::gate_ms),
-                      shm::field("detection_ms", &S::detection_ms),
-                      shm::field("localization_ms", &S::localization_ms),
-                      shm::field("total_ms", &S::total_ms)};
-  }
+  SLAT_REPRESENTATION(StageTiming, 2, camera_ms, preprocessing_ms, gate_ms, detection_ms, localization_ms,
+                      total_ms)
 };
 
 /// One pairing of the gate's moving-object matching.
 struct KeyframeMatch {
-  static constexpr std::string_view kTypeName = "KeyframeMatch";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   std::uint8_t current = 0;   // index into this frame's moving candidates (with a ground point)
   std::uint8_t keyframe = 0;  // and into the keyframe's
   float similarity = 0;
-  static constexpr auto fields() {
-    using S = KeyframeMatch;
-    return std::tuple{shm::field("current", &S::current), shm::field("keyframe", &S::keyframe),
-                      shm::field("similarity", &S::similarity)};
-  }
+  SLAT_REPRESENTATION(KeyframeMatch, 1, current, keyframe, similarity)
 };
 
 /// The keyframe gate on one frame (thesis eq. 3.1, 4.2-4.9): every
 /// intermediate value, so the decision can be checked from outside.
 struct KeyframeStatus {
-  static constexpr std::string_view kTypeName = "KeyframeStatus";
-  static constexpr std::uint32_t kSchemaVersion = 2;
   static constexpr std::size_t kMaxCandidates = MovingObjectCandidates::kMax;
   std::uint64_t frame_number = 0;       // the frame scored
   std::uint64_t keyframe_number = 0;    // the reference it was scored against
@@ -121,41 +88,25 @@ struct KeyframeStatus {
   core::Pose2D<core::OdometryFrame, core::RobotFrame> odometry;  // at the frame's time
   core::OdometryDelta odometry_since_keyframe;
   std::uint32_t frames_since_keyframe = 0;
-  static constexpr auto fields() {
-    using S = KeyframeStatus;
-    return std::tuple{shm::field("frame_number", &S::frame_number),
-                      shm::field("keyframe_number", &S::keyframe_number),
-                      shm::field("method", &S::method),
-                      shm::field("keyframe", &S::keyframe),
-                      shm::field("e", &S::e),
-                      shm::field("threshold", &S::threshold),
-                      shm::field("h_mo", &S::h_mo),
-                      shm::field("h_so", &S::h_so),
-                      shm::field("lambda", &S::lambda),
-                      shm::field("background", &S::background),
-                      shm::field("candidate_count", &S::candidate_count),
-                      shm::field("outcomes", &S::outcomes),
-                      shm::field("probability", &S::probability),
-                      shm::field("merged", &S::merged),
-                      shm::field("match_count", &S::match_count),
-                      shm::field("matches", &S::matches),
-                      shm::field("icp_valid", &S::icp_valid),
-                      shm::field("icp_error_mm", &S::icp_error_mm),
-                      shm::field("icp_current_to_keyframe_mm", &S::icp_current_to_keyframe_mm),
-                      shm::field("icp_keyframe_to_current_mm", &S::icp_keyframe_to_current_mm),
-                      shm::field("similarity_so", &S::similarity_so),
-                      shm::field("icp_iterations", &S::icp_iterations),
-                      shm::field("line_points", &S::line_points),
-                      shm::field("self_vx_mm_s", &S::self_vx_mm_s),
-                      shm::field("self_vy_mm_s", &S::self_vy_mm_s),
-                      shm::field("odometry", &S::odometry),
-                      shm::field("odometry_since_keyframe", &S::odometry_since_keyframe),
-                      shm::field("frames_since_keyframe", &S::frames_since_keyframe)};
-  }
+  SLAT_REPRESENTATION(KeyframeStatus, 2, frame_number, keyframe_number, method, keyframe, e, threshold, h_mo,
+                      h_so, lambda, background, candidate_count, outcomes, probability, merged, match_count,
+                      matches, icp_valid, icp_error_mm, icp_current_to_keyframe_mm,
+                      icp_keyframe_to_current_mm, similarity_so, icp_iterations, line_points, self_vx_mm_s,
+                      self_vy_mm_s, odometry, odometry_since_keyframe, frames_since_keyframe)
 };
 
-/// The board's entries (the list above), for its writer and every reader.
-shm::BoardLayout board_layout();
+/// The perception board (entries above), written by slat-perception.
+using Board = runtime::ProcessBoard<"perception",
+                                    shm::Latest<"frame", FrameInfo>,
+                                    shm::Latest<"camera_matrix", CameraMatrix>,
+                                    shm::Latest<"boundary", FieldBoundary>,
+                                    shm::Latest<"lines", LineCandidates>,
+                                    shm::Latest<"moving", MovingObjectCandidates>,
+                                    shm::Latest<"keyframe", KeyframeStatus>,
+                                    shm::Latest<"detections", Detections>,
+                                    shm::Latest<"world", WorldModel>,
+                                    shm::Latest<"timing", StageTiming>,
+                                    net::OutgoingEntry>;
 
 }  // namespace slat::perception
 

@@ -8,6 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "slat/core/nao_kinematics.hpp"
+
 namespace slat::runtime {
 
 /// The comma-separated numbers of option `what`, between min and max of them;
@@ -32,6 +34,16 @@ inline std::vector<double> parse_numbers(const std::string& text, std::size_t mi
   }
   if (out.size() < min || out.size() > max) throw bad();
   return out;
+}
+
+/// --head-yaw, --head-pitch, --torso-roll, --torso-pitch: the body a camera
+/// image was taken with, for tools that read images without a motion board.
+inline void add_body_options(CLI::App& cli, core::BodyAngles& body, const std::string& for_what) {
+  const auto help = [&](const std::string& what) { return for_what.empty() ? what : for_what + ": " + what; };
+  cli.add_option("--head-yaw", body.head_yaw, help("HeadYaw (rad)"));
+  cli.add_option("--head-pitch", body.head_pitch, help("HeadPitch (rad, positive looks down)"));
+  cli.add_option("--torso-roll", body.torso_roll, help("torso roll (rad)"));
+  cli.add_option("--torso-pitch", body.torso_pitch, help("torso pitch (rad)"));
 }
 
 }  // namespace slat::runtime

@@ -19,9 +19,6 @@
 
 namespace slat::runtime {
 
-inline constexpr std::string_view kClockBoard = "clock";
-inline constexpr std::string_view kClockEntry = "clock";
-inline constexpr std::string_view kStepEntry = "step";
 
 /// The order in which a tick runs. The sim's own phase (world) comes first.
 /// slat-net steps twice: it sends in `net`, and in `team_delivery` it takes
@@ -31,9 +28,6 @@ enum class Phase : std::uint32_t { world = 0, motion = 1, perception = 2, behavi
 inline constexpr std::uint32_t kPhaseCount = 6;
 
 struct SimClock {
-  static constexpr std::string_view kTypeName = "SimClock";
-  static constexpr std::uint32_t kSchemaVersion = 1;
-
   std::int64_t sim_time_ns = 0;  // time of this tick (lockstep: from 0; real time: monotonic)
   std::uint64_t tick = 0;
   std::uint32_t phase = 0;       // Phase
@@ -41,28 +35,16 @@ struct SimClock {
   std::uint8_t running = 1;      // 0: the run ended, processes stop
   double tick_period_s = 0.01;
 
-  static constexpr auto fields() {
-    using S = SimClock;
-    return std::tuple{shm::field("sim_time_ns", &S::sim_time_ns), shm::field("tick", &S::tick),
-                      shm::field("phase", &S::phase),             shm::field("lockstep", &S::lockstep),
-                      shm::field("running", &S::running),
-                      shm::field("tick_period_s", &S::tick_period_s)};
-  }
+  SLAT_REPRESENTATION(SimClock, 1, sim_time_ns, tick, phase, lockstep, running, tick_period_s)
 };
 
 /// "I have done my step of (tick, phase)", on the process's own board.
 struct StepAck {
-  static constexpr std::string_view kTypeName = "StepAck";
-  static constexpr std::uint32_t kSchemaVersion = 1;
-
   std::uint64_t tick = 0;
   std::uint32_t phase = 0;
   std::int64_t sim_time_ns = 0;
 
-  static constexpr auto fields() {
-    return std::tuple{shm::field("tick", &StepAck::tick), shm::field("phase", &StepAck::phase),
-                      shm::field("sim_time_ns", &StepAck::sim_time_ns)};
-  }
+  SLAT_REPRESENTATION(StepAck, 1, tick, phase, sim_time_ns)
 };
 
 }  // namespace slat::runtime

@@ -6,7 +6,8 @@
 //     double rate_hz = 100;
 //     process.cli().add_option("--rate", rate_hz, "cycle rate");
 //     return process.run(argc, argv, [&](slat::runtime::Context& ctx) {
-//       shm::BoardWriter board(ctx.board("motion"), motion::board_layout());
+//       shm::Reader<behavior::Board> behavior(ctx.board<behavior::Board>());  // reads
+//       shm::Writer<motion::Board> board(ctx.board<motion::Board>());         // writes
 //       ctx.attach(board);
 //       ctx.run_periodic(rate_hz, runtime::Phase::motion, [&] { ... one cycle ... });
 //     });
@@ -28,6 +29,7 @@
 #include "slat/runtime/clock.hpp"
 #include "slat/runtime/process_stats.hpp"
 #include "slat/shm/board.hpp"
+#include "slat/shm/board_spec.hpp"
 
 namespace slat::runtime {
 
@@ -72,10 +74,23 @@ class Context {
   shm::BoardName board(const std::string& kind) const;
   /// The name of another robot's (or the sim's: team 0, player 0) board.
   shm::BoardName board(const std::string& kind, int team, int player) const;
+  /// The same for a board declared with shm::BoardSpec.
+  template <class Spec>
+  shm::BoardName board() const {
+    return board(std::string(Spec::kind));
+  }
+  template <class Spec>
+  shm::BoardName board(int team, int player) const {
+    return board(std::string(Spec::kind), team, player);
+  }
 
   /// Heartbeat, statistics and step acknowledgements go to this board from
-  /// now on; its layout must include runtime::with_runtime_entries.
+  /// now on; it must be a runtime::ProcessBoard (runtime/board.hpp).
   void attach(shm::BoardWriter& board);
+  template <class Spec>
+  void attach(shm::Writer<Spec>& writer) {
+    attach(writer.board());
+  }
 
   /// The time of the current cycle: the sim's tick time in lockstep, the
   /// monotonic clock otherwise. Stamp everything a cycle writes with it.

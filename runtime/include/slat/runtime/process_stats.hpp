@@ -1,6 +1,6 @@
 #pragma once
 // What every process publishes about itself on its own board, in the entry
-// named kProcessStatsEntry: who it is, that it is alive, how its loop keeps time.
+// "process" (runtime/board.hpp): who it is, that it is alive, how its loop keeps time.
 #include <cstdint>
 #include <string_view>
 #include <tuple>
@@ -11,13 +11,8 @@
 
 namespace slat::runtime {
 
-inline constexpr std::string_view kProcessStatsEntry = "process";
-
 struct ProcessStats {
-  static constexpr std::string_view kTypeName = "ProcessStats";
-  static constexpr std::uint32_t kSchemaVersion = 1;
-
-  char process[32]{};          // e.g. "slat-motion"
+  shm::Text<32> process;       // e.g. "slat-motion"
   std::int32_t pid = 0;
   std::int64_t started_ns = 0;  // monotonic
   double target_rate_hz = 0;    // 0: driven by its input, not a fixed rate
@@ -28,28 +23,9 @@ struct ProcessStats {
   std::uint64_t overruns = 0;   // cycles whose work outlasted the period
   std::uint64_t errors = 0;     // cycles that threw (logged and counted, loop goes on)
 
-  static constexpr auto fields() {
-    using S = ProcessStats;
-    return std::tuple{shm::field("process", &S::process),
-                      shm::field("pid", &S::pid),
-                      shm::field("started_ns", &S::started_ns),
-                      shm::field("target_rate_hz", &S::target_rate_hz),
-                      shm::field("cycles", &S::cycles),
-                      shm::field("cycle_mean_ms", &S::cycle_mean_ms),
-                      shm::field("cycle_max_ms", &S::cycle_max_ms),
-                      shm::field("period_mean_ms", &S::period_mean_ms),
-                      shm::field("overruns", &S::overruns),
-                      shm::field("errors", &S::errors)};
-  }
+  SLAT_REPRESENTATION(ProcessStats, 1, process, pid, started_ns, target_rate_hz, cycles, cycle_mean_ms,
+                      cycle_max_ms, period_mean_ms, overruns, errors)
 };
-
-/// Adds the entries every process keeps on its own board (process stats,
-/// lockstep acknowledgement). Each board's layout function calls it, so that
-/// writer and readers agree on the whole layout.
-shm::BoardLayout with_runtime_entries(shm::BoardLayout layout);
-
-/// The sim's own board: its clock, and its process entries.
-shm::BoardLayout clock_layout();
 
 }  // namespace slat::runtime
 

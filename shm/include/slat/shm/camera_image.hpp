@@ -10,16 +10,12 @@
 #include <tuple>
 
 #include "slat/core/pose3d.hpp"
-#include "slat/shm/board.hpp"
+#include "slat/shm/board_spec.hpp"
 #include "slat/shm/core_types.hpp"
 
 namespace slat::shm {
 
-inline constexpr std::string_view kCameraBoard = "camera";
-
 struct CameraImage {
-  static constexpr std::string_view kTypeName = "CameraImage";
-  static constexpr std::uint32_t kSchemaVersion = 1;
   static constexpr std::uint32_t kMaxWidth = 1280;
   static constexpr std::uint32_t kMaxHeight = 960;
   static constexpr std::uint32_t kRingSlots = 4;
@@ -39,24 +35,13 @@ struct CameraImage {
   std::span<std::uint8_t> pixels() { return {yuyv.data(), byte_count()}; }
   std::span<const std::uint8_t> pixels() const { return {yuyv.data(), byte_count()}; }
 
-  static constexpr auto fields() {
-    using S = CameraImage;
-    return std::tuple{shm::field("stamp_ns", &S::stamp_ns),
-                      shm::field("frame_number", &S::frame_number),
-                      shm::field("camera", &S::camera),
-                      shm::field("width", &S::width),
-                      shm::field("height", &S::height),
-                      shm::field("fx", &S::fx),
-                      shm::field("fy", &S::fy),
-                      shm::field("cx", &S::cx),
-                      shm::field("cy", &S::cy),
-                      shm::field("extrinsics", &S::extrinsics),
-                      shm::field("yuyv", &S::yuyv)};
-  }
+  SLAT_REPRESENTATION(CameraImage, 1, stamp_ns, frame_number, camera, width, height, fx, fy, cx, cy,
+                      extrinsics, yuyv)
 };
 
 /// The camera board: the upper and the lower camera's rings.
-BoardLayout camera_board_layout();
+using CameraBoard = BoardSpec<"camera", Ring<"upper", CameraImage, CameraImage::kRingSlots>,
+                              Ring<"lower", CameraImage, CameraImage::kRingSlots>>;
 
 }  // namespace slat::shm
 

@@ -14,7 +14,7 @@ namespace slat::shm {
 
 namespace detail {
 inline FieldInfo f64_field(const char* name, std::size_t offset, std::size_t count = 1) {
-  return FieldInfo{name, "f64", offset, count, sizeof(double), {}};
+  return FieldInfo{name, "f64", offset, count, sizeof(double), {}, {}};
 }
 template <class... Frames>
 std::string frames_suffix() {

@@ -1,23 +1,25 @@
 #pragma once
 // Self-describing representations.
 //
-// A representation on a board is a trivially copyable struct of fixed size
-// that declares its fields once:
+// A representation on a board is a trivially copyable aggregate of fixed
+// size that names its members once, after declaring them:
 //
 //   struct Odometry {
-//     static constexpr std::string_view kTypeName = "Odometry";
-//     static constexpr std::uint32_t kSchemaVersion = 1;
-//     double x_mm{};
-//     double y_mm{};
-//     static constexpr auto fields() {
-//       return std::tuple{slat::shm::field("x_mm", &Odometry::x_mm),
-//                         slat::shm::field("y_mm", &Odometry::y_mm)};
-//     }
+//     double x_mm{};  // forward
+//     double y_mm{};  // left
+//     SLAT_REPRESENTATION(Odometry, 1, x_mm, y_mm)
 //   };
 //
-// That one declaration feeds the schema stored in the segment (so generic
-// tools decode any board without being compiled against it), the inspector
-// and JSON output.
+// (type name, schema version, members). describe<T>() checks at compile
+// time that the list names every member, so a member added later cannot be
+// left out of the schema. That one declaration feeds the schema stored in
+// the segment (so generic tools decode any board without being compiled
+// against it), the inspector, recordings and JSON output.
+//
+// Enumerations are stored as their underlying integer; an enum with an
+// `enum_names(E)` function (found by ADL, returning the names in value
+// order) is decoded by name.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -26,9 +28,16 @@
 #include <string_view>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
+#include <boost/preprocessor/seq/for_each_i.hpp>
+#include <boost/preprocessor/stringize.hpp>
+#include <boost/preprocessor/punctuation/comma_if.hpp>
+#include <boost/preprocessor/variadic/to_seq.hpp>
 #include <nlohmann/json.hpp>
+
+#include "slat/core/enum_names.hpp"
 
 namespace slat::shm {
 
@@ -40,6 +49,7 @@ struct FieldInfo {
   std::size_t count = 1;       // array length; 1 for a plain field
   std::size_t element_size = 0;
   std::vector<FieldInfo> fields;  // the record's fields when type is a record
+  std::vector<std::string> enum_names;  // an enumeration's names in value order (else empty)
 };
 
 /// A representation: its name, schema version, size and fields.
@@ -68,6 +78,28 @@ concept Representation = requires {
   { T::kSchemaVersion } -> std::convertible_to<std::uint32_t>;
   T::fields();
 } && std::is_trivially_copyable_v<T> && std::is_default_constructible_v<T>;
+
+/// A fixed-size text on a board (names, states): NUL-terminated within N
+/// characters; longer text is cut. Its schema is N chars, decoded as a string.
+template <std::size_t N>
+struct Text {
+  std::array<char, N> chars{};
+
+  void assign(std::string_view text) noexcept {
+    const auto n = std::min(text.size(), N - 1);
+    std::copy_n(text.data(), n, chars.data());
+    std::fill(chars.begin() + static_cast<std::ptrdiff_t>(n), chars.end(), '\0');
+  }
+  std::string_view view() const noexcept {
+    const auto end = std::find(chars.begin(), chars.end(), '\0');
+    return {chars.data(), static_cast<std::size_t>(end - chars.begin())};
+  }
+  friend bool operator==(const Text&, const Text&) = default;
+};
+template <std::size_t N>
+void to_json(nlohmann::json& j, const Text<N>& text) {
+  j = std::string(text.view());
+}
 
 /// For value types that cannot carry a fields() list themselves (those of
 /// core/, which knows nothing of boards): specialise Describe<T> with a
@@ -111,6 +143,12 @@ template <class T>
 struct ArrayTraits {
   static constexpr bool is_array = false;
 };
+template <std::size_t N>
+struct ArrayTraits<Text<N>> {
+  static constexpr bool is_array = true;
+  using Element = char;
+  static constexpr std::size_t size = N;
+};
 template <class E, std::size_t N>
 struct ArrayTraits<std::array<E, N>> {
   static constexpr bool is_array = true;
@@ -126,6 +164,56 @@ struct ArrayTraits<E[N]> {
 
 template <class T>
 std::vector<FieldInfo> describe_fields();
+
+// How many members an aggregate has: the most initialisers T{...} takes
+// (every member is initialised by one, an array or record member too, as
+// std::array and records convert from AnyMember as a whole). Used only in
+// unevaluated contexts.
+struct AnyMember {
+  template <class T>
+  operator T() const noexcept;  // NOLINT: converts to every member type by design
+};
+template <class T, std::size_t... I>
+constexpr bool initialisable_with(std::index_sequence<I...>) {
+  return requires { T{(void(I), AnyMember{})...}; };
+}
+template <class T, std::size_t N = 0>
+constexpr std::size_t member_count() {
+  if constexpr (N > 128 || !initialisable_with<T>(std::make_index_sequence<N + 1>{})) {
+    return N;
+  } else {
+    return member_count<T, N + 1>();
+  }
+}
+
+template <class T>
+constexpr bool fields_are_distinct() {
+  constexpr auto refs = T::fields();
+  bool distinct = true;
+  std::apply(
+      [&](const auto&... a) {
+        const auto same = [](const auto& x, const auto& y) {
+          if constexpr (std::is_same_v<decltype(x.member), decltype(y.member)>) {
+            return x.member == y.member;
+          } else {
+            return false;
+          }
+        };
+        std::size_t matches = 0;
+        ([&](const auto& x) { ((matches += same(x, a) ? std::size_t{1} : std::size_t{0}), ...); }(a), ...);
+        distinct = matches == sizeof...(a);
+      },
+      refs);
+  return distinct;
+}
+
+/// fields() names every member of T once: as many distinct members as T has.
+template <class T>
+constexpr bool lists_every_member() {
+  return std::is_aggregate_v<T> && member_count<T>() == std::tuple_size_v<decltype(T::fields())> &&
+         fields_are_distinct<T>();
+}
+
 
 // Fills type, count, element size and sub-fields of a field of type M.
 template <class M>
@@ -148,11 +236,16 @@ void describe_member_type(FieldInfo& info) {
   } else {
     info.type = std::string(scalar_name<M>());
     info.element_size = sizeof(M);
+    if constexpr (core::NamedEnum<M>) {
+      for (const auto name : enum_names(M{})) info.enum_names.emplace_back(name);
+    }
   }
 }
 
 template <class T>
 std::vector<FieldInfo> describe_fields() {
+  static_assert(lists_every_member<T>(),
+                "fields() must name every member of the representation once (SLAT_REPRESENTATION)");
   // Offsets are measured on a real object: no offsetof on member pointers.
   static const T probe{};
   std::vector<FieldInfo> out;
@@ -183,6 +276,21 @@ TypeInfo describe() {
   return TypeInfo{std::string(T::kTypeName), T::kSchemaVersion, sizeof(T),
                   detail::describe_fields<T>()};
 }
+
+#define SLAT_SHM_FIELD_(r, Type, i, member) \
+  BOOST_PP_COMMA_IF(i)::slat::shm::field(BOOST_PP_STRINGIZE(member), &Type::member)
+
+/// Inside `struct Type`, after its members: its name on boards, its schema
+/// version (bump it when the members change) and every member, in order.
+#define SLAT_REPRESENTATION(Type, version, ...) \
+  SLAT_REPRESENTATION_NAMED(Type, BOOST_PP_STRINGIZE(Type), version, __VA_ARGS__)
+/// The same under another name on boards than the C++ type's.
+#define SLAT_REPRESENTATION_NAMED(Type, name, version, ...)               \
+  static constexpr std::string_view kTypeName = name;                     \
+  static constexpr std::uint32_t kSchemaVersion = version;                \
+  static constexpr auto fields() {                                        \
+    return std::tuple{BOOST_PP_SEQ_FOR_EACH_I(SLAT_SHM_FIELD_, Type, BOOST_PP_VARIADIC_TO_SEQ(__VA_ARGS__))}; \
+  }
 
 /// A board entry type's schema is code that takes long to compile (every
 /// field's description, at -O1 with the sanitizers about 1 s per type and

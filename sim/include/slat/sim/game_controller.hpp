@@ -20,12 +20,9 @@
 
 namespace slat::sim {
 
-/// RoboCupGameControlData's STATE_* values.
-enum class GameStateCode : std::uint8_t { initial = 0, ready = 1, set = 2, playing = 3, finished = 4, standby = 5 };
-
 struct GameStateChange {
   double at_s = 0;
-  GameStateCode state = GameStateCode::initial;
+  net::GameState state = net::GameState::initial;
 };
 
 struct ScriptedPenalty {
