@@ -91,49 +91,67 @@ void Association::associate_from(Hypothesis& h, const Update& u, std::size_t sta
 
 void Association::associate_robots(Hypothesis& h, const Update& u, std::size_t first,
                                    std::vector<Hypothesis>& branches, ForcedPair forced) const {
-  // Greedy global nearest neighbour: the most likely (detection, target)
-  // pairs first, each detection and target used once; a forced pair (a
-  // branch's alternative) goes before all others.
   const std::vector<Observation>& obs = u.observations;
   const std::size_t n = obs.size() - first;
   std::vector<std::vector<Candidate>> cands(n);
-  struct Pair {
-    double log_likelihood;
-    std::size_t obs;
-    std::size_t cand;
-  };
-  std::vector<Pair> pairs;
   for (std::size_t i = 0; i < n; ++i) {
     const Observation& o = obs[first + i];
     if (o.observer >= h.ekf.robot_count()) continue;
     // Detections at a goal are the goal: they neither update a track nor start one.
     if (!may_be_a_robot(*field_, on_field(h.ekf, o.observer, o.points[0]), tracks_.clutter)) continue;
     cands[i] = candidates(h, o);
+  }
+  const RobotAssignment a = assign_robots(cands, forced);
+  branch_robots(h, u, first, branches, forced, cands, a);
+  for (const std::size_t i : a.order) apply(h, obs[first + i], cands[i][static_cast<std::size_t>(a.assigned[i])], u.stamp);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (a.assigned[i] < 0 && obs[first + i].observer < h.ekf.robot_count()) unassociated(h, obs[first + i], u);
+  }
+}
+
+Association::RobotAssignment Association::assign_robots(const std::vector<std::vector<Candidate>>& cands,
+                                                        ForcedPair forced) {
+  // Greedy global nearest neighbour: the most likely (detection, target)
+  // pairs first, each detection and target used once; a forced pair (a
+  // branch's alternative) goes before all others.
+  struct Pair {
+    double log_likelihood;
+    std::size_t obs;
+    std::size_t cand;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t i = 0; i < cands.size(); ++i) {
     for (std::size_t c = 0; c < cands[i].size(); ++c) pairs.push_back({cands[i][c].innovation.log_likelihood(), i, c});
   }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.log_likelihood > b.log_likelihood; });
   if (forced) {
     pairs.insert(pairs.begin(), {0.0, forced->first, forced->second});
   }
-  std::vector<int> assigned(n, -1);
+  RobotAssignment out;
+  out.assigned.assign(cands.size(), -1);
   std::vector<std::pair<Candidate::Target, int>> used;
-  std::vector<std::size_t> order;
   for (const Pair& p : pairs) {
     const Candidate& c = cands[p.obs][p.cand];
     const std::pair<Candidate::Target, int> target{c.target, c.index};
-    if (assigned[p.obs] >= 0 || std::find(used.begin(), used.end(), target) != used.end()) continue;
-    assigned[p.obs] = static_cast<int>(p.cand);
+    if (out.assigned[p.obs] >= 0 || std::find(used.begin(), used.end(), target) != used.end()) continue;
+    out.assigned[p.obs] = static_cast<int>(p.cand);
     used.push_back(target);
-    order.push_back(p.obs);
+    out.order.push_back(p.obs);
   }
+  return out;
+}
+
+void Association::branch_robots(const Hypothesis& h, const Update& u, std::size_t first,
+                                std::vector<Hypothesis>& branches, ForcedPair forced,
+                                const std::vector<std::vector<Candidate>>& cands, const RobotAssignment& a) const {
   // Ambiguous: another target nearly as likely for an assigned detection.
   bool branched = false;
-  for (const std::size_t i : order) {
+  for (const std::size_t i : a.order) {
     if (branched || u.branch_budget == 0) break;  // one branch point per update of the robots
     if (forced && i == forced->first) continue;
-    const auto& best = cands[i][static_cast<std::size_t>(assigned[i])];
+    const auto& best = cands[i][static_cast<std::size_t>(a.assigned[i])];
     for (std::size_t c = 0; c < cands[i].size() && !branched; ++c) {
-      if (static_cast<int>(c) == assigned[i] ||
+      if (static_cast<int>(c) == a.assigned[i] ||
           cands[i][c].innovation.log_likelihood() - best.innovation.log_likelihood() <
               std::log(params_.branch_likelihood_ratio)) {
         continue;
@@ -144,10 +162,6 @@ void Association::associate_robots(Hypothesis& h, const Update& u, std::size_t f
       associate_robots(child, u, first, branches, std::pair{i, c});
       branches.push_back(std::move(child));
     }
-  }
-  for (const std::size_t i : order) apply(h, obs[first + i], cands[i][static_cast<std::size_t>(assigned[i])], u.stamp);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (assigned[i] < 0 && obs[first + i].observer < h.ekf.robot_count()) unassociated(h, obs[first + i], u);
   }
 }
 

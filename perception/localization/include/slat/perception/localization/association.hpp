@@ -63,10 +63,23 @@ class Association {
   using ForcedPair = std::optional<std::pair<std::size_t, std::size_t>>;
 
   void associate_from(Hypothesis& h, const Update& u, std::size_t start, std::vector<Hypothesis>& branches) const;
-  /// obs[first..] are robots; a forced pair (observation, candidate: a
-  /// branch's alternative) goes before all others.
+  /// Each detection's candidate taken (-1: none), and the detections in
+  /// the order they were assigned.
+  struct RobotAssignment {
+    std::vector<int> assigned;
+    std::vector<std::size_t> order;
+  };
+
+  /// obs[first..] are robots, assigned jointly; a forced pair (observation,
+  /// candidate: a branch's alternative) goes before all others.
   void associate_robots(Hypothesis& h, const Update& u, std::size_t first, std::vector<Hypothesis>& branches,
                         ForcedPair forced) const;
+  static RobotAssignment assign_robots(const std::vector<std::vector<Candidate>>& cands, ForcedPair forced);
+  /// At most one branch per update of the robots: the first assigned
+  /// detection with another target about as likely takes it there.
+  void branch_robots(const Hypothesis& h, const Update& u, std::size_t first, std::vector<Hypothesis>& branches,
+                     ForcedPair forced, const std::vector<std::vector<Candidate>>& cands,
+                     const RobotAssignment& a) const;
   /// The targets within the gate, most likely first.
   std::vector<Candidate> candidates(Hypothesis& h, const Observation& o) const;
   void add_point_candidates(AugmentedEkf& ekf, const Observation& o, std::vector<Candidate>& out) const;
