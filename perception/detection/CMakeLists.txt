@@ -9,6 +9,11 @@ slat_library(perception_detection
     src/lines.cpp
     src/circle.cpp
     src/corners.cpp
+    src/penalty_marks.cpp
     src/field_features.cpp
-    src/objects.cpp
+    src/ball.cpp
+    src/posts.cpp
+    src/robot_feet.cpp
+    src/robots.cpp
+    src/detect.cpp
   DEPS slat::perception_representations slat::perception_preprocessing slat::core slat::core_image)

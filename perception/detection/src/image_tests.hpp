@@ -22,7 +22,7 @@ inline bool is_field(const YuyvView::Yuv& p, const ColorParams& c) {
 
 /// Whether the disk of 0.9 radius_px around the centre (px) looks like a
 /// ball: little carpet, enough of the ball's white and of its black patches,
-/// told apart by their brightness (see BallParams). In objects.cpp.
+/// told apart by their brightness (see BallParams). In ball.cpp.
 bool looks_like_a_ball(const YuyvView& image, const DetectionParams& params, Eigen::Vector2d centre, double radius_px);
 
 struct Box {

@@ -1,6 +1,8 @@
 #pragma once
 // The steps of field-feature detection on robot-relative ground points (mm),
 // exposed for tests and tools; detect_field_features chains them.
+#include "slat/core/camera.hpp"
+#include "slat/core/yuyv.hpp"
 #include "slat/perception/detection/params.hpp"
 #include "slat/perception/representations.hpp"
 
@@ -66,5 +68,15 @@ struct Corner {
 };
 std::vector<Corner> find_corners(std::span<const FittedLine> lines, const std::optional<FittedCircle>& circle,
                                  double circle_radius_mm, const CornerParams& params);
+
+/// Penalty marks (ground points, mm): small clusters of the points on no
+/// line and off the circle, moved to their cluster's middle, whose square
+/// in the image is white inside a ring of carpet and shows no ball; not the
+/// centre mark at the circle's centre. Empty without an image.
+std::vector<Eigen::Vector2d> find_penalty_marks(std::span<const Eigen::Vector2d> points,
+                                                std::span<const FittedLine> lines,
+                                                const std::optional<FittedCircle>& circle,
+                                                const core::CameraModel& camera, const core::YuyvView& image,
+                                                const DetectionParams& params);
 
 }  // namespace slat::perception::detection
