@@ -6,9 +6,11 @@ slat_library(perception_preprocessing
   SOURCES
     src/color_table.cpp
     src/segmentation.cpp
-    src/boundary.cpp
-    src/lines.cpp
-    src/objects.cpp
+    src/camera_matrix.cpp
+    src/field_boundary.cpp
+    src/line_candidates.cpp
+    src/object_candidates.cpp
+    src/preprocessor.cpp
     src/real_data.cpp
     src/calibration.cpp
     src/params.cpp

@@ -1,3 +1,5 @@
+// The field boundary: per scan column the row where the carpet ends, the
+// carpet's edge fitted through them, and their convex upper envelope.
 #include "slat/perception/preprocessing/preprocessing.hpp"
 
 #include <algorithm>

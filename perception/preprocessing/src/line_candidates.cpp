@@ -1,3 +1,5 @@
+// Field-line candidates: white runs between field of a line's width on the
+// ground, from vertical and horizontal scans below the field boundary.
 #include "slat/perception/preprocessing/preprocessing.hpp"
 
 #include <algorithm>
@@ -140,6 +142,20 @@ LineCandidates find_line_candidates(const ClassImage& image, const FieldBoundary
   scan_columns(image, boundary, params, collector);
   scan_rows(image, boundary, params, collector);
   return collector.finish();
+}
+
+void remove_lines_in_objects(LineCandidates& lines, const MovingObjectCandidates& objects) {
+  std::uint32_t kept = 0;
+  for (std::uint32_t i = 0; i < lines.count; ++i) {
+    const Pixel& p = lines.points[i].pixel;
+    bool inside = false;
+    for (std::uint32_t k = 0; k < objects.count && !inside; ++k) {
+      const auto& o = objects.candidates[k];
+      inside = p.u >= o.u0 && p.u <= o.u1 && p.v >= o.v0 && p.v <= o.v1;
+    }
+    if (!inside) lines.points[kept++] = lines.points[i];
+  }
+  lines.count = kept;
 }
 
 }  // namespace slat::perception::preprocessing

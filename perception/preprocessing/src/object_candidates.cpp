@@ -1,3 +1,5 @@
+// Moving-object candidates: non-green, not line-like regions below the field
+// boundary, as connected components of a grid of classified cells.
 #include "slat/perception/preprocessing/preprocessing.hpp"
 
 #include <algorithm>

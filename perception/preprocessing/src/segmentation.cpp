@@ -1,8 +1,8 @@
+// Colour segmentation: the frame's pixel pairs classified by the colour
+// table into a half-width class image, below the horizon only.
 #include "slat/perception/preprocessing/preprocessing.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <string>
 
 namespace slat::perception::preprocessing {
@@ -66,67 +66,6 @@ void segment(const YuyvView& frame, const core::CameraModel& camera, const Color
     const auto y = static_cast<std::uint8_t>((src[0] + src[2] + 1) / 2);
     *dst = table.classify(y, src[1], src[3]);
   }
-}
-
-CameraMatrix camera_matrix(const core::CameraModel& camera) {
-  CameraMatrix m;
-  const auto& in = camera.intrinsics();
-  m.width = static_cast<std::uint16_t>(in.width);
-  m.height = static_cast<std::uint16_t>(in.height);
-  m.fx = in.fx;
-  m.fy = in.fy;
-  m.cx = in.cx;
-  m.cy = in.cy;
-  m.extrinsics = camera.extrinsics();
-  if (const auto ends = camera.horizon_endpoints()) {
-    m.horizon_v_left = static_cast<float>(ends->first.y());
-    m.horizon_v_right = static_cast<float>(ends->second.y());
-  } else {
-    const float v = camera.is_row_below_horizon(0.0) ? -1e6f : 1e6f;
-    m.horizon_v_left = v;
-    m.horizon_v_right = v;
-  }
-  return m;
-}
-
-namespace {
-double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-}  // namespace
-
-void Preprocessor::run(const YuyvView& frame, const core::CameraModel& camera,
-                       PreprocessingOutput& out) {
-  using clock = std::chrono::steady_clock;
-  auto t = clock::now();
-  segment(frame, camera, table_, classes_);
-  out.segmentation_ms = ms_since(t);
-  out.camera_matrix = camera_matrix(camera);
-  t = clock::now();
-  out.boundary = find_field_boundary(classes_, frame, camera, params_.boundary);
-  out.boundary_ms = ms_since(t);
-  t = clock::now();
-  out.lines = find_line_candidates(classes_, out.boundary, camera, params_.lines);
-  out.lines_ms = ms_since(t);
-  t = clock::now();
-  out.objects = find_moving_objects(classes_, out.boundary, camera, params_.objects);
-  remove_lines_in_objects(out.lines, out.objects);
-  out.objects_ms = ms_since(t);
-}
-
-void remove_lines_in_objects(LineCandidates& lines, const MovingObjectCandidates& objects) {
-  std::uint32_t kept = 0;
-  for (std::uint32_t i = 0; i < lines.count; ++i) {
-    const Pixel& p = lines.points[i].pixel;
-    bool inside = false;
-    for (std::uint32_t k = 0; k < objects.count && !inside; ++k) {
-      const auto& o = objects.candidates[k];
-      inside = p.u >= o.u0 && p.u <= o.u1 && p.v >= o.v0 && p.v <= o.v1;
-    }
-    if (!inside) lines.points[kept++] = lines.points[i];
-  }
-  lines.count = kept;
 }
 
 }  // namespace slat::perception::preprocessing
