@@ -71,10 +71,8 @@ void print(const char* name, const Stats& s) {
               s.line[0], s.line[1], s.line[2]);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"slat-render: one synthetic NAO camera image to PNG"};
+/// The command line's values.
+struct Options {
   std::string config_dir = core::kDefaultConfigDir;
   std::string pose_text = "0,0,0";
   std::string camera_name = "upper";
@@ -90,103 +88,129 @@ int main(int argc, char** argv) {
   bool no_noise = false, no_clutter = false, stats = false;
   int stats_row = 0;
   std::uint32_t seed = 1;
-  app.add_option("--config-dir", config_dir, "folder with field.yaml and cameras.yaml");
-  app.add_option("--pose", pose_text, "robot pose x,y (mm), heading (deg)");
-  app.add_option("--camera", camera_name, "upper or lower")->check(CLI::IsMember({"upper", "lower"}));
-  app.add_option("--head-yaw", head_yaw, "HeadYaw (rad)");
-  app.add_option("--head-pitch", head_pitch, "HeadPitch (rad, positive looks down)");
-  app.add_option("--torso-roll", torso_roll, "torso roll (rad)");
-  app.add_option("--torso-pitch", torso_pitch, "torso pitch (rad)");
-  app.add_option("--torso-height", torso_height, "torso height (mm; default from cameras.yaml)");
-  app.add_option("--width", width, "image width (default from cameras.yaml)");
-  app.add_option("--height", height, "image height");
-  app.add_option("--ball", ball_text, "ball x,y (mm); default none");
-  app.add_option("--robot", robot_texts, "another robot x,y,heading_deg[,team[,player]] (repeatable)");
-  app.add_option("-o,--out", out, "PNG to write");
-  app.add_option("--compare", compare, "an image to put to the right of the render");
-  app.add_option("--frame", frame, "frame number (noise pattern)");
-  app.add_option("--turn-rate", turn_rate, "head turn rate (rad/s) for motion blur");
-  app.add_option("--seed", seed, "texture, light and clutter layout");
-  app.add_flag("--no-noise", no_noise, "no sensor noise");
-  app.add_flag("--no-clutter", no_clutter, "no walls' posters, people, boxes");
-  app.add_flag("--stats", stats, "print carpet and line colour statistics");
-  app.add_option("--stats-row", stats_row, "first image row the statistics count");
+};
+
+void add_options(CLI::App& app, Options& o) {
+  app.add_option("--config-dir", o.config_dir, "folder with field.yaml and cameras.yaml");
+  app.add_option("--pose", o.pose_text, "robot pose x,y (mm), heading (deg)");
+  app.add_option("--camera", o.camera_name, "upper or lower")->check(CLI::IsMember({"upper", "lower"}));
+  app.add_option("--head-yaw", o.head_yaw, "HeadYaw (rad)");
+  app.add_option("--head-pitch", o.head_pitch, "HeadPitch (rad, positive looks down)");
+  app.add_option("--torso-roll", o.torso_roll, "torso roll (rad)");
+  app.add_option("--torso-pitch", o.torso_pitch, "torso pitch (rad)");
+  app.add_option("--torso-height", o.torso_height, "torso height (mm; default from cameras.yaml)");
+  app.add_option("--width", o.width, "image width (default from cameras.yaml)");
+  app.add_option("--height", o.height, "image height");
+  app.add_option("--ball", o.ball_text, "ball x,y (mm); default none");
+  app.add_option("--robot", o.robot_texts, "another robot x,y,heading_deg[,team[,player]] (repeatable)");
+  app.add_option("-o,--out", o.out, "PNG to write");
+  app.add_option("--compare", o.compare, "an image to put to the right of the render");
+  app.add_option("--frame", o.frame, "frame number (noise pattern)");
+  app.add_option("--turn-rate", o.turn_rate, "head turn rate (rad/s) for motion blur");
+  app.add_option("--seed", o.seed, "texture, light and clutter layout");
+  app.add_flag("--no-noise", o.no_noise, "no sensor noise");
+  app.add_flag("--no-clutter", o.no_clutter, "no walls' posters, people, boxes");
+  app.add_flag("--stats", o.stats, "print carpet and line colour statistics");
+  app.add_option("--stats-row", o.stats_row, "first image row the statistics count");
+}
+
+/// The camera of the robot at --pose with the head and torso of the options.
+core::CameraModel camera_of(const Options& o) {
+  const core::CameraConfig cameras = core::load_camera_config(o.config_dir);
+  const auto id = o.camera_name == "upper" ? core::CameraId::upper : core::CameraId::lower;
+  core::CameraConfig config = cameras;
+  if (o.width > 0 && o.height > 0) {
+    auto& m = id == core::CameraId::upper ? config.upper : config.lower;
+    m.intrinsics = m.intrinsics.scaled(o.width, o.height);
+  }
+  core::TorsoState torso = config.upright();
+  if (o.torso_height > 0.0) torso.height_mm = o.torso_height;
+  torso.roll = o.torso_roll;
+  torso.pitch = o.torso_pitch;
+  return core::camera_model(config, id, torso, o.head_yaw, o.head_pitch);
+}
+
+std::vector<sim::render::RenderRobot> robots_of(const Options& o) {
+  std::vector<sim::render::RenderRobot> robots;
+  for (const auto& text : o.robot_texts) {
+    const auto r = runtime::parse_numbers(text, 3, 5, "--robot");
+    robots.push_back({core::RobotPose(r[0], r[1], core::deg_to_rad(r[2])),
+                      r.size() > 3 ? static_cast<int>(r[3]) : 1,
+                      r.size() > 4 ? static_cast<int>(r[4]) : static_cast<int>(robots.size() + 1)});
+  }
+  return robots;
+}
+
+/// The --compare image put to the right of bgr (and its statistics with
+/// --stats); false if it cannot be read.
+bool append_compare(const Options& o, cv::Mat& bgr) {
+  cv::Mat real = cv::imread(o.compare);
+  if (real.empty()) {
+    std::cerr << "slat-render: cannot read " << o.compare << "\n";
+    return false;
+  }
+  if (o.stats) {
+    const int row = o.stats_row * real.rows / std::max(1, bgr.rows);
+    // A JPEG's YCbCr is the NAO's full-range YUV.
+    cv::Mat ycrcb;
+    cv::cvtColor(real, ycrcb, cv::COLOR_BGR2YCrCb);
+    cv::Mat planes[3];
+    cv::split(ycrcb, planes);
+    std::swap(planes[1], planes[2]);
+    cv::Mat yuv;
+    cv::merge(planes, 3, yuv);
+    print("compare", statistics(yuv, row));
+  }
+  cv::Mat scaled;
+  cv::resize(real, scaled, bgr.size());
+  cv::hconcat(bgr, scaled, bgr);
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"slat-render: one synthetic NAO camera image to PNG"};
+  Options o;
+  add_options(app, o);
   CLI11_PARSE(app, argc, argv);
 
   try {
-    const core::FieldModel field = core::FieldModel::load(config_dir);
-    const core::CameraConfig cameras = core::load_camera_config(config_dir);
-    const auto id = camera_name == "upper" ? core::CameraId::upper : core::CameraId::lower;
-    core::CameraConfig config = cameras;
-    if (width > 0 && height > 0) {
-      auto& m = id == core::CameraId::upper ? config.upper : config.lower;
-      m.intrinsics = m.intrinsics.scaled(width, height);
-    }
-    core::TorsoState torso = config.upright();
-    if (torso_height > 0.0) torso.height_mm = torso_height;
-    torso.roll = torso_roll;
-    torso.pitch = torso_pitch;
-    const auto p = runtime::parse_numbers(pose_text, 3, 3, "--pose");
+    const core::FieldModel field = core::FieldModel::load(o.config_dir);
+    const core::CameraModel camera = camera_of(o);
+    const auto p = runtime::parse_numbers(o.pose_text, 3, 3, "--pose");
     const core::RobotPose pose(p[0], p[1], core::deg_to_rad(p[2]));
-    const core::CameraModel camera = core::camera_model(config, id, torso, head_yaw, head_pitch);
     const auto view = sim::render::CameraView::of_robot(pose, camera);
 
-    std::vector<sim::render::RenderRobot> robots;
-    for (const auto& text : robot_texts) {
-      const auto r = runtime::parse_numbers(text, 3, 5, "--robot");
-      robots.push_back({core::RobotPose(r[0], r[1], core::deg_to_rad(r[2])),
-                        r.size() > 3 ? static_cast<int>(r[3]) : 1,
-                        r.size() > 4 ? static_cast<int>(r[4]) : static_cast<int>(robots.size() + 1)});
-    }
+    const std::vector<sim::render::RenderRobot> robots = robots_of(o);
     sim::render::RenderScene scene;
     scene.robots = robots;
     scene.ball = std::nullopt;
-    if (!ball_text.empty()) {
-      const auto b = runtime::parse_numbers(ball_text, 2, 2, "--ball");
+    if (!o.ball_text.empty()) {
+      const auto b = runtime::parse_numbers(o.ball_text, 2, 2, "--ball");
       scene.ball = core::Point2<core::FieldFrame>(b[0], b[1]);
     }
-    scene.frame_number = frame;
-    scene.turn_rate_rad_s = turn_rate;
+    scene.frame_number = o.frame;
+    scene.turn_rate_rad_s = o.turn_rate;
 
     sim::render::RenderOptions options;
-    options.noise = !no_noise;
-    options.clutter = !no_clutter;
-    options.seed = seed;
+    options.noise = !o.no_noise;
+    options.clutter = !o.no_clutter;
+    options.seed = o.seed;
     sim::render::Renderer renderer(field, options);
     std::vector<std::uint8_t> yuyv(sim::render::yuyv_size(camera.width(), camera.height()));
     sim::render::Visibility truth;
     renderer.render(scene, view, yuyv, &truth);
     cv::Mat bgr = sim::render::yuyv_to_bgr(yuyv, camera.width(), camera.height());
 
-    if (stats) print("render", statistics(sim::render::yuyv_to_yuv(yuyv, camera.width(), camera.height()), stats_row));
-    if (!compare.empty()) {
-      cv::Mat real = cv::imread(compare);
-      if (real.empty()) {
-        std::cerr << "slat-render: cannot read " << compare << "\n";
-        return 1;
-      }
-      if (stats) {
-        const int row = stats_row * real.rows / std::max(1, bgr.rows);
-        // A JPEG's YCbCr is the NAO's full-range YUV.
-        cv::Mat ycrcb;
-        cv::cvtColor(real, ycrcb, cv::COLOR_BGR2YCrCb);
-        cv::Mat planes[3];
-        cv::split(ycrcb, planes);
-        std::swap(planes[1], planes[2]);
-        cv::Mat yuv;
-        cv::merge(planes, 3, yuv);
-        print("compare", statistics(yuv, row));
-      }
-      cv::Mat scaled;
-      cv::resize(real, scaled, bgr.size());
-      cv::hconcat(bgr, scaled, bgr);
-    }
-    if (!cv::imwrite(out, bgr)) {
-      std::cerr << "slat-render: cannot write " << out << "\n";
+    if (o.stats) print("render", statistics(sim::render::yuyv_to_yuv(yuyv, camera.width(), camera.height()), o.stats_row));
+    if (!o.compare.empty() && !append_compare(o, bgr)) return 1;
+    if (!cv::imwrite(o.out, bgr)) {
+      std::cerr << "slat-render: cannot write " << o.out << "\n";
       return 1;
     }
     std::printf("%s: %dx%d, camera at (%.0f, %.0f, %.0f) mm; visible: %zu robots, %s, %zu line points, %zu landmarks\n",
-                out.c_str(), camera.width(), camera.height(), view.camera_in_field.translation().x(),
+                o.out.c_str(), camera.width(), camera.height(), view.camera_in_field.translation().x(),
                 view.camera_in_field.translation().y(), view.camera_in_field.translation().z(),
                 truth.robots.size(), truth.ball ? "ball" : "no ball", truth.line_points.size(),
                 truth.landmarks.size());
