@@ -1,6 +1,6 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 slat_test(test_perception_preprocessing
-  SOURCES test_preprocessing.cpp
+  SOURCES test_preprocessing.cpp test_preprocessing_renders.cpp test_preprocessing_real.cpp
   DEPS slat::perception_preprocessing slat::sim_render opencv_imgcodecs opencv_imgproc
   LABELS unit)
 target_include_directories(test_perception_preprocessing SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
