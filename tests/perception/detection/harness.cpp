@@ -254,6 +254,13 @@ double Scores::line_share_within(double px) const {
 }
 
 void Scores::add(const Frame& f, const Detections& det) {
+  add_lines(f, det);
+  add_landmarks(f, det);
+  add_robots(f, det);
+  add_ball(f, det);
+}
+
+void Scores::add_lines(const Frame& f, const Detections& det) {
   // Lines: sampled every 100 mm, reprojected, against the true lines' images.
   for (std::uint32_t i = 0; i < det.line_count; ++i) {
     const Eigen::Vector2d a = det.lines[i].a.vec(), b = det.lines[i].b.vec();
@@ -269,7 +276,9 @@ void Scores::add(const Frame& f, const Detections& det) {
                    det.lines[i].support, worst);
     }
   }
-  // Landmarks.
+}
+
+void Scores::add_landmarks(const Frame& f, const Detections& det) {
   std::optional<Eigen::Vector2d> truth_circle;
   for (const auto& l : f.truth.landmarks) {
     if (l.type == sim::render::LandmarkType::CentreCircle) truth_circle = f.to_robot(l.position).vec();
@@ -326,31 +335,50 @@ void Scores::add(const Frame& f, const Detections& det) {
       if (best >= tol && std::getenv("DETDBG")) std::fprintf(stderr, "FP post at %.0f %.0f (nearest %.0f mm)\n", p.x(), p.y(), best);
     }
   }
-  // Robots: one detection for at most one robot, the nearest pairs first,
-  // over every robot in the picture (a detection of a robot that does not
-  // count, its feet out of view say, is not another robot's).
-  std::vector<const DetectedRobot*> assigned(f.truth.robots.size(), nullptr);
-  std::vector<char> detection_used(det.robot_count, 0);
-  {
-    struct Pair {
-      double distance;
-      std::size_t truth, detection;
-    };
-    std::vector<Pair> pairs;
-    for (std::size_t t = 0; t < f.truth.robots.size(); ++t) {
-      const Eigen::Vector2d g = f.to_robot(f.truth.robots[t].ground_point).vec();
-      for (std::uint32_t i = 0; i < det.robot_count; ++i) {
-        const double d = (det.robots[i].position.vec() - g).norm();
-        if (d < 150.0 + 0.25 * g.norm()) pairs.push_back({d, t, i});
-      }
-    }
-    std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.distance < b.distance; });
-    for (const auto& pair : pairs) {
-      if (assigned[pair.truth] || detection_used[pair.detection]) continue;
-      assigned[pair.truth] = &det.robots[pair.detection];
-      detection_used[pair.detection] = 1;
+}
+
+namespace {
+
+/// Robots: one detection for at most one robot, the nearest pairs first,
+/// over every robot in the picture (a detection of a robot that does not
+/// count, its feet out of view say, is not another robot's).
+struct RobotAssignment {
+  std::vector<const DetectedRobot*> assigned;  // per truth robot
+  std::vector<char> detection_used;            // per detection
+};
+
+RobotAssignment assign_robots(const Frame& f, const Detections& det) {
+  RobotAssignment result{std::vector<const DetectedRobot*>(f.truth.robots.size(), nullptr),
+                         std::vector<char>(det.robot_count, 0)};
+  auto& assigned = result.assigned;
+  auto& detection_used = result.detection_used;
+  struct Pair {
+    double distance;
+    std::size_t truth, detection;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t t = 0; t < f.truth.robots.size(); ++t) {
+    const Eigen::Vector2d g = f.to_robot(f.truth.robots[t].ground_point).vec();
+    for (std::uint32_t i = 0; i < det.robot_count; ++i) {
+      const double d = (det.robots[i].position.vec() - g).norm();
+      if (d < 150.0 + 0.25 * g.norm()) pairs.push_back({d, t, i});
     }
   }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.distance < b.distance; });
+  for (const auto& pair : pairs) {
+    if (assigned[pair.truth] || detection_used[pair.detection]) continue;
+    assigned[pair.truth] = &det.robots[pair.detection];
+    detection_used[pair.detection] = 1;
+  }
+  return result;
+}
+
+}  // namespace
+
+void Scores::add_robots(const Frame& f, const Detections& det) {
+  const RobotAssignment pairs = assign_robots(f, det);
+  const auto& assigned = pairs.assigned;
+  const auto& detection_used = pairs.detection_used;
   for (std::size_t t = 0; t < f.truth.robots.size(); ++t) {
     const auto& r = f.truth.robots[t];
     const Eigen::Vector2d g = f.to_robot(r.ground_point).vec();
@@ -393,7 +421,9 @@ void Scores::add(const Frame& f, const Detections& det) {
       }
     }
   }
-  // Ball.
+}
+
+void Scores::add_ball(const Frame& f, const Detections& det) {
   std::optional<Eigen::Vector2d> ball;
   if (f.truth.ball) ball = f.to_robot(f.truth.ball->position).vec();
   const bool ball_counts = ball && f.truth.ball->visible_fraction >= 0.5 && ball->norm() <= 3000.0 &&

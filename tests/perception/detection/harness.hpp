@@ -62,6 +62,12 @@ struct Scores {
   void add(const Frame& frame, const Detections& detections);
   std::string report() const;
   double line_share_within(double px) const;
+
+ private:
+  void add_lines(const Frame& frame, const Detections& detections);
+  void add_landmarks(const Frame& frame, const Detections& detections);
+  void add_robots(const Frame& frame, const Detections& detections);
+  void add_ball(const Frame& frame, const Detections& detections);
 };
 
 double percentile(std::vector<double> values, double q);
