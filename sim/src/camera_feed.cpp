@@ -4,12 +4,12 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "robot_recorder.hpp"
+#include "tick.hpp"
 
 namespace slat::sim {
 
 namespace fs = std::filesystem;
 
-constexpr double kTick_s = 0.01;  // the first robot's first frame at 0, the next one tick later, ...
 
 CameraFeed::CameraFeed(const core::FieldModel& field, core::CameraConfig cameras, const Scenario& scenario,
                        fs::path frames_dir)
@@ -22,7 +22,7 @@ void CameraFeed::add_robot(std::size_t index, const shm::BoardName& camera_board
   Robot r;
   r.index = index;
   r.board = std::make_unique<shm::Writer<shm::CameraBoard>>(camera_board);
-  r.next_frame_s = static_cast<double>(robots_.size()) * kTick_s;
+  r.next_frame_s = static_cast<double>(robots_.size()) * kTick_s;  // robot i's first frame in tick i
   robots_.push_back(std::move(r));
 }
 

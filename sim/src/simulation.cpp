@@ -1,5 +1,7 @@
 #include "simulation.hpp"
 
+#include "tick.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -10,10 +12,6 @@ namespace slat::sim {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr double kTickHz = 100;
-constexpr double kTick_s = 1.0 / kTickHz;
-constexpr auto kTickNs = static_cast<core::Nanoseconds>(1e9 / kTickHz);
 
 /// The run folder's folders, and its visibility log (which fails first if the folder cannot be written).
 std::ofstream open_run_folder(const fs::path& out) {
